@@ -1,0 +1,209 @@
+//! Method "dual gradient": the report's algorithm, faithfully. Projected gradient ascent on
+//! `phi(lambda) = -1/4 lambda' R R' lambda + b' lambda`, `lambda >= 0`, from `lambda = 0` or the
+//! previous solution, with a constant step, stopped when `||lambda' - lambda|| < eps`; then
+//! `h = -1/2 R' lambda`.
+//!
+//! `R = A N` is never formed: `R' lambda = N' (A' lambda)` and `R h + b = A f - rhs` are
+//! evaluated in force space, where `A` is block diagonal, so a step costs `O(n m + n d)`.
+
+use crate::active_set::{ActiveSet, Outcome};
+use crate::friction::Kind;
+use crate::linalg::{axpy, max_symmetric_eigenvalue};
+use crate::problem::Problem;
+use crate::report::Status;
+use crate::settings::Settings;
+
+/// The automatic step is `AUTO_STEP / ||R||_2^2`.
+pub const AUTO_STEP: f64 = 3.0;
+
+/// Steps between checks of the iterates' behaviour (divergence, unbounded dual).
+const WINDOW: u32 = 64;
+
+/// State of the dual gradient, kept between solves for warm starts.
+#[derive(Clone, Debug)]
+pub(crate) struct DualGradient {
+    /// Multiplier slots per contact: `m` faces, then the min and max normal-force rows.
+    per_contact: usize,
+    lambda: Vec<f64>,
+    g: Vec<f64>,
+    h: Vec<f64>,
+    gram: Vec<f64>,
+    scratch: Vec<f64>,
+    norm_r2: f64,
+}
+
+impl DualGradient {
+    pub(crate) fn new(n: usize, faces: usize) -> Self {
+        let cols = 3 * n;
+        DualGradient {
+            per_contact: faces + 2,
+            lambda: vec![0.0; n * (faces + 2)],
+            g: vec![0.0; cols],
+            h: vec![0.0; cols],
+            gram: vec![0.0; cols * cols],
+            scratch: vec![0.0; cols],
+            norm_r2: 0.0,
+        }
+    }
+
+    pub(crate) fn reset(&mut self) {
+        self.lambda.fill(0.0);
+    }
+
+    /// `||R||_2^2 = lambda_max(sum_i N_i^T (A_i^T A_i) N_i)`, recomputed after any change of the
+    /// grasp or the limits. Zeroes the multipliers of constraints that no longer exist.
+    pub(crate) fn update(&mut self, p: &Problem) {
+        let d = p.null_dim();
+        let nt = p.nt();
+        self.gram[..d * d].fill(0.0);
+        for (i, lim) in p.limits.iter().enumerate() {
+            let m = p.pyramid.gram(lim);
+            for (r, mr) in m.iter().enumerate() {
+                for (c, &mrc) in mr.iter().enumerate() {
+                    let (cr, cc) = (3 * i + r, 3 * i + c);
+                    for b in 0..d {
+                        let coef = mrc * nt[b + d * cc];
+                        let col = &mut self.gram[d * b..d * (b + 1)];
+                        axpy(coef, &nt[d * cr..d * (cr + 1)], col);
+                    }
+                }
+            }
+            let base = i * self.per_contact + p.pyramid.faces();
+            if !lim.has_min() {
+                self.lambda[base] = 0.0;
+            }
+            if !lim.has_max() {
+                self.lambda[base + 1] = 0.0;
+            }
+        }
+        self.norm_r2 = if d == 0 {
+            0.0
+        } else {
+            max_symmetric_eigenvalue(&mut self.gram[..d * d], d)
+        };
+    }
+
+    /// The step the method uses: the given one, or `AUTO_STEP / ||R||_2^2`.
+    pub(crate) fn step(&self, settings: &Settings) -> f64 {
+        if settings.step_size > 0.0 {
+            settings.step_size
+        } else if self.norm_r2 > 0.0 {
+            AUTO_STEP / self.norm_r2
+        } else {
+            1.0
+        }
+    }
+
+    /// The constraints of contact `i` with their multiplier slots.
+    fn rows(&self, p: &Problem, i: usize) -> impl Iterator<Item = (usize, Kind)> + use<> {
+        let (m, base) = (p.pyramid.faces(), i * self.per_contact);
+        let lim = p.limits[i];
+        (0..m)
+            .map(move |k| (base + k, Kind::Face(k as u32)))
+            .chain(lim.has_min().then_some((base + m, Kind::MinNormal)))
+            .chain(lim.has_max().then_some((base + m + 1, Kind::MaxNormal)))
+    }
+
+    /// `f = f_p + N h` with `h = -1/2 N^T A^T lambda`.
+    fn primal(&mut self, p: &Problem, f: &mut [f64]) {
+        self.g.fill(0.0);
+        for i in 0..p.num_contacts() {
+            for (j, kind) in self.rows(p, i) {
+                if self.lambda[j] != 0.0 {
+                    let (a, _) = p.row(i, kind);
+                    axpy(-0.5 * self.lambda[j], &a, &mut self.g[3 * i..3 * i + 3]);
+                }
+            }
+        }
+        p.project(&self.g, &mut self.h);
+        p.force_from_h(&self.h, f);
+    }
+
+    /// One projected ascent step; returns `||lambda' - lambda||`.
+    fn ascend(&mut self, p: &Problem, f: &[f64], alpha: f64) -> f64 {
+        let mut delta2 = 0.0;
+        for i in 0..p.num_contacts() {
+            for (j, kind) in self.rows(p, i) {
+                let grad = p.value(i, kind, f);
+                let next = (self.lambda[j] + alpha * grad).max(0.0);
+                delta2 += (next - self.lambda[j]).powi(2);
+                self.lambda[j] = next;
+            }
+        }
+        delta2.sqrt()
+    }
+
+    pub(crate) fn solve(&mut self, p: &Problem, f: &mut [f64], settings: &Settings, exact: &mut ActiveSet) -> Outcome {
+        let alpha = self.step(settings);
+        let unstable = alpha * self.norm_r2 >= 4.0 * (1.0 - 1e-12);
+        let mut window_delta = f64::INFINITY;
+        let mut feasibility_checked = false;
+        let mut iterations = 0;
+        let status = loop {
+            self.primal(p, f);
+            let delta = self.ascend(p, f, alpha);
+            iterations += 1;
+            if !delta.is_finite() || delta > 1e150 {
+                break Status::Diverged;
+            }
+            if delta < settings.tolerance {
+                self.primal(p, f);
+                break Status::Optimal;
+            }
+            if iterations >= settings.max_iterations {
+                break Status::MaxIterations;
+            }
+            if iterations % WINDOW == 0 {
+                if unstable && delta > 2.0 * window_delta {
+                    break Status::Diverged;
+                }
+                // A multiplier step that stops shrinking is the signature of an unbounded dual
+                // (an infeasible wrench): confirm once with the exact method's certificate.
+                if delta >= 0.5 * window_delta && !feasibility_checked {
+                    feasibility_checked = true;
+                    let check = exact.solve(p, &mut self.scratch, settings.max_iterations);
+                    if let Status::Infeasible(why) = check.status {
+                        break Status::Infeasible(why);
+                    }
+                }
+                window_delta = delta;
+            }
+        };
+        self.finish(p, f, status, iterations)
+    }
+
+    fn finish(&mut self, p: &Problem, f: &[f64], status: Status, iterations: u32) -> Outcome {
+        // Stationarity 2h + R^T lambda, with h read back from f.
+        let mut complementarity = 0.0f64;
+        let mut active = 0;
+        self.g.fill(0.0);
+        for i in 0..p.num_contacts() {
+            for c in 3 * i..3 * i + 3 {
+                self.g[c] = 2.0 * (f[c] - p.fp[c]);
+            }
+            for (j, kind) in self.rows(p, i) {
+                let l = self.lambda[j];
+                if l > 0.0 {
+                    active += 1;
+                    let (a, _) = p.row(i, kind);
+                    axpy(l, &a, &mut self.g[3 * i..3 * i + 3]);
+                    complementarity = complementarity.max((l * p.value(i, kind, f)).abs());
+                }
+            }
+        }
+        p.project(&self.g, &mut self.h);
+        let stationarity = self.h[..p.null_dim()].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        Outcome {
+            status,
+            iterations,
+            kkt: stationarity.max(complementarity),
+            active,
+        }
+    }
+}
+
+impl DualGradient {
+    pub(crate) fn norm_r2(&self) -> f64 {
+        self.norm_r2
+    }
+}

@@ -1,0 +1,1 @@
+//! C ABI (placeholder while the core lands).

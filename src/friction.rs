@@ -1,0 +1,217 @@
+//! Friction models as per-contact linear constraints `a . f_i <= rhs` on the local force
+//! `f_i = [fn, ft1, ft2]`: pyramid faces and normal-force limits.
+
+use crate::settings::FrictionModel;
+use std::f64::consts::PI;
+
+/// One constraint of one contact.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Kind {
+    /// Face `k` of the pyramid: `cos(theta_k) ft1 + sin(theta_k) ft2 - mu' fn <= 0`,
+    /// `theta_k = 2 pi k / m`.
+    Face(u32),
+    /// `fn >= fmin`, i.e. `-fn <= -fmin`.
+    MinNormal,
+    /// `fn <= fmax`.
+    MaxNormal,
+}
+
+/// The per-contact data the constraints depend on.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Limits {
+    /// Friction coefficient `mu` of the contact.
+    pub mu: f64,
+    pub fmin: f64,
+    pub fmax: f64,
+}
+
+impl Limits {
+    pub(crate) fn has_min(&self) -> bool {
+        self.fmin > 0.0
+    }
+    pub(crate) fn has_max(&self) -> bool {
+        self.fmax.is_finite()
+    }
+}
+
+/// A regular pyramid of `m` faces with its face directions tabulated once.
+#[derive(Clone, Debug)]
+pub(crate) struct Pyramid {
+    cos: Vec<f64>,
+    sin: Vec<f64>,
+    /// `mu' / mu`: 1 for the outer pyramid, `cos(pi/m)` for the inner one.
+    mu_scale: f64,
+}
+
+impl Pyramid {
+    pub(crate) fn new(model: FrictionModel, faces: u32) -> Self {
+        let m = faces as usize;
+        let theta = |k: usize| 2.0 * PI * k as f64 / m as f64;
+        Pyramid {
+            cos: (0..m).map(|k| theta(k).cos()).collect(),
+            sin: (0..m).map(|k| theta(k).sin()).collect(),
+            mu_scale: match model {
+                FrictionModel::OuterPyramid => 1.0,
+                FrictionModel::InnerPyramid => (PI / m as f64).cos(),
+            },
+        }
+    }
+
+    pub(crate) fn faces(&self) -> usize {
+        self.cos.len()
+    }
+
+    /// Row `a` and right-hand side of a constraint.
+    pub(crate) fn row(&self, kind: Kind, lim: &Limits) -> ([f64; 3], f64) {
+        match kind {
+            Kind::Face(k) => {
+                let k = k as usize;
+                ([-self.mu_scale * lim.mu, self.cos[k], self.sin[k]], 0.0)
+            }
+            Kind::MinNormal => ([-1.0, 0.0, 0.0], -lim.fmin),
+            Kind::MaxNormal => ([1.0, 0.0, 0.0], lim.fmax),
+        }
+    }
+
+    /// Value `a . f - rhs` of a constraint (positive: violated).
+    pub(crate) fn value(&self, kind: Kind, lim: &Limits, f: &[f64]) -> f64 {
+        let (a, rhs) = self.row(kind, lim);
+        a[0] * f[0] + a[1] * f[1] + a[2] * f[2] - rhs
+    }
+
+    /// The face of largest value for the tangential force `(ft1, ft2)`: the one whose angle is
+    /// nearest `atan2(ft2, ft1)`. O(1), whatever `m`.
+    pub(crate) fn worst_face(&self, f: &[f64]) -> u32 {
+        let m = self.faces() as f64;
+        let phi = f[2].atan2(f[1]);
+        let k = (phi * m / (2.0 * PI)).round().rem_euclid(m);
+        (k as u32).min(self.faces() as u32 - 1)
+    }
+
+    /// The constraint of this contact with the largest violation per unit row norm, with that
+    /// normalised value. Normalising keeps contacts with different `mu` comparable.
+    pub(crate) fn worst(&self, lim: &Limits, f: &[f64]) -> (Kind, f64) {
+        let face = Kind::Face(self.worst_face(f));
+        let face_norm = (1.0 + (self.mu_scale * lim.mu).powi(2)).sqrt();
+        let mut best = (face, self.value(face, lim, f) / face_norm);
+        for (kind, active) in [(Kind::MinNormal, lim.has_min()), (Kind::MaxNormal, lim.has_max())] {
+            let v = self.value(kind, lim, f);
+            if active && v > best.1 {
+                best = (kind, v);
+            }
+        }
+        best
+    }
+
+    /// Largest raw violation `max(0, a . f - rhs)` over the constraints of this contact.
+    pub(crate) fn violation(&self, lim: &Limits, f: &[f64]) -> f64 {
+        let mut v = self.value(Kind::Face(self.worst_face(f)), lim, f);
+        if lim.has_min() {
+            v = v.max(self.value(Kind::MinNormal, lim, f));
+        }
+        if lim.has_max() {
+            v = v.max(self.value(Kind::MaxNormal, lim, f));
+        }
+        v.max(0.0)
+    }
+
+    /// `sum of a a^T` over the rows of one contact (3 x 3, row-major): its block of `A^T A`.
+    pub(crate) fn gram(&self, lim: &Limits) -> [[f64; 3]; 3] {
+        let mut m = [[0.0; 3]; 3];
+        let mut add = |a: [f64; 3]| {
+            for r in 0..3 {
+                for c in 0..3 {
+                    m[r][c] += a[r] * a[c];
+                }
+            }
+        };
+        for k in 0..self.faces() {
+            add(self.row(Kind::Face(k as u32), lim).0);
+        }
+        if lim.has_min() {
+            add([-1.0, 0.0, 0.0]);
+        }
+        if lim.has_max() {
+            add([1.0, 0.0, 0.0]);
+        }
+        m
+    }
+}
+
+/// Violation `max(0, ||ft|| - mu fn)` of the true Coulomb cone.
+pub(crate) fn cone_violation(mu: f64, f: &[f64]) -> f64 {
+    (f[1].hypot(f[2]) - mu * f[0]).max(0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const LIM: Limits = Limits {
+        mu: 0.3,
+        fmin: 0.0,
+        fmax: f64::INFINITY,
+    };
+
+    #[test]
+    fn rows_follow_design_convention() {
+        let p = Pyramid::new(FrictionModel::OuterPyramid, 12);
+        let (a, rhs) = p.row(Kind::Face(3), &LIM);
+        assert_eq!(rhs, 0.0);
+        assert!((a[0] + 0.3).abs() < 1e-16 && a[1].abs() < 1e-15 && (a[2] - 1.0).abs() < 1e-15);
+        let inner = Pyramid::new(FrictionModel::InnerPyramid, 4);
+        let (a, _) = inner.row(Kind::Face(0), &LIM);
+        assert!((a[0] + 0.3 * (PI / 4.0).cos()).abs() < 1e-16);
+    }
+
+    #[test]
+    fn worst_face_equals_scan_for_many_angles_and_face_counts() {
+        for m in [3u32, 4, 7, 12, 64, 4096] {
+            let p = Pyramid::new(FrictionModel::OuterPyramid, m);
+            for step in 0..997 {
+                let phi = -PI + 2.0 * PI * step as f64 / 997.0;
+                let f = [1.0, 2.0 * phi.cos(), 2.0 * phi.sin()];
+                let fast = p.value(Kind::Face(p.worst_face(&f)), &LIM, &f);
+                let scan = (0..m)
+                    .map(|k| p.value(Kind::Face(k), &LIM, &f))
+                    .fold(f64::MIN, f64::max);
+                assert!((fast - scan).abs() < 1e-14, "m={m} phi={phi}");
+            }
+        }
+    }
+
+    #[test]
+    fn inner_pyramid_inside_cone_outer_contains_cone() {
+        let m = 5;
+        let inner = Pyramid::new(FrictionModel::InnerPyramid, m);
+        let outer = Pyramid::new(FrictionModel::OuterPyramid, m);
+        for step in 0..360 {
+            let phi = 2.0 * PI * step as f64 / 360.0;
+            // A force on the cone surface: accepted by the outer pyramid.
+            let on = [1.0, 0.3 * phi.cos(), 0.3 * phi.sin()];
+            assert!(outer.violation(&LIM, &on) < 1e-15);
+            // The inner pyramid's boundary point in this direction lies inside the cone.
+            let face = inner.worst_face(&on);
+            let (a, _) = inner.row(Kind::Face(face), &LIM);
+            let scale = -a[0] / (a[1] * on[1] + a[2] * on[2]);
+            let edge = [1.0, on[1] * scale, on[2] * scale];
+            assert!(cone_violation(0.3, &edge) < 1e-15);
+        }
+    }
+
+    #[test]
+    fn limits_enter_only_when_set() {
+        let p = Pyramid::new(FrictionModel::OuterPyramid, 8);
+        let lim = Limits {
+            mu: 0.5,
+            fmin: 2.0,
+            fmax: 3.0,
+        };
+        assert_eq!(p.worst(&lim, &[1.0, 0.0, 0.0]).0, Kind::MinNormal);
+        assert_eq!(p.worst(&lim, &[4.0, 0.0, 0.0]).0, Kind::MaxNormal);
+        assert!((p.violation(&lim, &[4.0, 0.0, 0.0]) - 1.0).abs() < 1e-15);
+        assert_eq!(p.violation(&LIM, &[4.0, 0.0, 0.0]), 0.0);
+        let g = p.gram(&lim);
+        assert!((g[0][0] - (8.0 * 0.25 + 2.0)).abs() < 1e-12 && (g[1][1] - 4.0).abs() < 1e-12);
+    }
+}

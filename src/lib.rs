@@ -1,0 +1,48 @@
+//! # graspforce
+//!
+//! Minimum-norm contact forces that hold an object in equilibrium inside the friction cones,
+//! after "Grasping force optimization using dual methods": grasp matrix `G` from the contacts,
+//! `f = -G^+ w + N h`, friction cones as `m`-faced pyramids, `min ||h||^2` subject to
+//! `R h + b <= 0`, solved through the dual, either by the report's projected gradient or by an
+//! exact dual active-set method (the default).
+//!
+//! ```
+//! use graspforce::{Contact, Settings, Solver};
+//! let s3 = 3f64.sqrt();
+//! let contacts = [
+//!     Contact { position: [0.5, 1.5 * s3, 0.0], normal: [-s3 / 2.0, -0.5, 0.0], tangent: [0.5, -s3 / 2.0, 0.0], friction: 0.3 },
+//!     Contact { position: [-1.0, 0.0, 0.0], normal: [1.0, 0.0, 0.0], tangent: [0.0, 1.0, 0.0], friction: 0.3 },
+//!     Contact { position: [0.5, -1.5 * s3, 0.0], normal: [-s3 / 2.0, 0.5, 0.0], tangent: [0.5, s3 / 2.0, 0.0], friction: 0.3 },
+//! ];
+//! let mut solver = Solver::new(&contacts, &Settings::default()).unwrap();
+//! solver.set_wrench(&[0.0, 0.0, -1.0, 0.0, 0.0, 0.0]).unwrap();
+//! let report = solver.solve();
+//! assert!((report.force_norm - 2.4872326232).abs() < 1e-9);
+//! let forces = solver.forces().unwrap(); // [fn, ft1, ft2] per contact
+//! assert_eq!(forces.len(), 9);
+//! ```
+
+// Index loops read like the matrix formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
+mod active_set;
+mod contact;
+mod dual_gradient;
+mod error;
+pub mod ffi;
+mod friction;
+mod linalg;
+mod problem;
+mod reduction;
+mod report;
+mod settings;
+mod solver;
+
+pub use contact::{COMPONENTS, Contact, Frame, contact_frame};
+pub use dual_gradient::AUTO_STEP;
+pub use error::Error;
+pub use problem::{EQUILIBRIUM_TOLERANCE, MAX_MAGNITUDE};
+pub use reduction::RANK_TOLERANCE;
+pub use report::{SolveReport, Status};
+pub use settings::{FrictionModel, MAX_PYRAMID_FACES, Method, Settings};
+pub use solver::{EXACT_ACCEPTANCE, Evaluation, MAX_CONTACTS, Solver};

@@ -1,0 +1,210 @@
+//! Small dense kernels that work in caller-owned buffers, so the reduction and the solvers never
+//! allocate after setup. Matrices are column-major slices with an explicit number of rows.
+
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+pub(crate) fn norm(a: &[f64]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+/// `y += alpha * x`.
+pub(crate) fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += alpha * xi;
+    }
+}
+
+/// A plane rotation `(c, s)` with `[c s; -s c] [a; b] = [r; 0]`.
+pub(crate) fn givens(a: f64, b: f64) -> (f64, f64) {
+    if b == 0.0 {
+        return (1.0, 0.0);
+    }
+    let r = a.hypot(b);
+    (a / r, b / r)
+}
+
+/// Applies the rotation to the pair `(x, y)` element-wise: `x' = c x + s y`, `y' = -s x + c y`.
+pub(crate) fn rotate(c: f64, s: f64, x: &mut [f64], y: &mut [f64]) {
+    for (xi, yi) in x.iter_mut().zip(y.iter_mut()) {
+        let (a, b) = (*xi, *yi);
+        *xi = c * a + s * b;
+        *yi = -s * a + c * b;
+    }
+}
+
+/// Two distinct columns of a column-major matrix, mutably.
+pub(crate) fn two_columns(m: &mut [f64], rows: usize, i: usize, j: usize) -> (&mut [f64], &mut [f64]) {
+    debug_assert!(i < j);
+    let (left, right) = m.split_at_mut(j * rows);
+    (&mut left[i * rows..(i + 1) * rows], &mut right[..rows])
+}
+
+/// One-sided Jacobi SVD: rotates the columns of `a` (`rows x cols`) until they are mutually
+/// orthogonal, accumulating the rotations in `v` (`cols x cols`, overwritten). Afterwards
+/// `a_in * v = a_out`, the column norms of `a_out` are the singular values and its normalised
+/// columns the left singular vectors. Accurate to round-off relative to each singular value.
+pub(crate) fn jacobi_svd(a: &mut [f64], rows: usize, cols: usize, v: &mut [f64]) {
+    v.fill(0.0);
+    for k in 0..cols {
+        v[k * cols + k] = 1.0;
+    }
+    for _sweep in 0..60 {
+        let mut rotated = false;
+        for i in 0..cols {
+            for j in i + 1..cols {
+                let (ci, cj) = two_columns(a, rows, i, j);
+                let (alpha, beta, gamma) = (dot(ci, ci), dot(cj, cj), dot(ci, cj));
+                if gamma == 0.0 || gamma.abs() <= f64::EPSILON * (alpha * beta).sqrt() {
+                    continue;
+                }
+                rotated = true;
+                let zeta = (beta - alpha) / (2.0 * gamma);
+                let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
+                let c = 1.0 / (1.0 + t * t).sqrt();
+                let s = c * t;
+                rotate(c, -s, ci, cj);
+                let (vi, vj) = two_columns(v, cols, i, j);
+                rotate(c, -s, vi, vj);
+            }
+        }
+        if !rotated {
+            break;
+        }
+    }
+}
+
+/// Orthonormal basis of the orthogonal complement of the span of the `r` orthonormal columns of
+/// `u` (`rows x r`, destroyed), written as the rows of `out` (`(rows - r) x rows`, column-major,
+/// leading dimension `rows - r`). Householder QR of `u`; `tau` holds `r` scratch values.
+pub(crate) fn orthogonal_complement(u: &mut [f64], rows: usize, r: usize, tau: &mut [f64], out: &mut [f64]) {
+    for k in 0..r {
+        let x = &mut u[k * rows + k..(k + 1) * rows];
+        let len = norm(x);
+        let alpha = if x[0] > 0.0 { -len } else { len };
+        x[0] -= alpha;
+        let vv = dot(x, x);
+        tau[k] = if vv > 0.0 { 2.0 / vv } else { 0.0 };
+        for j in k + 1..r {
+            let (vk, cj) = two_columns(u, rows, k, j);
+            let w = tau[k] * dot(&vk[k..], &cj[k..]);
+            axpy(-w, &vk[k..], &mut cj[k..]);
+        }
+    }
+    let d = rows - r;
+    out[..d * rows].fill(0.0);
+    for c in 0..d {
+        // Column r + c of Q = H_0 ... H_{r-1} e_{r+c}, assembled in row c of `out`.
+        out[c + d * (r + c)] = 1.0;
+        for k in (0..r).rev() {
+            let vk = &u[k * rows..(k + 1) * rows];
+            let w = tau[k] * (k..rows).map(|i| vk[i] * out[c + d * i]).sum::<f64>();
+            for i in k..rows {
+                out[c + d * i] -= w * vk[i];
+            }
+        }
+    }
+}
+
+/// Largest eigenvalue of the symmetric `n x n` matrix `a` (destroyed), by cyclic Jacobi
+/// rotations: accurate to round-off, no allocation.
+pub(crate) fn max_symmetric_eigenvalue(a: &mut [f64], n: usize) -> f64 {
+    for _sweep in 0..100 {
+        let off: f64 = (0..n)
+            .flat_map(|j| (0..n).filter(move |&i| i != j).map(move |i| (i, j)))
+            .map(|(i, j)| a[i + n * j] * a[i + n * j])
+            .sum();
+        let diag: f64 = (0..n).map(|i| a[i + n * i] * a[i + n * i]).sum();
+        if off <= f64::EPSILON * f64::EPSILON * diag {
+            break;
+        }
+        for p in 0..n {
+            for q in p + 1..n {
+                let apq = a[p + n * q];
+                if apq == 0.0 {
+                    continue;
+                }
+                let theta = (a[q + n * q] - a[p + n * p]) / (2.0 * apq);
+                let t = theta.signum() / (theta.abs() + (1.0 + theta * theta).sqrt());
+                let t = if theta == 0.0 { 1.0 } else { t };
+                let c = 1.0 / (1.0 + t * t).sqrt();
+                let s = t * c;
+                for k in 0..n {
+                    let (akp, akq) = (a[k + n * p], a[k + n * q]);
+                    a[k + n * p] = c * akp - s * akq;
+                    a[k + n * q] = s * akp + c * akq;
+                }
+                for k in 0..n {
+                    let (apk, aqk) = (a[p + n * k], a[q + n * k]);
+                    a[p + n * k] = c * apk - s * aqk;
+                    a[q + n * k] = s * apk + c * aqk;
+                }
+            }
+        }
+    }
+    (0..n).map(|i| a[i + n * i]).fold(f64::NEG_INFINITY, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn jacobi_svd_orthogonalises_and_v_is_orthogonal() {
+        let rows = 5;
+        let mut a: Vec<f64> = (0..15).map(|i| ((i * 7 % 11) as f64) - 4.0).collect();
+        let a0 = a.clone();
+        let mut v = vec![0.0; 9];
+        jacobi_svd(&mut a, rows, 3, &mut v);
+        for i in 0..3 {
+            for j in i + 1..3 {
+                assert!(dot(&a[i * rows..(i + 1) * rows], &a[j * rows..(j + 1) * rows]).abs() < 1e-12);
+            }
+        }
+        // a0 * v == a
+        for j in 0..3 {
+            for r in 0..rows {
+                let s: f64 = (0..3).map(|k| a0[r + rows * k] * v[k + 3 * j]).sum();
+                assert!((s - a[r + rows * j]).abs() < 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn complement_is_orthonormal_and_orthogonal_to_u() {
+        let rows = 4;
+        let s = 0.5f64.sqrt();
+        let u0 = vec![s, s, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0];
+        let mut u = u0.clone();
+        let mut tau = [0.0; 2];
+        let mut out = vec![0.0; 8];
+        orthogonal_complement(&mut u, rows, 2, &mut tau, &mut out);
+        let d = 2;
+        let row = |c: usize| -> Vec<f64> { (0..rows).map(|i| out[c + d * i]).collect() };
+        for c in 0..d {
+            assert!((norm(&row(c)) - 1.0).abs() < 1e-15);
+            for k in 0..2 {
+                assert!(dot(&row(c), &u0[k * rows..(k + 1) * rows]).abs() < 1e-15);
+            }
+        }
+        assert!(dot(&row(0), &row(1)).abs() < 1e-15);
+    }
+
+    #[test]
+    fn max_eigenvalue_of_known_matrix() {
+        // [[2,1],[1,2]] has eigenvalues 1 and 3.
+        let mut a = vec![2.0, 1.0, 1.0, 2.0];
+        assert!((max_symmetric_eigenvalue(&mut a, 2) - 3.0).abs() < 1e-14);
+        let mut d = vec![5.0, 0.0, 0.0, -1.0];
+        assert_eq!(max_symmetric_eigenvalue(&mut d, 2), 5.0);
+    }
+
+    #[test]
+    fn givens_zeroes_second_component() {
+        let (c, s) = givens(3.0, 4.0);
+        let (mut x, mut y) = ([3.0], [4.0]);
+        rotate(c, s, &mut x, &mut y);
+        assert!((x[0] - 5.0).abs() < 1e-15 && y[0].abs() < 1e-15);
+    }
+}

@@ -1,0 +1,304 @@
+//! The reduced problem shared by every method: grasp, friction constraints, wrench, `f_p`, `N`.
+
+use crate::contact::{COMPONENTS, Contact, Frame, check_friction, grasp_block, validate_contact};
+use crate::error::{Error, invalid};
+use crate::friction::{Kind, Limits, Pyramid, cone_violation};
+use crate::linalg::{axpy, dot, norm};
+use crate::reduction::Reduction;
+use crate::settings::{Settings, check_normal_limits};
+
+/// Inputs larger than this in magnitude are refused: squares of forces must not overflow.
+pub const MAX_MAGNITUDE: f64 = 1e100;
+
+/// Relative equilibrium tolerance of the acceptance test:
+/// `||G f + w|| <= EQUILIBRIUM_TOLERANCE * (||w|| + ||G||_F ||f||)`.
+pub const EQUILIBRIUM_TOLERANCE: f64 = 1e-9;
+
+/// The most violated constraint at some forces.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Worst {
+    pub contact: usize,
+    pub kind: Kind,
+    /// Violation per unit row norm (positive: violated).
+    pub value: f64,
+}
+
+/// Quality figures of a force vector.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Assessment {
+    pub force_norm: f64,
+    pub equilibrium_residual: f64,
+    pub model_violation: f64,
+    pub cone_violation: f64,
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct Problem {
+    n: usize,
+    g: Vec<f64>,
+    g_norm: f64,
+    pub(crate) limits: Vec<Limits>,
+    pub(crate) pyramid: Pyramid,
+    red: Reduction,
+    w: [f64; 6],
+    pub(crate) fp: Vec<f64>,
+    outside: f64,
+}
+
+fn check_magnitude(values: &[f64], what: &str) -> Result<(), Error> {
+    match values.iter().find(|x| x.is_nan() || x.abs() > MAX_MAGNITUDE) {
+        Some(x) => invalid(format!("{what} contains {x} (must be finite, |x| <= 1e100)")),
+        None => Ok(()),
+    }
+}
+
+impl Problem {
+    /// Buffers for `n` contacts; the grasp is loaded separately.
+    pub(crate) fn new(n: usize, settings: &Settings) -> Self {
+        let cols = COMPONENTS * n;
+        let lim = Limits {
+            mu: 1.0,
+            fmin: settings.min_normal_force,
+            fmax: settings.max_normal_force,
+        };
+        Problem {
+            n,
+            g: vec![0.0; 6 * cols],
+            g_norm: 0.0,
+            limits: vec![lim; n],
+            pyramid: Pyramid::new(settings.friction_model, settings.pyramid_faces),
+            red: Reduction::new(cols),
+            w: [0.0; 6],
+            fp: vec![0.0; cols],
+            outside: 0.0,
+        }
+    }
+
+    pub(crate) fn num_contacts(&self) -> usize {
+        self.n
+    }
+
+    pub(crate) fn cols(&self) -> usize {
+        COMPONENTS * self.n
+    }
+
+    fn check_count(&self, n: usize) -> Result<(), Error> {
+        if n == self.n {
+            Ok(())
+        } else {
+            invalid(format!("{n} contacts given, the solver was created for {}", self.n))
+        }
+    }
+
+    /// Loads contact geometry. Everything is checked before anything changes.
+    pub(crate) fn set_contacts(&mut self, contacts: &[Contact]) -> Result<(), Error> {
+        self.check_count(contacts.len())?;
+        for (i, c) in contacts.iter().enumerate() {
+            validate_contact(c).map_err(|e| prefix(e, i))?;
+            check_magnitude(&c.position, "contact position").map_err(|e| prefix(e, i))?;
+        }
+        for (i, c) in contacts.iter().enumerate() {
+            let frame: Frame = validate_contact(c)?;
+            grasp_block(&c.position, &frame, &mut self.g[18 * i..18 * (i + 1)]);
+            self.limits[i].mu = c.friction;
+        }
+        self.reduce();
+        Ok(())
+    }
+
+    /// Loads a raw grasp matrix (6 x 3n, column-major) with per-contact friction.
+    pub(crate) fn set_grasp_matrix(&mut self, g: &[f64], friction: &[f64]) -> Result<(), Error> {
+        self.check_count(friction.len())?;
+        if g.len() != self.g.len() {
+            return invalid(format!(
+                "grasp matrix has {} values, {} expected",
+                g.len(),
+                self.g.len()
+            ));
+        }
+        check_magnitude(g, "grasp matrix")?;
+        for (i, &mu) in friction.iter().enumerate() {
+            check_friction(mu).map_err(|e| prefix(e, i))?;
+        }
+        self.g.copy_from_slice(g);
+        for (lim, &mu) in self.limits.iter_mut().zip(friction) {
+            lim.mu = mu;
+        }
+        self.reduce();
+        Ok(())
+    }
+
+    /// Per-contact normal-force limits.
+    pub(crate) fn set_normal_limits(&mut self, min: &[f64], max: &[f64]) -> Result<(), Error> {
+        self.check_count(min.len())?;
+        self.check_count(max.len())?;
+        for (i, (&lo, &hi)) in min.iter().zip(max).enumerate() {
+            check_normal_limits(lo, hi).map_err(|e| prefix(e, i))?;
+            check_magnitude(&[lo], "min_normal_force")?;
+            if hi.is_finite() {
+                check_magnitude(&[hi], "max_normal_force")?;
+            }
+        }
+        for ((lim, &lo), &hi) in self.limits.iter_mut().zip(min).zip(max) {
+            lim.fmin = lo;
+            lim.fmax = hi;
+        }
+        Ok(())
+    }
+
+    fn reduce(&mut self) {
+        self.g_norm = norm(&self.g);
+        self.red.compute(&self.g);
+        self.outside = self.red.particular(&self.w, &mut self.fp);
+    }
+
+    pub(crate) fn set_wrench(&mut self, w: &[f64; 6]) -> Result<(), Error> {
+        check_magnitude(w, "wrench")?;
+        self.w = *w;
+        self.outside = self.red.particular(&self.w, &mut self.fp);
+        Ok(())
+    }
+
+    pub(crate) fn grasp_matrix(&self) -> &[f64] {
+        &self.g
+    }
+
+    pub(crate) fn rank(&self) -> usize {
+        self.red.rank()
+    }
+
+    pub(crate) fn null_dim(&self) -> usize {
+        self.red.null_dim()
+    }
+
+    pub(crate) fn nt(&self) -> &[f64] {
+        self.red.nt()
+    }
+
+    /// Whether the wrench lies in the range of `G` (within the equilibrium tolerance).
+    pub(crate) fn wrench_in_range(&self) -> bool {
+        self.outside <= EQUILIBRIUM_TOLERANCE
+    }
+
+    /// The local force of contact `i` in `f`.
+    pub(crate) fn contact<'a>(&self, f: &'a [f64], i: usize) -> &'a [f64] {
+        &f[COMPONENTS * i..COMPONENTS * (i + 1)]
+    }
+
+    /// `f = f_p + N h`.
+    pub(crate) fn force_from_h(&self, h: &[f64], f: &mut [f64]) {
+        let d = self.null_dim();
+        let nt = self.nt();
+        for (c, fc) in f.iter_mut().enumerate() {
+            *fc = self.fp[c] + dot(&nt[d * c..d * (c + 1)], &h[..d]);
+        }
+    }
+
+    /// `h = N^T g` for a force-space vector `g`.
+    pub(crate) fn project(&self, g: &[f64], h: &mut [f64]) {
+        let d = self.null_dim();
+        let nt = self.nt();
+        h[..d].fill(0.0);
+        for (c, &gc) in g.iter().enumerate() {
+            if gc != 0.0 {
+                axpy(gc, &nt[d * c..d * (c + 1)], &mut h[..d]);
+            }
+        }
+    }
+
+    /// `out = scale * N_i^T a`: the row of a constraint of contact `i`, carried into h-space.
+    pub(crate) fn row_in_h(&self, i: usize, a: &[f64; 3], scale: f64, out: &mut [f64]) {
+        let d = self.null_dim();
+        let nt = self.nt();
+        out[..d].fill(0.0);
+        for (k, &ak) in a.iter().enumerate() {
+            let c = COMPONENTS * i + k;
+            axpy(scale * ak, &nt[d * c..d * (c + 1)], &mut out[..d]);
+        }
+    }
+
+    /// The most violated constraint (per unit row norm) at forces `f`.
+    pub(crate) fn worst(&self, f: &[f64]) -> Worst {
+        let mut best = Worst {
+            contact: 0,
+            kind: Kind::Face(0),
+            value: f64::NEG_INFINITY,
+        };
+        for (i, lim) in self.limits.iter().enumerate() {
+            let (kind, value) = self.pyramid.worst(lim, self.contact(f, i));
+            if value > best.value {
+                best = Worst {
+                    contact: i,
+                    kind,
+                    value,
+                };
+            }
+        }
+        best
+    }
+
+    /// `a . f_i - rhs` for one constraint.
+    pub(crate) fn value(&self, i: usize, kind: Kind, f: &[f64]) -> f64 {
+        self.pyramid.value(kind, &self.limits[i], self.contact(f, i))
+    }
+
+    pub(crate) fn row(&self, i: usize, kind: Kind) -> ([f64; 3], f64) {
+        self.pyramid.row(kind, &self.limits[i])
+    }
+
+    /// Norm, equilibrium residual and friction violations of `f`.
+    pub(crate) fn assess(&self, f: &[f64]) -> Assessment {
+        let residual: f64 = (0..6)
+            .map(|r| {
+                let gf: f64 = (0..self.cols()).map(|c| self.g[r + 6 * c] * f[c]).sum();
+                (gf + self.w[r]).powi(2)
+            })
+            .sum();
+        let mut a = Assessment {
+            force_norm: norm(f),
+            equilibrium_residual: residual.sqrt(),
+            ..Assessment::default()
+        };
+        for (i, lim) in self.limits.iter().enumerate() {
+            let fi = self.contact(f, i);
+            a.model_violation = a.model_violation.max(self.pyramid.violation(lim, fi));
+            a.cone_violation = a.cone_violation.max(cone_violation(lim.mu, fi));
+        }
+        a
+    }
+
+    /// The acceptance test every reported success must pass (`model_tolerance` in force units).
+    pub(crate) fn accepts(&self, a: &Assessment, model_tolerance: f64) -> bool {
+        let eq_scale = norm(&self.w) + self.g_norm * a.force_norm;
+        a.equilibrium_residual <= EQUILIBRIUM_TOLERANCE * eq_scale && a.model_violation <= model_tolerance
+    }
+
+    /// Object-frame force of each contact: the force rows of `G` times the local force.
+    pub(crate) fn object_forces(&self, f: &[f64], out: &mut [f64]) {
+        for (c, o) in out.iter_mut().enumerate() {
+            let (i, r) = (c / COMPONENTS, c % COMPONENTS);
+            *o = (0..COMPONENTS)
+                .map(|k| self.g[r + 6 * (COMPONENTS * i + k)] * f[COMPONENTS * i + k])
+                .sum();
+        }
+    }
+}
+
+fn prefix(e: Error, i: usize) -> Error {
+    match e {
+        Error::InvalidArgument(m) => Error::InvalidArgument(format!("contact {i}: {m}")),
+        other => other,
+    }
+}
+
+impl Problem {
+    /// Whether a constraint label names a constraint of the current model.
+    pub(crate) fn exists(&self, i: usize, kind: Kind) -> bool {
+        let lim = &self.limits[i];
+        match kind {
+            Kind::Face(k) => (k as usize) < self.pyramid.faces(),
+            Kind::MinNormal => lim.has_min(),
+            Kind::MaxNormal => lim.has_max(),
+        }
+    }
+}

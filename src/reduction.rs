@@ -1,0 +1,207 @@
+//! The report's reduction `f = f_p + N h`: particular solution `f_p = -G^+ w` and an orthonormal
+//! null-space basis `N` of the grasp matrix, from a rank-revealing SVD.
+
+use crate::linalg::{jacobi_svd, norm, orthogonal_complement};
+
+/// Singular values at or below this fraction of the largest one count as zero. Decided on the
+/// grasp matrix with its torque rows divided by the grasp's length scale, so that the rank does
+/// not depend on the unit of length. A grasp this close to singular would need forces `1e10`
+/// times the wrench along its weak direction: reporting the direction as unresistable is the
+/// honest answer.
+pub const RANK_TOLERANCE: f64 = 1e-10;
+
+/// SVD-based reduction of one grasp matrix, in buffers sized once for `cols = 3n` columns.
+#[derive(Clone, Debug)]
+pub(crate) struct Reduction {
+    cols: usize,
+    rank: usize,
+    /// Length scale `L` dividing the torque rows (`D = diag(1, 1, 1, 1/L, 1/L, 1/L)`).
+    length: f64,
+    /// `(D G)^T V`: columns are `sigma_j u_j` (`cols x 6`).
+    usig: Vec<f64>,
+    v: [f64; 36],
+    in_range: [bool; 6],
+    /// `-(D G)^+ D` (`cols x 6`): `f_p = pinv * w`.
+    pinv: Vec<f64>,
+    /// `N^T` (`d x cols`, column-major, leading dimension `d`).
+    nt: Vec<f64>,
+    scratch: Vec<f64>,
+    tau: [f64; 6],
+}
+
+impl Reduction {
+    pub(crate) fn new(cols: usize) -> Self {
+        Reduction {
+            cols,
+            rank: 0,
+            length: 1.0,
+            usig: vec![0.0; cols * 6],
+            v: [0.0; 36],
+            in_range: [false; 6],
+            pinv: vec![0.0; cols * 6],
+            nt: vec![0.0; cols * cols],
+            scratch: vec![0.0; cols * 6],
+            tau: [0.0; 6],
+        }
+    }
+
+    /// Recomputes everything from `g` (6 x cols, column-major).
+    pub(crate) fn compute(&mut self, g: &[f64]) {
+        let cols = self.cols;
+        let (force, torque) = (0..cols).fold((0.0f64, 0.0f64), |(f, t), c| {
+            let col = &g[6 * c..6 * c + 6];
+            (f + norm(&col[..3]).powi(2), t + norm(&col[3..]).powi(2))
+        });
+        self.length = if force > 0.0 && torque > 0.0 {
+            (torque / force).sqrt()
+        } else {
+            1.0
+        };
+        for j in 0..6 {
+            let dj = self.row_scale(j);
+            for c in 0..cols {
+                self.usig[c + cols * j] = dj * g[j + 6 * c];
+            }
+        }
+        jacobi_svd(&mut self.usig, cols, 6, &mut self.v);
+        let sigma: [f64; 6] = std::array::from_fn(|j| norm(&self.usig[cols * j..cols * (j + 1)]));
+        let smax = sigma.iter().cloned().fold(0.0, f64::max);
+        self.in_range = std::array::from_fn(|j| smax > 0.0 && sigma[j] > RANK_TOLERANCE * smax);
+        self.rank = self.in_range.iter().filter(|&&b| b).count();
+
+        self.pinv.fill(0.0);
+        for (r, j) in (0..6).filter(|&j| self.in_range[j]).enumerate() {
+            let col = &self.usig[cols * j..cols * (j + 1)];
+            for k in 0..6 {
+                let coef = -self.v[k + 6 * j] * self.row_scale(k) / (sigma[j] * sigma[j]);
+                for c in 0..cols {
+                    self.pinv[c + cols * k] += coef * col[c];
+                }
+            }
+            for c in 0..cols {
+                self.scratch[c + cols * r] = col[c] / sigma[j];
+            }
+        }
+        orthogonal_complement(&mut self.scratch, cols, self.rank, &mut self.tau, &mut self.nt);
+    }
+
+    fn row_scale(&self, row: usize) -> f64 {
+        if row < 3 { 1.0 } else { 1.0 / self.length }
+    }
+
+    pub(crate) fn rank(&self) -> usize {
+        self.rank
+    }
+
+    /// Dimension `d = 3n - rank` of the null space.
+    pub(crate) fn null_dim(&self) -> usize {
+        self.cols - self.rank
+    }
+
+    /// `N^T`, `d x cols`, column-major with leading dimension `d`.
+    pub(crate) fn nt(&self) -> &[f64] {
+        &self.nt[..self.null_dim() * self.cols]
+    }
+
+    /// Writes `f_p = -G^+ w` and returns the part of the (row-scaled) wrench outside the range of
+    /// the grasp matrix, relative to the wrench: 0 when the grasp can balance it.
+    pub(crate) fn particular(&self, w: &[f64; 6], fp: &mut [f64]) -> f64 {
+        let cols = self.cols;
+        fp.fill(0.0);
+        for (k, wk) in w.iter().enumerate() {
+            for c in 0..cols {
+                fp[c] += self.pinv[c + cols * k] * wk;
+            }
+        }
+        let dw: [f64; 6] = std::array::from_fn(|k| w[k] * self.row_scale(k));
+        let outside: f64 = (0..6)
+            .filter(|&j| !self.in_range[j])
+            .map(|j| (0..6).map(|k| self.v[k + 6 * j] * dw[k]).sum::<f64>().powi(2))
+            .sum();
+        let total = norm(&dw);
+        if total > 0.0 { outside.sqrt() / total } else { 0.0 }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The report's grasp matrix with exact entries (DESIGN §2), column-major.
+    pub(crate) fn report_g() -> Vec<f64> {
+        let s3 = 3f64.sqrt();
+        let rows: [[f64; 9]; 6] = [
+            [-s3 / 2.0, 0.5, 0.0, 1.0, 0.0, 0.0, -s3 / 2.0, 0.5, 0.0],
+            [-0.5, -s3 / 2.0, 0.0, 0.0, 1.0, 0.0, 0.5, s3 / 2.0, 0.0],
+            [0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0],
+            [0.0, 0.0, 1.5 * s3, 0.0, 0.0, 0.0, 0.0, 0.0, -1.5 * s3],
+            [0.0, 0.0, -0.5, 0.0, 0.0, 1.0, 0.0, 0.0, -0.5],
+            [2.0, -s3, 0.0, 0.0, -1.0, 0.0, -2.0, s3, 0.0],
+        ];
+        (0..9).flat_map(|c| (0..6).map(move |r| rows[r][c])).collect()
+    }
+
+    fn gemv(g: &[f64], f: &[f64]) -> [f64; 6] {
+        std::array::from_fn(|r| (0..f.len()).map(|c| g[r + 6 * c] * f[c]).sum())
+    }
+
+    #[test]
+    fn report_grasp_has_full_rank_and_three_dim_null_space() {
+        let g = report_g();
+        let mut red = Reduction::new(9);
+        red.compute(&g);
+        assert_eq!(red.rank(), 6);
+        assert_eq!(red.null_dim(), 3);
+        let nt = red.nt();
+        for a in 0..3 {
+            let col: Vec<f64> = (0..9).map(|c| nt[a + 3 * c]).collect();
+            assert!(gemv(&g, &col).iter().all(|x| x.abs() < 1e-14));
+            for b in 0..3 {
+                let other: Vec<f64> = (0..9).map(|c| nt[b + 3 * c]).collect();
+                let want = if a == b { 1.0 } else { 0.0 };
+                assert!((crate::linalg::dot(&col, &other) - want).abs() < 1e-14);
+            }
+        }
+    }
+
+    #[test]
+    fn particular_solution_balances_and_is_minimal() {
+        let g = report_g();
+        let mut red = Reduction::new(9);
+        red.compute(&g);
+        let w = [1.0, -2.0, 5.0, -4.0, 1.0, 2.0];
+        let mut fp = vec![0.0; 9];
+        assert!(red.particular(&w, &mut fp) < 1e-15);
+        let gf = gemv(&g, &fp);
+        for k in 0..6 {
+            assert!((gf[k] + w[k]).abs() < 1e-13);
+        }
+        // Minimal norm: orthogonal to the null space.
+        let nt = red.nt();
+        for a in 0..3 {
+            let s: f64 = (0..9).map(|c| nt[a + 3 * c] * fp[c]).sum();
+            assert!(s.abs() < 1e-13);
+        }
+    }
+
+    #[test]
+    fn two_collinear_contacts_are_rank_deficient_and_detect_outside_wrenches() {
+        // Two opposing contacts on the x axis: no torque about x can be resisted.
+        let mut g = vec![0.0; 36];
+        let frames = [
+            [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+            [[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]],
+        ];
+        let pos = [[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]];
+        for i in 0..2 {
+            crate::contact::grasp_block(&pos[i], &frames[i], &mut g[18 * i..18 * (i + 1)]);
+        }
+        let mut red = Reduction::new(6);
+        red.compute(&g);
+        assert_eq!(red.rank(), 5);
+        assert_eq!(red.null_dim(), 1);
+        let mut fp = vec![0.0; 6];
+        assert!(red.particular(&[0.0, 0.0, -1.0, 0.0, 0.0, 0.0], &mut fp) < 1e-15);
+        assert!((red.particular(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0], &mut fp) - 1.0).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,177 @@
+//! Solver settings: one struct, every field with its documented default, and `validate()`.
+
+use crate::error::{Error, invalid};
+
+/// Largest number of pyramid faces accepted. At 4096 faces the outer and inner pyramids differ
+/// from the true cone by 3e-7 relative, so more faces only cost memory (the dual gradient keeps
+/// one multiplier per face and contact).
+pub const MAX_PYRAMID_FACES: u32 = 4096;
+
+/// Which set of contact forces counts as "not slipping".
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FrictionModel {
+    /// The report's pyramid: `m` faces tangent to the Coulomb cone, edges outside it by
+    /// `1/cos(pi/m)`. Reproduces the report's numbers.
+    OuterPyramid,
+    /// The conservative pyramid: edges on the Coulomb cone (`mu * cos(pi/m)` on the faces), so every
+    /// accepted force lies inside the true cone.
+    InnerPyramid,
+}
+
+/// How the reduced problem `min ||h||^2 s.t. R h + b <= 0` is solved.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Method {
+    /// Dual active-set method (Goldfarb–Idnani family): finite termination at the exact optimum,
+    /// Farkas certificate for infeasible wrenches.
+    Exact,
+    /// The report's projected gradient ascent on the dual, stopped when `||lambda' - lambda|| < eps`.
+    DualGradient,
+}
+
+/// Everything that configures a solver. Fixed when the solver is created.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Settings {
+    /// Friction model. Default: [`FrictionModel::OuterPyramid`] (the report's).
+    pub friction_model: FrictionModel,
+    /// Faces `m` of the pyramid, `3..=4096`. Default: 12 (the report's).
+    pub pyramid_faces: u32,
+    /// Solution method. Default: [`Method::Exact`].
+    pub method: Method,
+    /// Step `alpha` of the dual gradient; `<= 0` means automatic, `alpha = 3 / ||R||_2^2`
+    /// (computed from the grasp: 1.5 times the classical `1/L` step, three quarters of the
+    /// stability limit `4 / ||R||_2^2`). Default: 0 (automatic). The report used 0.7.
+    pub step_size: f64,
+    /// `eps` of the dual gradient's stop test `||lambda' - lambda|| < eps` (absolute, as in the
+    /// report). The test implies that no friction-model constraint is violated by more than
+    /// `eps / alpha` (force units), which is what a dual-gradient success guarantees.
+    /// Default: 1e-4 (the report's). The exact method ignores it: it stops at round-off level.
+    pub tolerance: f64,
+    /// Iteration limit, at least 1: gradient steps, or active-set changes of the exact method.
+    /// Default: 100000 (the report's Example 3 needs 13255 steps at one sample).
+    pub max_iterations: u32,
+    /// Smallest normal force of every contact, `>= 0` (a margin against slip). Default: 0.
+    pub min_normal_force: f64,
+    /// Largest normal force of every contact (actuator limit), `>= min_normal_force`, may be
+    /// `+inf`. Default: `+inf`.
+    pub max_normal_force: f64,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            friction_model: FrictionModel::OuterPyramid,
+            pyramid_faces: 12,
+            method: Method::Exact,
+            step_size: 0.0,
+            tolerance: 1e-4,
+            max_iterations: 100_000,
+            min_normal_force: 0.0,
+            max_normal_force: f64::INFINITY,
+        }
+    }
+}
+
+impl Settings {
+    /// The report's settings: outer pyramid, `m = 12`, dual gradient, `alpha = 0.7`, `eps = 1e-4`.
+    pub fn report() -> Self {
+        Settings {
+            method: Method::DualGradient,
+            step_size: 0.7,
+            ..Settings::default()
+        }
+    }
+
+    /// Checks every field against its documented domain.
+    pub fn validate(&self) -> Result<(), Error> {
+        if !(3..=MAX_PYRAMID_FACES).contains(&self.pyramid_faces) {
+            return invalid(format!(
+                "pyramid_faces = {} (must be 3..={MAX_PYRAMID_FACES})",
+                self.pyramid_faces
+            ));
+        }
+        if !self.step_size.is_finite() {
+            return invalid(format!("step_size = {} (must be finite)", self.step_size));
+        }
+        if !(self.tolerance.is_finite() && self.tolerance > 0.0) {
+            return invalid(format!("tolerance = {} (must be finite and > 0)", self.tolerance));
+        }
+        if self.max_iterations == 0 {
+            return invalid("max_iterations = 0 (must be >= 1)");
+        }
+        check_normal_limits(self.min_normal_force, self.max_normal_force)
+    }
+}
+
+/// Checks one pair of normal-force limits: `0 <= min <= max`, `min` finite, `max` finite or `+inf`.
+pub(crate) fn check_normal_limits(min: f64, max: f64) -> Result<(), Error> {
+    if !(min.is_finite() && min >= 0.0) {
+        return invalid(format!("min_normal_force = {min} (must be finite and >= 0)"));
+    }
+    if max.is_nan() || max < min {
+        return invalid(format!(
+            "max_normal_force = {max} (must be >= min_normal_force = {min}, may be +inf)"
+        ));
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_valid_and_documented_values() {
+        let s = Settings::default();
+        s.validate().unwrap();
+        assert_eq!(s.pyramid_faces, 12);
+        assert_eq!(s.method, Method::Exact);
+        assert_eq!(s.max_normal_force, f64::INFINITY);
+        Settings::report().validate().unwrap();
+    }
+
+    #[test]
+    fn each_bad_field_is_refused() {
+        let bad = [
+            Settings {
+                pyramid_faces: 2,
+                ..Settings::default()
+            },
+            Settings {
+                pyramid_faces: MAX_PYRAMID_FACES + 1,
+                ..Settings::default()
+            },
+            Settings {
+                step_size: f64::NAN,
+                ..Settings::default()
+            },
+            Settings {
+                tolerance: 0.0,
+                ..Settings::default()
+            },
+            Settings {
+                tolerance: f64::INFINITY,
+                ..Settings::default()
+            },
+            Settings {
+                max_iterations: 0,
+                ..Settings::default()
+            },
+            Settings {
+                min_normal_force: -1.0,
+                ..Settings::default()
+            },
+            Settings {
+                min_normal_force: 2.0,
+                max_normal_force: 1.0,
+                ..Settings::default()
+            },
+            Settings {
+                max_normal_force: f64::NAN,
+                ..Settings::default()
+            },
+        ];
+        for s in bad {
+            assert!(matches!(s.validate(), Err(Error::InvalidArgument(_))), "{s:?}");
+        }
+    }
+}
