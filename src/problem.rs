@@ -90,15 +90,19 @@ impl Problem {
         }
     }
 
-    /// Loads contact geometry. Everything is checked before anything changes.
-    pub(crate) fn set_contacts(&mut self, contacts: &[Contact]) -> Result<(), Error> {
-        self.check_count(contacts.len())?;
-        for (i, c) in contacts.iter().enumerate() {
-            validate_contact(c).map_err(|e| prefix(e, i))?;
+    /// Loads the geometry of `n` contacts, contact `i` being `contact(i)` (so callers holding
+    /// another representation convert without allocating). Everything is checked before anything
+    /// changes.
+    pub(crate) fn set_contacts(&mut self, n: usize, contact: impl Fn(usize) -> Contact) -> Result<(), Error> {
+        self.check_count(n)?;
+        for i in 0..n {
+            let c = contact(i);
+            validate_contact(&c).map_err(|e| prefix(e, i))?;
             check_magnitude(&c.position, "contact position").map_err(|e| prefix(e, i))?;
         }
-        for (i, c) in contacts.iter().enumerate() {
-            let frame: Frame = validate_contact(c)?;
+        for i in 0..n {
+            let c = contact(i);
+            let frame: Frame = validate_contact(&c)?;
             grasp_block(&c.position, &frame, &mut self.g[18 * i..18 * (i + 1)]);
             self.limits[i].mu = c.friction;
         }

@@ -55,8 +55,12 @@ impl Solver {
 
     /// A solver for contacts given by their geometry. The wrench starts at zero.
     pub fn new(contacts: &[Contact], settings: &Settings) -> Result<Self, Error> {
-        let mut s = Self::allocate(contacts.len(), settings)?;
-        s.set_contacts(contacts)?;
+        Self::with_contacts(contacts.len(), |i| contacts[i], settings)
+    }
+
+    pub(crate) fn with_contacts(n: usize, contact: impl Fn(usize) -> Contact, settings: &Settings) -> Result<Self, Error> {
+        let mut s = Self::allocate(n, settings)?;
+        s.update_contacts(n, contact)?;
         Ok(s)
     }
 
@@ -86,7 +90,11 @@ impl Solver {
     /// New contact geometry (same count). Keeps the active-set labels and multipliers as a warm
     /// start, which suits contacts that move a little between control steps.
     pub fn set_contacts(&mut self, contacts: &[Contact]) -> Result<(), Error> {
-        self.problem.set_contacts(contacts)?;
+        self.update_contacts(contacts.len(), |i| contacts[i])
+    }
+
+    pub(crate) fn update_contacts(&mut self, n: usize, contact: impl Fn(usize) -> Contact) -> Result<(), Error> {
+        self.problem.set_contacts(n, contact)?;
         self.geometry_changed();
         Ok(())
     }
@@ -119,6 +127,12 @@ impl Solver {
         self.problem.set_wrench(wrench)?;
         self.held = Status::NotSolved;
         Ok(())
+    }
+
+    /// Drops the held solution and the warm start (after a caught panic they may be half updated).
+    pub(crate) fn discard_solution(&mut self) {
+        self.reset_warm_start();
+        self.held = Status::NotSolved;
     }
 
     /// Forget the warm start: the next solve starts from `lambda = 0` (`f = f_p`).

@@ -1,1 +1,118 @@
-//! C ABI (placeholder while the core lands).
+//! The C ABI: a thin layer over the safe core. Every function null-checks its pointers, bounds
+//! its lengths before building slices, converts and validates C values (enumerations arrive as
+//! integers), runs the core inside a panic boundary, and maps [`Error`] onto [`GfStatus`].
+
+#[macro_use]
+mod macros;
+mod solver;
+mod types;
+
+pub use solver::*;
+pub use types::*;
+
+use crate::error::Error;
+use std::cell::RefCell;
+use std::fmt::Display;
+use std::io::Write;
+
+/// Room for one message, NUL included. Messages are written in place: failures allocate nothing.
+const MESSAGE_CAPACITY: usize = 512;
+
+/// A NUL-terminated message buffer.
+pub(crate) struct Message(RefCell<[u8; MESSAGE_CAPACITY]>);
+
+impl Message {
+    pub(crate) const fn new() -> Self {
+        Message(RefCell::new([0; MESSAGE_CAPACITY]))
+    }
+
+    fn set(&self, what: &dyn Display) {
+        let mut buf = self.0.borrow_mut();
+        let mut w: &mut [u8] = &mut buf[..MESSAGE_CAPACITY - 1];
+        let _ = write!(w, "{what}");
+        let end = MESSAGE_CAPACITY - 1 - w.len();
+        buf[end] = 0;
+    }
+
+    fn as_ptr(&self) -> *const std::ffi::c_char {
+        self.0.as_ptr() as *const std::ffi::c_char
+    }
+}
+
+thread_local! {
+    /// Message of this thread's last failure that had no handle to hold it (creation, NULL handle).
+    static THREAD_MESSAGE: Message = const { Message::new() };
+}
+
+/// A NULL pointer argument, named.
+pub(crate) struct NullArgument(pub &'static str);
+
+impl Display for NullArgument {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "null pointer: `{}` must not be NULL", self.0)
+    }
+}
+
+/// What can fail at the boundary: a core error or a NULL argument.
+pub(crate) trait Failure: Display {
+    fn status(&self) -> GfStatus;
+}
+
+impl Failure for Error {
+    fn status(&self) -> GfStatus {
+        match self {
+            Error::InvalidArgument(_) => GfStatus::GfInvalidArgument,
+            Error::BufferTooSmall { .. } => GfStatus::GfBufferTooSmall,
+            Error::NotSolved => GfStatus::GfNotSolved,
+            Error::Infeasible(_) => GfStatus::GfInfeasible,
+            Error::MaxIterations => GfStatus::GfMaxIterations,
+            Error::Diverged => GfStatus::GfDiverged,
+            Error::Numerical => GfStatus::GfNumericalError,
+            Error::Internal(_) => GfStatus::GfInternalError,
+        }
+    }
+}
+
+impl Failure for NullArgument {
+    fn status(&self) -> GfStatus {
+        GfStatus::GfNullPointer
+    }
+}
+
+/// Records a failure in the handle's message slot, or the thread's when there is no handle.
+pub(crate) fn fail(handle: Option<&GfSolver>, failure: &dyn Failure) -> GfStatus {
+    match handle {
+        Some(h) => h.message.set(failure),
+        None => THREAD_MESSAGE.with(|m| m.set(failure)),
+    }
+    failure.status()
+}
+
+pub(crate) fn fail_without_handle(failure: &dyn Failure) -> GfStatus {
+    fail(None, failure)
+}
+
+/// After a caught panic: the handle's solution and warm start are dropped (they may be half
+/// updated), the message says what happened.
+pub(crate) fn after_panic(handle: *const GfSolver, payload: Box<dyn std::any::Any + Send>) -> GfStatus {
+    let what = payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".to_string());
+    let err = Error::Internal(format!("panic caught at the C boundary: {what}"));
+    // SAFETY: the pointer came from the caller of the panicking function and was either NULL or a
+    // live handle; the panicking closure's borrow of it has ended.
+    match unsafe { (handle as *mut GfSolver).as_mut() } {
+        Some(h) => {
+            h.solver.discard_solution();
+            fail(Some(h), &err)
+        }
+        None => fail(None, &err),
+    }
+}
+
+/// Pointer to the thread's message.
+pub(crate) fn thread_message() -> *const std::ffi::c_char {
+    THREAD_MESSAGE.with(|m| m.as_ptr())
+}

@@ -1,0 +1,260 @@
+//! C-visible types and their conversions to and from the core's.
+
+use super::Message;
+use crate::contact::Contact;
+use crate::error::{Error, invalid};
+use crate::report::{SolveReport, Status};
+use crate::settings::{FrictionModel, Method, Settings};
+use crate::solver::{Evaluation, Solver};
+
+/// Status of every fallible call. A 32-bit unsigned value; the numbers are stable and part of
+/// the ABI. Functions return it; report fields and `gf_status_string` take it as `uint32_t`.
+/// cbindgen:prefix-with-name=false
+#[repr(u32)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[allow(clippy::enum_variant_names)]
+pub enum GfStatus {
+    /// Success. After `gf_solver_solve`: the forces are optimal and meet equilibrium and the
+    /// friction model within the documented tolerances.
+    GfOk = 0,
+    /// No forces of the friction model balance the wrench: the wrench lies outside the range of
+    /// the grasp matrix, or a Farkas certificate proves the friction constraints (with the
+    /// normal-force limits) cannot hold it. Nothing is held for `gf_solver_forces`.
+    GfInfeasible = 1,
+    /// The iteration limit was reached. `gf_solver_forces` writes the last iterate and returns
+    /// this status again.
+    GfMaxIterations = 2,
+    /// An argument is outside its documented domain: non-finite or above 1e100 in magnitude,
+    /// zero normal, tangent parallel to the normal, `friction <= 0`, contact count 0, above 256
+    /// or different from the solver's, enumeration integer out of range, `pyramid_faces` not in
+    /// 3..4096, `max_iterations == 0`, `tolerance <= 0`, normal-force limits not `0 <= min <= max`.
+    GfInvalidArgument = 3,
+    /// A required pointer argument is NULL.
+    GfNullPointer = 4,
+    /// An output buffer's `len` is smaller than the result; nothing was written.
+    GfBufferTooSmall = 5,
+    /// No forces are held: no solve yet, the contacts, limits or wrench changed since, or the
+    /// last solve failed with a status other than `GF_MAX_ITERATIONS` / `GF_DIVERGED`.
+    GfNotSolved = 6,
+    /// A bug inside the library: a panic was caught at the boundary. The handle stays valid (its
+    /// solution and warm start are dropped).
+    GfInternalError = 7,
+    /// The dual gradient's iterates grow without bound: `step_size` is too large (it must be below
+    /// `4 / ||R||_2^2`). `gf_solver_forces` writes the last iterate and returns this status again.
+    GfDiverged = 8,
+    /// The method stopped but its forces fail the acceptance test (equilibrium or friction model
+    /// beyond tolerance): only round-off on a badly conditioned grasp causes this. Nothing is held.
+    GfNumericalError = 9,
+}
+
+/// Friction model integers of `GfOptions::friction_model`.
+#[repr(u32)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GfFrictionModel {
+    /// The report's pyramid: faces tangent to the Coulomb cone (edges outside it by `1/cos(pi/m)`).
+    OuterPyramid = 0,
+    /// The conservative pyramid: edges on the cone, so accepted forces lie inside the true cone.
+    InnerPyramid = 1,
+    /// The exact (nonlinear) Coulomb cone. Not available in this version: `GF_INVALID_ARGUMENT`.
+    ExactCone = 2,
+}
+
+/// Method integers of `GfOptions::method`.
+#[repr(u32)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GfMethod {
+    /// Exact dual active-set method: finite termination at the optimum (default).
+    Exact = 0,
+    /// The report's projected gradient ascent on the dual.
+    DualGradient = 1,
+}
+
+/// One point contact with friction, in the object frame.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GfContact {
+    /// Contact point.
+    pub position: [f64; 3],
+    /// Inward normal; normalised by the library; zero is `GF_INVALID_ARGUMENT`.
+    pub normal: [f64; 3],
+    /// First tangent `t1`. All zero: chosen deterministically by the library (the object axis
+    /// least aligned with the normal, made orthogonal to it); otherwise Gram-Schmidt'ed against
+    /// the normal. `t2 = normal x t1`.
+    pub tangent: [f64; 3],
+    /// Friction coefficient `mu > 0`.
+    pub friction: f64,
+}
+
+/// Solver options. Start from `gf_options_default()` and change fields.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GfOptions {
+    /// `GF_FRICTION_MODEL_*`: 0 outer pyramid (the report's, default), 1 inner pyramid.
+    pub friction_model: u32,
+    /// Pyramid faces `m`, 3..4096. Default 12.
+    pub pyramid_faces: u32,
+    /// `GF_METHOD_*`: 0 exact (default), 1 dual gradient (the report's).
+    pub method: u32,
+    /// `alpha` of the dual gradient; `<= 0` means automatic (`3 / ||R||_2^2`). Default 0.
+    pub step_size: f64,
+    /// `eps` of the dual gradient's stop test `||lambda' - lambda|| < eps`; a dual-gradient
+    /// success guarantees friction-model violations below `eps / alpha`. Default 1e-4 (the
+    /// report's). The exact method stops at round-off level whatever this says.
+    pub tolerance: f64,
+    /// Iteration limit, >= 1: gradient steps or active-set changes. Default 100000.
+    pub max_iterations: u32,
+    /// Smallest normal force of every contact, >= 0. Default 0.
+    pub min_normal_force: f64,
+    /// Largest normal force of every contact, >= `min_normal_force`; may be `INFINITY`.
+    /// Default `INFINITY`.
+    pub max_normal_force: f64,
+}
+
+/// Figures of one solve.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GfReport {
+    /// A `GfStatus` value.
+    pub status: u32,
+    /// Gradient steps (dual gradient) or active-set changes (exact; 0 when the warm start's
+    /// active set was already optimal).
+    pub iterations: u32,
+    /// `||f||`.
+    pub force_norm: f64,
+    /// `||G f + w||`.
+    pub equilibrium_residual: f64,
+    /// Largest violation of the chosen friction model, in force units (0 if inside).
+    pub model_violation: f64,
+    /// Largest `||ft|| - mu fn` over the contacts (0 if inside every Coulomb cone).
+    pub cone_violation: f64,
+    /// Optimality (KKT) residual of the reduced problem, in the report's scaling.
+    pub kkt_residual: f64,
+    /// Constraints with a positive multiplier.
+    pub active_constraints: u32,
+}
+
+/// Figures of forces checked with `gf_solver_evaluate`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GfEvaluation {
+    /// `||f||`.
+    pub force_norm: f64,
+    /// `||G f + w||`.
+    pub equilibrium_residual: f64,
+    /// Largest violation of the solver's friction model (0 if inside).
+    pub model_violation: f64,
+    /// Largest violation of the true Coulomb cone (0 if inside).
+    pub cone_violation: f64,
+}
+
+/// An opaque solver handle. Created by `gf_solver_create*`, released by `gf_solver_destroy`.
+///
+/// Thread safety: a handle may move between threads but must be used by one thread at a time
+/// (every function, including those taking `const GfSolver *`, may update its error message).
+/// Distinct handles are fully independent and can be used in parallel.
+pub struct GfSolver {
+    pub(crate) solver: Solver,
+    pub(crate) message: Message,
+}
+
+impl GfSolver {
+    pub(crate) fn new(solver: Solver) -> Self {
+        GfSolver { solver, message: Message::new() }
+    }
+}
+
+impl From<&GfContact> for Contact {
+    fn from(c: &GfContact) -> Self {
+        Contact { position: c.position, normal: c.normal, tangent: c.tangent, friction: c.friction }
+    }
+}
+
+impl GfOptions {
+    pub(crate) fn from_settings(s: &Settings) -> Self {
+        GfOptions {
+            friction_model: match s.friction_model {
+                FrictionModel::OuterPyramid => GfFrictionModel::OuterPyramid as u32,
+                FrictionModel::InnerPyramid => GfFrictionModel::InnerPyramid as u32,
+            },
+            pyramid_faces: s.pyramid_faces,
+            method: match s.method {
+                Method::Exact => GfMethod::Exact as u32,
+                Method::DualGradient => GfMethod::DualGradient as u32,
+            },
+            step_size: s.step_size,
+            tolerance: s.tolerance,
+            max_iterations: s.max_iterations,
+            min_normal_force: s.min_normal_force,
+            max_normal_force: s.max_normal_force,
+        }
+    }
+
+    /// Validated conversion: enumeration integers are checked, never transmuted.
+    pub(crate) fn to_settings(&self) -> Result<Settings, Error> {
+        let friction_model = match self.friction_model {
+            0 => FrictionModel::OuterPyramid,
+            1 => FrictionModel::InnerPyramid,
+            2 => return invalid("friction_model = 2 (exact cone) is not available in this version"),
+            other => return invalid(format!("friction_model = {other} (must be 0 or 1)")),
+        };
+        let method = match self.method {
+            0 => Method::Exact,
+            1 => Method::DualGradient,
+            other => return invalid(format!("method = {other} (must be 0 or 1)")),
+        };
+        let s = Settings {
+            friction_model,
+            pyramid_faces: self.pyramid_faces,
+            method,
+            step_size: self.step_size,
+            tolerance: self.tolerance,
+            max_iterations: self.max_iterations,
+            min_normal_force: self.min_normal_force,
+            max_normal_force: self.max_normal_force,
+        };
+        s.validate()?;
+        Ok(s)
+    }
+}
+
+impl From<&SolveReport> for GfReport {
+    fn from(r: &SolveReport) -> Self {
+        GfReport {
+            status: status_of(r.status) as u32,
+            iterations: r.iterations,
+            force_norm: r.force_norm,
+            equilibrium_residual: r.equilibrium_residual,
+            model_violation: r.model_violation,
+            cone_violation: r.cone_violation,
+            kkt_residual: r.kkt_residual,
+            active_constraints: r.active_constraints,
+        }
+    }
+}
+
+impl From<&Evaluation> for GfEvaluation {
+    fn from(e: &Evaluation) -> Self {
+        GfEvaluation {
+            force_norm: e.force_norm,
+            equilibrium_residual: e.equilibrium_residual,
+            model_violation: e.model_violation,
+            cone_violation: e.cone_violation,
+        }
+    }
+}
+
+/// The status number of a solve outcome.
+pub(crate) fn status_of(s: Status) -> GfStatus {
+    use super::Failure;
+    match s.result() {
+        Ok(()) => GfStatus::GfOk,
+        Err(e) => e.status(),
+    }
+}
+
+/// Largest `num_contacts` a solver accepts.
+pub const GF_MAX_CONTACTS: usize = crate::solver::MAX_CONTACTS;
+/// Largest `pyramid_faces` accepted.
+pub const GF_MAX_PYRAMID_FACES: u32 = crate::settings::MAX_PYRAMID_FACES;
+/// Inputs above this magnitude are `GF_INVALID_ARGUMENT` (squares of forces must not overflow).
+pub const GF_MAX_MAGNITUDE: f64 = crate::problem::MAX_MAGNITUDE;
