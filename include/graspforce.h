@@ -19,6 +19,21 @@
 
 
 /**
+ * Largest `num_contacts` a solver accepts.
+ */
+#define GF_MAX_CONTACTS 256
+
+/**
+ * Largest `pyramid_faces` accepted.
+ */
+#define GF_MAX_PYRAMID_FACES 4096
+
+/**
+ * Inputs above this magnitude are `GF_INVALID_ARGUMENT` (squares of forces must not overflow).
+ */
+#define GF_MAX_MAGNITUDE 1e100
+
+/**
  * Status of every fallible call. A 32-bit unsigned value; the numbers are stable and part of
  * the ABI. Functions return it; report fields and `gf_status_string` take it as `uint32_t`.
  */

@@ -253,8 +253,19 @@ pub(crate) fn status_of(s: Status) -> GfStatus {
 }
 
 /// Largest `num_contacts` a solver accepts.
-pub const GF_MAX_CONTACTS: usize = crate::solver::MAX_CONTACTS;
+pub const GF_MAX_CONTACTS: usize = 256;
 /// Largest `pyramid_faces` accepted.
-pub const GF_MAX_PYRAMID_FACES: u32 = crate::settings::MAX_PYRAMID_FACES;
+pub const GF_MAX_PYRAMID_FACES: u32 = 4096;
 /// Inputs above this magnitude are `GF_INVALID_ARGUMENT` (squares of forces must not overflow).
-pub const GF_MAX_MAGNITUDE: f64 = crate::problem::MAX_MAGNITUDE;
+pub const GF_MAX_MAGNITUDE: f64 = 1e100;
+
+#[cfg(test)]
+mod tests {
+    // cbindgen only exports literal constants: these must track the core's.
+    #[test]
+    fn c_constants_equal_core_constants() {
+        assert_eq!(super::GF_MAX_CONTACTS, crate::solver::MAX_CONTACTS);
+        assert_eq!(super::GF_MAX_PYRAMID_FACES, crate::settings::MAX_PYRAMID_FACES);
+        assert_eq!(super::GF_MAX_MAGNITUDE, crate::problem::MAX_MAGNITUDE);
+    }
+}
