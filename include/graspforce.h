@@ -119,7 +119,8 @@ enum GfFrictionModel
      */
     GF_FRICTION_MODEL_INNER_PYRAMID = 1,
     /**
-     * The exact (nonlinear) Coulomb cone. Not available in this version: `GF_INVALID_ARGUMENT`.
+     * The exact (nonlinear) Coulomb cone; method exact only (with the dual gradient:
+     * `GF_INVALID_ARGUMENT`). `pyramid_faces` is ignored.
      */
     GF_FRICTION_MODEL_EXACT_CONE = 2,
 };
@@ -170,7 +171,8 @@ typedef struct GfSolver GfSolver;
  */
 typedef struct GfOptions {
     /**
-     * `GF_FRICTION_MODEL_*`: 0 outer pyramid (the report's, default), 1 inner pyramid.
+     * `GF_FRICTION_MODEL_*`: 0 outer pyramid (the report's, default), 1 inner pyramid, 2 exact
+     * Coulomb cone (method exact only).
      */
     uint32_t friction_model;
     /**

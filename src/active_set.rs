@@ -15,8 +15,13 @@ use crate::problem::{Problem, Worst};
 use crate::report::Status;
 
 /// The method stops when no constraint is violated by more than this fraction of `||f||` (per
-/// unit row norm): round-off level.
-pub(crate) const TERMINATION: f64 = 1e-13;
+/// unit row norm): round-off level for pyramids.
+const TERMINATION: f64 = 1e-13;
+
+/// The same for the exact cone, whose tangent planes converge on the optimum: a violation `v`
+/// leaves neighbouring planes `sqrt(8 v / mu)` apart in angle, so this keeps the active normals
+/// well conditioned (`~1e5`) while staying far below the acceptance tolerance.
+const CONE_TERMINATION: f64 = 1e-12;
 
 /// A constraint whose normal has less than this fraction of its length outside the span of the
 /// active normals counts as linearly dependent on them.
@@ -99,7 +104,8 @@ impl ActiveSet {
         p.force_from_h(&self.h, f);
         loop {
             let worst = p.worst(f);
-            if worst.value <= TERMINATION * norm(f) {
+            let termination = if p.friction.is_cone() { CONE_TERMINATION } else { TERMINATION };
+            if worst.value <= termination * norm(f) {
                 return self.finish(p, f, Status::Optimal, iterations);
             }
             if iterations >= max_iterations {

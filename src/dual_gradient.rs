@@ -57,7 +57,7 @@ impl DualGradient {
         let nt = p.nt();
         self.gram[..d * d].fill(0.0);
         for (i, lim) in p.limits.iter().enumerate() {
-            let m = p.pyramid.gram(lim);
+            let m = p.friction.gram(lim);
             for (r, mr) in m.iter().enumerate() {
                 for (c, &mrc) in mr.iter().enumerate() {
                     let (cr, cc) = (3 * i + r, 3 * i + c);
@@ -68,7 +68,7 @@ impl DualGradient {
                     }
                 }
             }
-            let base = i * self.per_contact + p.pyramid.faces();
+            let base = i * self.per_contact + p.friction.faces();
             if !lim.has_min() {
                 self.lambda[base] = 0.0;
             }
@@ -96,7 +96,7 @@ impl DualGradient {
 
     /// The constraints of contact `i` with their multiplier slots.
     fn rows(&self, p: &Problem, i: usize) -> impl Iterator<Item = (usize, Kind)> + use<> {
-        let (m, base) = (p.pyramid.faces(), i * self.per_contact);
+        let (m, base) = (p.friction.faces(), i * self.per_contact);
         let lim = p.limits[i];
         (0..m)
             .map(move |k| (base + k, Kind::Face(k as u32)))

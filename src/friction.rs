@@ -1,15 +1,21 @@
 //! Friction models as per-contact linear constraints `a . f_i <= rhs` on the local force
-//! `f_i = [fn, ft1, ft2]`: pyramid faces and normal-force limits.
+//! `f_i = [fn, ft1, ft2]`: pyramid faces, tangent planes of the exact Coulomb cone, normal-force
+//! limits. The exact cone is the intersection of its infinitely many tangent planes; a method
+//! asks for the most violated one at the current forces, which is found in O(1) per contact just
+//! like the nearest face of a pyramid.
 
 use crate::settings::FrictionModel;
 use std::f64::consts::PI;
 
 /// One constraint of one contact.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Kind {
     /// Face `k` of the pyramid: `cos(theta_k) ft1 + sin(theta_k) ft2 - mu' fn <= 0`,
     /// `theta_k = 2 pi k / m`.
     Face(u32),
+    /// Tangent plane of the Coulomb cone along the unit tangential direction `(c, s)`:
+    /// `c ft1 + s ft2 - mu fn <= 0`.
+    ConePlane { c: f64, s: f64 },
     /// `fn >= fmin`, i.e. `-fn <= -fmin`.
     MinNormal,
     /// `fn <= fmax`.
@@ -34,31 +40,52 @@ impl Limits {
     }
 }
 
-/// A regular pyramid of `m` faces with its face directions tabulated once.
+/// The friction model's constraint rows: a regular pyramid of `m` faces with its face
+/// directions tabulated once, or the exact cone.
 #[derive(Clone, Debug)]
-pub(crate) struct Pyramid {
+pub(crate) struct Friction {
+    cone: bool,
     cos: Vec<f64>,
     sin: Vec<f64>,
     /// `mu' / mu`: 1 for the outer pyramid, `cos(pi/m)` for the inner one.
     mu_scale: f64,
 }
 
-impl Pyramid {
+impl Friction {
     pub(crate) fn new(model: FrictionModel, faces: u32) -> Self {
-        let m = faces as usize;
+        let cone = model == FrictionModel::ExactCone;
+        let m = if cone { 0 } else { faces as usize };
         let theta = |k: usize| 2.0 * PI * k as f64 / m as f64;
-        Pyramid {
+        Friction {
+            cone,
             cos: (0..m).map(|k| theta(k).cos()).collect(),
             sin: (0..m).map(|k| theta(k).sin()).collect(),
             mu_scale: match model {
-                FrictionModel::OuterPyramid => 1.0,
                 FrictionModel::InnerPyramid => (PI / m as f64).cos(),
+                _ => 1.0,
             },
         }
     }
 
+    pub(crate) fn is_cone(&self) -> bool {
+        self.cone
+    }
+
+    /// Pyramid faces (0 for the cone).
     pub(crate) fn faces(&self) -> usize {
         self.cos.len()
+    }
+
+    /// The friction constraint of largest value at `f`: nearest pyramid face, or the cone's
+    /// tangent plane along the tangential force (any plane when that force is zero).
+    fn worst_friction(&self, f: &[f64]) -> Kind {
+        if self.cone {
+            let rho = f[1].hypot(f[2]);
+            let (c, s) = if rho > 0.0 { (f[1] / rho, f[2] / rho) } else { (1.0, 0.0) };
+            Kind::ConePlane { c, s }
+        } else {
+            Kind::Face(self.worst_face(f))
+        }
     }
 
     /// Row `a` and right-hand side of a constraint.
@@ -68,6 +95,7 @@ impl Pyramid {
                 let k = k as usize;
                 ([-self.mu_scale * lim.mu, self.cos[k], self.sin[k]], 0.0)
             }
+            Kind::ConePlane { c, s } => ([-lim.mu, c, s], 0.0),
             Kind::MinNormal => ([-1.0, 0.0, 0.0], -lim.fmin),
             Kind::MaxNormal => ([1.0, 0.0, 0.0], lim.fmax),
         }
@@ -91,7 +119,7 @@ impl Pyramid {
     /// The constraint of this contact with the largest violation per unit row norm, with that
     /// normalised value. Normalising keeps contacts with different `mu` comparable.
     pub(crate) fn worst(&self, lim: &Limits, f: &[f64]) -> (Kind, f64) {
-        let face = Kind::Face(self.worst_face(f));
+        let face = self.worst_friction(f);
         let face_norm = (1.0 + (self.mu_scale * lim.mu).powi(2)).sqrt();
         let mut best = (face, self.value(face, lim, f) / face_norm);
         for (kind, active) in [(Kind::MinNormal, lim.has_min()), (Kind::MaxNormal, lim.has_max())] {
@@ -105,7 +133,7 @@ impl Pyramid {
 
     /// Largest raw violation `max(0, a . f - rhs)` over the constraints of this contact.
     pub(crate) fn violation(&self, lim: &Limits, f: &[f64]) -> f64 {
-        let mut v = self.value(Kind::Face(self.worst_face(f)), lim, f);
+        let mut v = self.value(self.worst_friction(f), lim, f);
         if lim.has_min() {
             v = v.max(self.value(Kind::MinNormal, lim, f));
         }
@@ -155,11 +183,11 @@ mod tests {
 
     #[test]
     fn rows_follow_design_convention() {
-        let p = Pyramid::new(FrictionModel::OuterPyramid, 12);
+        let p = Friction::new(FrictionModel::OuterPyramid, 12);
         let (a, rhs) = p.row(Kind::Face(3), &LIM);
         assert_eq!(rhs, 0.0);
         assert!((a[0] + 0.3).abs() < 1e-16 && a[1].abs() < 1e-15 && (a[2] - 1.0).abs() < 1e-15);
-        let inner = Pyramid::new(FrictionModel::InnerPyramid, 4);
+        let inner = Friction::new(FrictionModel::InnerPyramid, 4);
         let (a, _) = inner.row(Kind::Face(0), &LIM);
         assert!((a[0] + 0.3 * (PI / 4.0).cos()).abs() < 1e-16);
     }
@@ -167,7 +195,7 @@ mod tests {
     #[test]
     fn worst_face_equals_scan_for_many_angles_and_face_counts() {
         for m in [3u32, 4, 7, 12, 64, 4096] {
-            let p = Pyramid::new(FrictionModel::OuterPyramid, m);
+            let p = Friction::new(FrictionModel::OuterPyramid, m);
             for step in 0..997 {
                 let phi = -PI + 2.0 * PI * step as f64 / 997.0;
                 let f = [1.0, 2.0 * phi.cos(), 2.0 * phi.sin()];
@@ -183,8 +211,8 @@ mod tests {
     #[test]
     fn inner_pyramid_inside_cone_outer_contains_cone() {
         let m = 5;
-        let inner = Pyramid::new(FrictionModel::InnerPyramid, m);
-        let outer = Pyramid::new(FrictionModel::OuterPyramid, m);
+        let inner = Friction::new(FrictionModel::InnerPyramid, m);
+        let outer = Friction::new(FrictionModel::OuterPyramid, m);
         for step in 0..360 {
             let phi = 2.0 * PI * step as f64 / 360.0;
             // A force on the cone surface: accepted by the outer pyramid.
@@ -201,7 +229,7 @@ mod tests {
 
     #[test]
     fn limits_enter_only_when_set() {
-        let p = Pyramid::new(FrictionModel::OuterPyramid, 8);
+        let p = Friction::new(FrictionModel::OuterPyramid, 8);
         let lim = Limits {
             mu: 0.5,
             fmin: 2.0,
@@ -213,5 +241,25 @@ mod tests {
         assert_eq!(p.violation(&LIM, &[4.0, 0.0, 0.0]), 0.0);
         let g = p.gram(&lim);
         assert!((g[0][0] - (8.0 * 0.25 + 2.0)).abs() < 1e-12 && (g[1][1] - 4.0).abs() < 1e-12);
+    }
+}
+
+#[cfg(test)]
+mod cone_tests {
+    use super::*;
+
+    #[test]
+    fn cone_plane_value_is_the_cone_violation() {
+        let cone = Friction::new(FrictionModel::ExactCone, 12);
+        let lim = Limits { mu: 0.5, fmin: 0.0, fmax: f64::INFINITY };
+        for f in [[1.0, 3.0, -4.0], [2.0, 0.1, 0.2], [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0]] {
+            let (kind, _) = cone.worst(&lim, &f);
+            assert!(matches!(kind, Kind::ConePlane { .. }));
+            let v = cone.value(kind, &lim, &f);
+            let want = f[1].hypot(f[2]) - 0.5 * f[0];
+            assert!((v - want).abs() < 1e-15, "{f:?}");
+            assert!((cone.violation(&lim, &f) - cone_violation(0.5, &f)).abs() < 1e-15);
+        }
+        assert_eq!(cone.faces(), 0);
     }
 }

@@ -2,7 +2,7 @@
 
 use crate::contact::{COMPONENTS, Contact, Frame, check_friction, grasp_block, validate_contact};
 use crate::error::{Error, invalid};
-use crate::friction::{Kind, Limits, Pyramid, cone_violation};
+use crate::friction::{Kind, Limits, Friction, cone_violation};
 use crate::linalg::{axpy, dot, norm};
 use crate::reduction::Reduction;
 use crate::settings::{Settings, check_normal_limits};
@@ -38,7 +38,7 @@ pub(crate) struct Problem {
     g: Vec<f64>,
     g_norm: f64,
     pub(crate) limits: Vec<Limits>,
-    pub(crate) pyramid: Pyramid,
+    pub(crate) friction: Friction,
     red: Reduction,
     w: [f64; 6],
     pub(crate) fp: Vec<f64>,
@@ -66,7 +66,7 @@ impl Problem {
             g: vec![0.0; 6 * cols],
             g_norm: 0.0,
             limits: vec![lim; n],
-            pyramid: Pyramid::new(settings.friction_model, settings.pyramid_faces),
+            friction: Friction::new(settings.friction_model, settings.pyramid_faces),
             red: Reduction::new(cols),
             w: [0.0; 6],
             fp: vec![0.0; cols],
@@ -229,7 +229,7 @@ impl Problem {
             value: f64::NEG_INFINITY,
         };
         for (i, lim) in self.limits.iter().enumerate() {
-            let (kind, value) = self.pyramid.worst(lim, self.contact(f, i));
+            let (kind, value) = self.friction.worst(lim, self.contact(f, i));
             if value > best.value {
                 best = Worst {
                     contact: i,
@@ -243,11 +243,11 @@ impl Problem {
 
     /// `a . f_i - rhs` for one constraint.
     pub(crate) fn value(&self, i: usize, kind: Kind, f: &[f64]) -> f64 {
-        self.pyramid.value(kind, &self.limits[i], self.contact(f, i))
+        self.friction.value(kind, &self.limits[i], self.contact(f, i))
     }
 
     pub(crate) fn row(&self, i: usize, kind: Kind) -> ([f64; 3], f64) {
-        self.pyramid.row(kind, &self.limits[i])
+        self.friction.row(kind, &self.limits[i])
     }
 
     /// Norm, equilibrium residual and friction violations of `f`.
@@ -265,7 +265,7 @@ impl Problem {
         };
         for (i, lim) in self.limits.iter().enumerate() {
             let fi = self.contact(f, i);
-            a.model_violation = a.model_violation.max(self.pyramid.violation(lim, fi));
+            a.model_violation = a.model_violation.max(self.friction.violation(lim, fi));
             a.cone_violation = a.cone_violation.max(cone_violation(lim.mu, fi));
         }
         a
@@ -300,7 +300,8 @@ impl Problem {
     pub(crate) fn exists(&self, i: usize, kind: Kind) -> bool {
         let lim = &self.limits[i];
         match kind {
-            Kind::Face(k) => (k as usize) < self.pyramid.faces(),
+            Kind::Face(k) => (k as usize) < self.friction.faces(),
+            Kind::ConePlane { .. } => self.friction.is_cone(),
             Kind::MinNormal => lim.has_min(),
             Kind::MaxNormal => lim.has_max(),
         }

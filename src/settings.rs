@@ -16,6 +16,9 @@ pub enum FrictionModel {
     /// The conservative pyramid: edges on the Coulomb cone (`mu * cos(pi/m)` on the faces), so every
     /// accepted force lies inside the true cone.
     InnerPyramid,
+    /// The exact (nonlinear) Coulomb cone `sqrt(ft1^2 + ft2^2) <= mu fn`. Exact method only;
+    /// `pyramid_faces` is ignored.
+    ExactCone,
 }
 
 /// How the reduced problem `min ||h||^2 s.t. R h + b <= 0` is solved.
@@ -88,6 +91,9 @@ impl Settings {
                 "pyramid_faces = {} (must be 3..={MAX_PYRAMID_FACES})",
                 self.pyramid_faces
             ));
+        }
+        if self.friction_model == FrictionModel::ExactCone && self.method == Method::DualGradient {
+            return invalid("the exact cone needs method exact: the report's dual gradient handles linear constraints only");
         }
         if !self.step_size.is_finite() {
             return invalid(format!("step_size = {} (must be finite)", self.step_size));

@@ -173,3 +173,34 @@ fn dual_gradient_auto_step_with_tight_eps_reaches_exact_answer() {
     // The report's 0.7 lies below the stability limit 4/||R||^2 of this grasp.
     assert!(0.7 < 4.0 / r2);
 }
+
+#[test]
+fn exact_cone_matches_independent_conic_optimum() {
+    let cone = Settings { friction_model: graspforce::FrictionModel::ExactCone, ..Settings::default() };
+    let a0 = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    for (w, norm) in [(EX1, 2.5381675613), (EX2, 13.0350990860), (a0, 0.7265971404)] {
+        let (s, r) = solved(&cone, &w);
+        assert!((r.force_norm - norm).abs() < 1e-9, "{r:?}");
+        assert!(r.cone_violation <= 1e-11 * r.force_norm, "{r:?}");
+        assert!(r.equilibrium_residual <= 1e-12 * r.force_norm);
+        // The cone's optimum costs more force than the outer pyramid's, which it lies inside.
+        let (_, outer) = solved(&Settings::default(), &w);
+        assert!(r.force_norm >= outer.force_norm - 1e-12);
+        let e = s.evaluate(s.forces().unwrap()).unwrap();
+        assert_eq!(e.cone_violation, r.cone_violation);
+    }
+    let refused = Settings { method: Method::DualGradient, ..cone };
+    assert!(refused.validate().is_err());
+}
+
+#[test]
+fn inner_pyramid_forces_lie_inside_the_true_cone() {
+    let inner = Settings { friction_model: graspforce::FrictionModel::InnerPyramid, ..Settings::default() };
+    for w in [EX1, EX2] {
+        let (_, r) = solved(&inner, &w);
+        assert!(r.cone_violation <= 1e-12 * r.force_norm, "{r:?}");
+        let (_, cone) = solved(&Settings { friction_model: graspforce::FrictionModel::ExactCone, ..Settings::default() }, &w);
+        // Inner pyramid inside cone inside outer pyramid: norms ordered.
+        assert!(r.force_norm >= cone.force_norm - 1e-9);
+    }
+}

@@ -55,7 +55,8 @@ pub enum GfFrictionModel {
     OuterPyramid = 0,
     /// The conservative pyramid: edges on the cone, so accepted forces lie inside the true cone.
     InnerPyramid = 1,
-    /// The exact (nonlinear) Coulomb cone. Not available in this version: `GF_INVALID_ARGUMENT`.
+    /// The exact (nonlinear) Coulomb cone; method exact only (with the dual gradient:
+    /// `GF_INVALID_ARGUMENT`). `pyramid_faces` is ignored.
     ExactCone = 2,
 }
 
@@ -89,7 +90,8 @@ pub struct GfContact {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GfOptions {
-    /// `GF_FRICTION_MODEL_*`: 0 outer pyramid (the report's, default), 1 inner pyramid.
+    /// `GF_FRICTION_MODEL_*`: 0 outer pyramid (the report's, default), 1 inner pyramid, 2 exact
+    /// Coulomb cone (method exact only).
     pub friction_model: u32,
     /// Pyramid faces `m`, 3..4096. Default 12.
     pub pyramid_faces: u32,
@@ -175,6 +177,7 @@ impl GfOptions {
             friction_model: match s.friction_model {
                 FrictionModel::OuterPyramid => GfFrictionModel::OuterPyramid as u32,
                 FrictionModel::InnerPyramid => GfFrictionModel::InnerPyramid as u32,
+                FrictionModel::ExactCone => GfFrictionModel::ExactCone as u32,
             },
             pyramid_faces: s.pyramid_faces,
             method: match s.method {
@@ -194,8 +197,8 @@ impl GfOptions {
         let friction_model = match self.friction_model {
             0 => FrictionModel::OuterPyramid,
             1 => FrictionModel::InnerPyramid,
-            2 => return invalid("friction_model = 2 (exact cone) is not available in this version"),
-            other => return invalid(format!("friction_model = {other} (must be 0 or 1)")),
+            2 => FrictionModel::ExactCone,
+            other => return invalid(format!("friction_model = {other} (must be 0, 1 or 2)")),
         };
         let method = match self.method {
             0 => Method::Exact,
