@@ -104,7 +104,11 @@ impl ActiveSet {
         p.force_from_h(&self.h, f);
         loop {
             let worst = p.worst(f);
-            let termination = if p.friction.is_cone() { CONE_TERMINATION } else { TERMINATION };
+            let termination = if p.friction.is_cone() {
+                CONE_TERMINATION
+            } else {
+                TERMINATION
+            };
             if worst.value <= termination * norm(f) {
                 return self.finish(p, f, Status::Optimal, iterations);
             }

@@ -81,7 +81,11 @@ impl Friction {
     fn worst_friction(&self, f: &[f64]) -> Kind {
         if self.cone {
             let rho = f[1].hypot(f[2]);
-            let (c, s) = if rho > 0.0 { (f[1] / rho, f[2] / rho) } else { (1.0, 0.0) };
+            let (c, s) = if rho > 0.0 {
+                (f[1] / rho, f[2] / rho)
+            } else {
+                (1.0, 0.0)
+            };
             Kind::ConePlane { c, s }
         } else {
             Kind::Face(self.worst_face(f))
@@ -251,7 +255,11 @@ mod cone_tests {
     #[test]
     fn cone_plane_value_is_the_cone_violation() {
         let cone = Friction::new(FrictionModel::ExactCone, 12);
-        let lim = Limits { mu: 0.5, fmin: 0.0, fmax: f64::INFINITY };
+        let lim = Limits {
+            mu: 0.5,
+            fmin: 0.0,
+            fmax: f64::INFINITY,
+        };
         for f in [[1.0, 3.0, -4.0], [2.0, 0.1, 0.2], [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0]] {
             let (kind, _) = cone.worst(&lim, &f);
             assert!(matches!(kind, Kind::ConePlane { .. }));

@@ -2,7 +2,7 @@
 
 use crate::contact::{COMPONENTS, Contact, Frame, check_friction, grasp_block, validate_contact};
 use crate::error::{Error, invalid};
-use crate::friction::{Kind, Limits, Friction, cone_violation};
+use crate::friction::{Friction, Kind, Limits, cone_violation};
 use crate::linalg::{axpy, dot, norm};
 use crate::reduction::Reduction;
 use crate::settings::{Settings, check_normal_limits};

@@ -93,7 +93,9 @@ impl Settings {
             ));
         }
         if self.friction_model == FrictionModel::ExactCone && self.method == Method::DualGradient {
-            return invalid("the exact cone needs method exact: the report's dual gradient handles linear constraints only");
+            return invalid(
+                "the exact cone needs method exact: the report's dual gradient handles linear constraints only",
+            );
         }
         if !self.step_size.is_finite() {
             return invalid(format!("step_size = {} (must be finite)", self.step_size));

@@ -58,7 +58,11 @@ impl Solver {
         Self::with_contacts(contacts.len(), |i| contacts[i], settings)
     }
 
-    pub(crate) fn with_contacts(n: usize, contact: impl Fn(usize) -> Contact, settings: &Settings) -> Result<Self, Error> {
+    pub(crate) fn with_contacts(
+        n: usize,
+        contact: impl Fn(usize) -> Contact,
+        settings: &Settings,
+    ) -> Result<Self, Error> {
         let mut s = Self::allocate(n, settings)?;
         s.update_contacts(n, contact)?;
         Ok(s)

@@ -32,7 +32,8 @@ fn committed_header_matches_generated() {
 
 #[test]
 fn header_version_is_crate_version() {
-    let header = std::fs::read_to_string(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("include/graspforce.h")).unwrap();
+    let header =
+        std::fs::read_to_string(PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("include/graspforce.h")).unwrap();
     let want = format!("#define GF_VERSION \"{}\"", env!("CARGO_PKG_VERSION"));
     assert!(header.contains(&want), "header lacks {want}");
 }

@@ -176,7 +176,10 @@ fn dual_gradient_auto_step_with_tight_eps_reaches_exact_answer() {
 
 #[test]
 fn exact_cone_matches_independent_conic_optimum() {
-    let cone = Settings { friction_model: graspforce::FrictionModel::ExactCone, ..Settings::default() };
+    let cone = Settings {
+        friction_model: graspforce::FrictionModel::ExactCone,
+        ..Settings::default()
+    };
     let a0 = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
     for (w, norm) in [(EX1, 2.5381675613), (EX2, 13.0350990860), (a0, 0.7265971404)] {
         let (s, r) = solved(&cone, &w);
@@ -189,17 +192,29 @@ fn exact_cone_matches_independent_conic_optimum() {
         let e = s.evaluate(s.forces().unwrap()).unwrap();
         assert_eq!(e.cone_violation, r.cone_violation);
     }
-    let refused = Settings { method: Method::DualGradient, ..cone };
+    let refused = Settings {
+        method: Method::DualGradient,
+        ..cone
+    };
     assert!(refused.validate().is_err());
 }
 
 #[test]
 fn inner_pyramid_forces_lie_inside_the_true_cone() {
-    let inner = Settings { friction_model: graspforce::FrictionModel::InnerPyramid, ..Settings::default() };
+    let inner = Settings {
+        friction_model: graspforce::FrictionModel::InnerPyramid,
+        ..Settings::default()
+    };
     for w in [EX1, EX2] {
         let (_, r) = solved(&inner, &w);
         assert!(r.cone_violation <= 1e-12 * r.force_norm, "{r:?}");
-        let (_, cone) = solved(&Settings { friction_model: graspforce::FrictionModel::ExactCone, ..Settings::default() }, &w);
+        let (_, cone) = solved(
+            &Settings {
+                friction_model: graspforce::FrictionModel::ExactCone,
+                ..Settings::default()
+            },
+            &w,
+        );
         // Inner pyramid inside cone inside outer pyramid: norms ordered.
         assert!(r.force_norm >= cone.force_norm - 1e-9);
     }

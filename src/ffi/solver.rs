@@ -64,7 +64,10 @@ pub extern "C" fn gf_solver_create(
         let settings = try_core!(None, settings_from(options));
         try_core!(None, check_count(num_contacts));
         let cs = try_slice!(None, contacts, num_contacts, "contacts");
-        let solver = try_core!(None, Solver::with_contacts(num_contacts, |i| Contact::from(&cs[i]), &settings));
+        let solver = try_core!(
+            None,
+            Solver::with_contacts(num_contacts, |i| Contact::from(&cs[i]), &settings)
+        );
         publish(solver, out_solver)
     })
 }
@@ -85,7 +88,11 @@ pub extern "C" fn gf_solver_create_from_grasp_matrix(
             return fail(None, &NullArgument("out_solver"));
         }
         if grasp_matrix.is_null() || friction.is_null() {
-            let which = if grasp_matrix.is_null() { "grasp_matrix" } else { "friction" };
+            let which = if grasp_matrix.is_null() {
+                "grasp_matrix"
+            } else {
+                "friction"
+            };
             return fail(None, &NullArgument(which));
         }
         let settings = try_core!(None, settings_from(options));
@@ -101,7 +108,11 @@ pub extern "C" fn gf_solver_create_from_grasp_matrix(
 /// Keeps the warm start (active-set labels, multipliers); drops the held solution. On failure
 /// the solver is unchanged.
 #[unsafe(no_mangle)]
-pub extern "C" fn gf_solver_set_contacts(solver: *mut GfSolver, contacts: *const GfContact, num_contacts: usize) -> GfStatus {
+pub extern "C" fn gf_solver_set_contacts(
+    solver: *mut GfSolver,
+    contacts: *const GfContact,
+    num_contacts: usize,
+) -> GfStatus {
     ffi_guard!(solver, {
         let h = try_handle!(solver);
         if contacts.is_null() {
@@ -109,7 +120,10 @@ pub extern "C" fn gf_solver_set_contacts(solver: *mut GfSolver, contacts: *const
         }
         try_core!(Some(&*h), check_len_eq(num_contacts, h.solver.num_contacts()));
         let cs = try_slice!(Some(&*h), contacts, num_contacts, "contacts");
-        try_core!(Some(&*h), h.solver.update_contacts(num_contacts, |i| Contact::from(&cs[i])));
+        try_core!(
+            Some(&*h),
+            h.solver.update_contacts(num_contacts, |i| Contact::from(&cs[i]))
+        );
         GfStatus::GfOk
     })
 }
@@ -290,7 +304,10 @@ pub extern "C" fn gf_solver_evaluate(
         }
         let n = 3 * h.solver.num_contacts();
         if len != n {
-            return fail(Some(&*h), &Error::InvalidArgument(format!("len = {len}, {n} force values expected")));
+            return fail(
+                Some(&*h),
+                &Error::InvalidArgument(format!("len = {len}, {n} force values expected")),
+            );
         }
         let f = try_slice!(Some(&*h), forces, n, "forces");
         let e = try_core!(Some(&*h), h.solver.evaluate(f));

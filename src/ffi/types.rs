@@ -161,13 +161,21 @@ pub struct GfSolver {
 
 impl GfSolver {
     pub(crate) fn new(solver: Solver) -> Self {
-        GfSolver { solver, message: Message::new() }
+        GfSolver {
+            solver,
+            message: Message::new(),
+        }
     }
 }
 
 impl From<&GfContact> for Contact {
     fn from(c: &GfContact) -> Self {
-        Contact { position: c.position, normal: c.normal, tangent: c.tangent, friction: c.friction }
+        Contact {
+            position: c.position,
+            normal: c.normal,
+            tangent: c.tangent,
+            friction: c.friction,
+        }
     }
 }
 
