@@ -2,6 +2,10 @@
 //! its lengths before building slices, converts and validates C values (enumerations arrive as
 //! integers), runs the core inside a panic boundary, and maps [`Error`] onto [`GfStatus`].
 
+// The functions are for C callers, whose pointer contract each one documents; every pointer is
+// checked for NULL before use, so Rust callers (tests) can call them without `unsafe`.
+#![allow(clippy::not_unsafe_ptr_arg_deref)]
+
 #[macro_use]
 mod macros;
 mod solver;

@@ -215,7 +215,7 @@ pub extern "C" fn gf_solver_report(solver: *const GfSolver, out_report: *mut GfR
         // SAFETY: NULL or a writable GfReport, as documented.
         match unsafe { out_report.as_mut() } {
             Some(out) => *out = GfReport::from(h.solver.report()),
-            None => return fail(Some(&*h), &NullArgument("out_report")),
+            None => return fail(Some(h), &NullArgument("out_report")),
         }
         GfStatus::GfOk
     })
@@ -235,22 +235,22 @@ pub extern "C" fn gf_solver_reset_warm_start(solver: *mut GfSolver) -> GfStatus 
 fn write_held(h: &GfSolver, out: *mut f64, len: usize, object_frame: bool) -> GfStatus {
     let (f, status) = match h.solver.last_iterate() {
         Ok(held) => held,
-        Err(e) => return fail(Some(&*h), &e),
+        Err(e) => return fail(Some(h), &e),
     };
     if out.is_null() {
-        return fail(Some(&*h), &NullArgument("out_forces"));
+        return fail(Some(h), &NullArgument("out_forces"));
     }
-    try_core!(Some(&*h), check_len(len, f.len()));
+    try_core!(Some(h), check_len(len, f.len()));
     // SAFETY: non-NULL and, as documented, writable for `len >= f.len()` values.
     let out = unsafe { std::slice::from_raw_parts_mut(out, f.len()) };
     if object_frame {
-        try_core!(Some(&*h), h.solver.object_forces(out));
+        try_core!(Some(h), h.solver.object_forces(out));
     } else {
         out.copy_from_slice(f);
     }
     match status.result() {
         Ok(()) => GfStatus::GfOk,
-        Err(e) => fail(Some(&*h), &e),
+        Err(e) => fail(Some(h), &e),
     }
 }
 
@@ -279,9 +279,9 @@ pub extern "C" fn gf_solver_grasp_matrix(solver: *const GfSolver, out: *mut f64,
         let h = try_handle_ref!(solver);
         let g = h.solver.grasp_matrix();
         if out.is_null() {
-            return fail(Some(&*h), &NullArgument("out"));
+            return fail(Some(h), &NullArgument("out"));
         }
-        try_core!(Some(&*h), check_len(len, g.len()));
+        try_core!(Some(h), check_len(len, g.len()));
         // SAFETY: non-NULL and writable for `len >= g.len()` values, as documented.
         unsafe { std::slice::from_raw_parts_mut(out, g.len()) }.copy_from_slice(g);
         GfStatus::GfOk
@@ -300,17 +300,17 @@ pub extern "C" fn gf_solver_evaluate(
     ffi_guard!(solver, {
         let h = try_handle_ref!(solver);
         if out_evaluation.is_null() {
-            return fail(Some(&*h), &NullArgument("out_evaluation"));
+            return fail(Some(h), &NullArgument("out_evaluation"));
         }
         let n = 3 * h.solver.num_contacts();
         if len != n {
             return fail(
-                Some(&*h),
+                Some(h),
                 &Error::InvalidArgument(format!("len = {len}, {n} force values expected")),
             );
         }
-        let f = try_slice!(Some(&*h), forces, n, "forces");
-        let e = try_core!(Some(&*h), h.solver.evaluate(f));
+        let f = try_slice!(Some(h), forces, n, "forces");
+        let e = try_core!(Some(h), h.solver.evaluate(f));
         // SAFETY: checked non-NULL above; writable as documented.
         unsafe { *out_evaluation = GfEvaluation::from(&e) };
         GfStatus::GfOk
@@ -325,7 +325,7 @@ pub extern "C" fn gf_solver_num_contacts(solver: *const GfSolver, out_num_contac
         // SAFETY: NULL or writable, as documented.
         match unsafe { out_num_contacts.as_mut() } {
             Some(out) => *out = h.solver.num_contacts(),
-            None => return fail(Some(&*h), &NullArgument("out_num_contacts")),
+            None => return fail(Some(h), &NullArgument("out_num_contacts")),
         }
         GfStatus::GfOk
     })

@@ -201,7 +201,7 @@ impl GfOptions {
     }
 
     /// Validated conversion: enumeration integers are checked, never transmuted.
-    pub(crate) fn to_settings(&self) -> Result<Settings, Error> {
+    pub(crate) fn to_settings(self) -> Result<Settings, Error> {
         let friction_model = match self.friction_model {
             0 => FrictionModel::OuterPyramid,
             1 => FrictionModel::InnerPyramid,
