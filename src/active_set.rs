@@ -147,7 +147,7 @@ impl ActiveSet {
         let d = self.d;
         for k in (q + 1..d).rev() {
             let (c, s) = givens(self.dv[k - 1], self.dv[k]);
-            self.dv[k - 1] = self.dv[k - 1].hypot(self.dv[k]);
+            self.dv[k - 1] = c * self.dv[k - 1] + s * self.dv[k];
             self.dv[k] = 0.0;
             let (a, b) = two_columns(&mut self.q, d, k - 1, k);
             rotate(c, s, a, b);

@@ -257,3 +257,23 @@ fn single_contact_can_hold_a_push_along_its_normal_only() {
     s.set_wrench(&[0.0, 0.0, 2.0, 0.0, 0.0, 0.0]).unwrap();
     assert!(matches!(s.solve().status, Status::Infeasible(_)));
 }
+
+/// Regression: on the report's planar grasp the out-of-plane null-space rows are exactly zero,
+/// which once made a Givens update keep `|a|` instead of `a` and turned a warm start into a false
+/// infeasibility certificate (found by the threads test). Every warm step must equal the cold one.
+#[test]
+fn warm_started_sequence_with_exact_zeros_matches_cold_solves() {
+    let mut warm = report_solver(&Settings::default());
+    for k in 0..700 {
+        let a = 2.0 * std::f64::consts::PI * (k % 100) as f64 / 100.0;
+        let w = [a.cos(), a.sin(), 0.3 * (k % 7) as f64 - 0.9, 0.0, 0.0, 0.0];
+        warm.set_wrench(&w).unwrap();
+        let r = warm.solve();
+        assert_eq!(r.status, Status::Optimal, "step {k}: {r:?}");
+        let mut cold = report_solver(&Settings::default());
+        cold.set_wrench(&w).unwrap();
+        let c = cold.solve();
+        assert!((r.force_norm - c.force_norm).abs() <= 1e-12 * c.force_norm, "step {k}");
+        assert!(max_abs_diff(warm.forces().unwrap(), cold.forces().unwrap()) < 1e-10);
+    }
+}

@@ -15,7 +15,10 @@ macro_rules! ffi_guard {
 macro_rules! try_handle {
     ($ptr:expr) => {
         match unsafe { $ptr.as_mut() } {
-            Some(h) => h,
+            Some(h) => {
+                h.check_fault();
+                h
+            }
             None => return $crate::ffi::fail_without_handle(&$crate::ffi::NullArgument("solver")),
         }
     };
@@ -25,7 +28,10 @@ macro_rules! try_handle {
 macro_rules! try_handle_ref {
     ($ptr:expr) => {
         match unsafe { $ptr.as_ref() } {
-            Some(h) => h,
+            Some(h) => {
+                h.check_fault();
+                h
+            }
             None => return $crate::ffi::fail_without_handle(&$crate::ffi::NullArgument("solver")),
         }
     };

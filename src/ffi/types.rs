@@ -157,6 +157,8 @@ pub struct GfEvaluation {
 pub struct GfSolver {
     pub(crate) solver: Solver,
     pub(crate) message: Message,
+    /// Set by [`inject_panic_for_tests`]: the next call on the handle panics inside its guard.
+    fault: std::cell::Cell<bool>,
 }
 
 impl GfSolver {
@@ -164,7 +166,25 @@ impl GfSolver {
         GfSolver {
             solver,
             message: Message::new(),
+            fault: std::cell::Cell::new(false),
         }
+    }
+
+    /// Panics if a test asked for it: proves the panic boundary on real entry points.
+    pub(crate) fn check_fault(&self) {
+        if self.fault.take() {
+            panic!("fault injected by a test");
+        }
+    }
+}
+
+/// Test hook (Rust only, not part of the C ABI): the next call on `solver` panics inside its
+/// panic boundary, which must turn it into `GF_INTERNAL_ERROR` and keep the handle usable.
+#[doc(hidden)]
+pub fn inject_panic_for_tests(solver: *mut GfSolver) {
+    // SAFETY: tests pass a live handle or NULL.
+    if let Some(h) = unsafe { solver.as_ref() } {
+        h.fault.set(true);
     }
 }
 
