@@ -65,11 +65,11 @@ use std::f64::consts::PI;
 
 /// splitmix64: tiny, fast, good enough for test data, and deterministic across platforms.
 #[derive(Clone, Debug)]
-pub struct Rng(u64);
+pub struct SplitMix(u64);
 
-impl Rng {
+impl SplitMix {
     pub fn new(seed: u64) -> Self {
-        Rng(seed)
+        SplitMix(seed)
     }
 
     pub fn next_u64(&mut self) -> u64 {
@@ -158,7 +158,7 @@ pub struct Object {
 }
 
 impl Object {
-    pub fn random(rng: &mut Rng) -> Self {
+    pub fn random(rng: &mut SplitMix) -> Self {
         let scale = rng.log_range(-1.0, 1.0);
         let axes = [0; 3].map(|_| scale * rng.range(0.3, 1.0));
         let shape = match rng.int(0, 2) {
@@ -174,7 +174,7 @@ impl Object {
     }
 
     /// A random surface point with its inward unit normal.
-    pub fn surface_point(&self, rng: &mut Rng) -> ([f64; 3], [f64; 3]) {
+    pub fn surface_point(&self, rng: &mut SplitMix) -> ([f64; 3], [f64; 3]) {
         let (x, n) = match self.shape {
             Shape::Superellipsoid { axes, p } => {
                 let u = rng.unit3();
@@ -210,7 +210,7 @@ impl Object {
 
 /// A tangent for a contact: all zero (the library chooses) or a random vector well away from the
 /// normal (the library Gram–Schmidts it).
-pub fn random_tangent(rng: &mut Rng, normal: &[f64; 3]) -> [f64; 3] {
+pub fn random_tangent(rng: &mut SplitMix, normal: &[f64; 3]) -> [f64; 3] {
     if rng.chance(0.4) {
         return [0.0; 3];
     }
@@ -224,7 +224,7 @@ pub fn random_tangent(rng: &mut Rng, normal: &[f64; 3]) -> [f64; 3] {
 }
 
 /// `n` contacts on the surface of `object`, friction drawn from `mu_range`.
-pub fn random_contacts(rng: &mut Rng, object: &Object, n: usize, mu_range: (f64, f64)) -> Vec<Contact> {
+pub fn random_contacts(rng: &mut SplitMix, object: &Object, n: usize, mu_range: (f64, f64)) -> Vec<Contact> {
     (0..n)
         .map(|_| {
             let (position, normal) = object.surface_point(rng);
@@ -319,8 +319,12 @@ pub fn model_violation(f: &[f64], models: &[ContactModel], faces: u32) -> f64 {
 
 /// A local force strictly inside the pyramid of `mu'` (the tangential part lies in the disc of
 /// radius `0.9 mu' fn` that every face contains) and strictly inside the normal-force limits.
-pub fn interior_force(rng: &mut Rng, cm: &ContactModel, magnitude: f64) -> [f64; 3] {
-    let lo = if cm.fmin > 0.0 { 1.05 * cm.fmin } else { 0.05 * magnitude };
+pub fn interior_force(rng: &mut SplitMix, cm: &ContactModel, magnitude: f64) -> [f64; 3] {
+    let lo = if cm.fmin > 0.0 {
+        1.05 * cm.fmin
+    } else {
+        0.05 * magnitude
+    };
     let hi = if cm.fmax.is_finite() {
         0.95 * cm.fmax
     } else {
@@ -333,8 +337,11 @@ pub fn interior_force(rng: &mut Rng, cm: &ContactModel, magnitude: f64) -> [f64;
 }
 
 /// Stacked interior forces of all contacts.
-pub fn interior_forces(rng: &mut Rng, models: &[ContactModel], magnitude: f64) -> Vec<f64> {
-    models.iter().flat_map(|cm| interior_force(rng, cm, magnitude)).collect()
+pub fn interior_forces(rng: &mut SplitMix, models: &[ContactModel], magnitude: f64) -> Vec<f64> {
+    models
+        .iter()
+        .flat_map(|cm| interior_force(rng, cm, magnitude))
+        .collect()
 }
 
 /// `||a - b|| / max(||a||, ||b||, tiny)`.

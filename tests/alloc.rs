@@ -1,0 +1,301 @@
+//! The solve path allocates nothing after construction: `set_wrench`, `solve`, `forces`,
+//! `object_forces`, `set_contacts` / `set_grasp_matrix` (same count) and `reset_warm_start`, for
+//! both methods and both pyramids, on the report's grasp and on a 20-contact grasp with 64 faces.
+//!
+//! A counting global allocator (this file is its own test binary) counts the allocations of the
+//! measuring thread only: the harness's other threads allocate concurrently.
+
+mod common;
+use common::*;
+use graspforce::{Contact, FrictionModel, Method, Settings, Solver, Status};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+
+thread_local! {
+    /// Whether this thread is measuring, and what it counted (const-initialised `Cell`s: using
+    /// them never allocates).
+    static MEASURING: Cell<bool> = const { Cell::new(false) };
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+fn record() {
+    // `try_with`: the allocator may run while thread-locals are being torn down.
+    let _ = MEASURING.try_with(|m| {
+        if m.get() {
+            let _ = COUNT.try_with(|c| c.set(c.get() + 1));
+        }
+    });
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        record();
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        record();
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        record();
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // Freeing is heap traffic too: nothing allocated before the measurement may be dropped.
+        record();
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Heap operations (allocations, reallocations, frees) this thread performs inside `f`.
+fn heap_operations<R>(f: impl FnOnce() -> R) -> (usize, R) {
+    COUNT.with(|c| c.set(0));
+    MEASURING.with(|m| m.set(true));
+    let r = f();
+    MEASURING.with(|m| m.set(false));
+    (COUNT.with(|c| c.get()), r)
+}
+
+#[test]
+fn the_counter_counts() {
+    let (n, v) = heap_operations(|| {
+        let v: Vec<u8> = Vec::with_capacity(100);
+        std::hint::black_box(v)
+    });
+    assert_eq!(n, 1);
+    let (n, _) = heap_operations(move || drop(v));
+    assert_eq!(n, 1);
+    let (n, _) = heap_operations(|| std::hint::black_box(2 + 2));
+    assert_eq!(n, 0);
+}
+
+/// What one workload exercised, read after the measurement.
+#[derive(Default)]
+struct Tally {
+    optimal: usize,
+    infeasible: usize,
+    other: usize,
+}
+
+/// The measured workload: for each wrench, `set_wrench`, `solve`, `forces`, `object_forces`;
+/// every 7th wrench new geometry (alternating between two), every 11th a warm-start reset.
+/// Statuses are written into `statuses` (pre-sized) so that nothing is allocated to keep them.
+fn workload(
+    solver: &mut Solver,
+    geometry: &mut dyn FnMut(&mut Solver, usize),
+    wrenches: &[[f64; 6]],
+    buf: &mut [f64],
+    statuses: &mut [Status],
+) -> f64 {
+    let mut checksum = 0.0;
+    for (k, w) in wrenches.iter().enumerate() {
+        if k % 7 == 6 {
+            geometry(solver, k);
+        }
+        if k % 11 == 10 {
+            solver.reset_warm_start();
+        }
+        solver.set_wrench(w).unwrap();
+        let report = solver.solve();
+        statuses[k] = report.status;
+        if let Ok(f) = solver.forces() {
+            checksum += f[0];
+        }
+        if solver.object_forces(buf).is_ok() {
+            checksum += buf[0];
+        }
+    }
+    checksum
+}
+
+fn run_case(
+    name: &str,
+    mut solver: Solver,
+    geometry: &mut dyn FnMut(&mut Solver, usize),
+    wrenches: &[[f64; 6]],
+) -> Tally {
+    let mut buf = vec![0.0; 3 * solver.num_contacts()];
+    let mut statuses = vec![Status::NotSolved; wrenches.len()];
+    let (ops, checksum) = heap_operations(|| workload(&mut solver, geometry, wrenches, &mut buf, &mut statuses));
+    assert_eq!(ops, 0, "{name}: {ops} heap operations after construction");
+    let mut t = Tally::default();
+    for s in &statuses {
+        match s {
+            Status::Optimal => t.optimal += 1,
+            Status::Infeasible(_) => t.infeasible += 1,
+            _ => t.other += 1,
+        }
+    }
+    assert!(checksum.is_finite());
+    println!(
+        "{name}: {} solves, {} optimal, {} infeasible, {} other, 0 heap operations",
+        wrenches.len(),
+        t.optimal,
+        t.infeasible,
+        t.other
+    );
+    t
+}
+
+fn all_settings() -> Vec<Settings> {
+    let mut v = vec![];
+    for method in [Method::Exact, Method::DualGradient] {
+        for friction_model in [FrictionModel::OuterPyramid, FrictionModel::InnerPyramid] {
+            v.push(Settings {
+                method,
+                friction_model,
+                // Keeps the dual gradient's slow solves (and the test) short; a MaxIterations
+                // outcome is as good as any for counting allocations.
+                max_iterations: 20_000,
+                ..Settings::default()
+            });
+        }
+    }
+    v
+}
+
+/// The report's wrenches: Examples 1 and 2, the rotation of Example 3, and random ones (some of
+/// which the three contacts cannot balance).
+fn report_wrenches() -> Vec<[f64; 6]> {
+    let mut rng = SplitMix::new(7);
+    let mut v = vec![EX1, EX2];
+    for k in 0..50 {
+        let a = 2.0 * std::f64::consts::PI * k as f64 / 50.0;
+        v.push([a.cos(), a.sin(), 0.0, 0.0, 0.0, 0.0]);
+    }
+    while v.len() < 100 {
+        if v.len() % 5 == 0 {
+            // Beyond three contacts of fmax = REPORT_FMAX (at most 3 * 1.05 * REPORT_FMAX of force).
+            let d = rng.unit3();
+            v.push([500.0 * d[0], 500.0 * d[1], 500.0 * d[2], 0.0, 0.0, 0.0]);
+        } else {
+            v.push(std::array::from_fn(|_| rng.normal()));
+        }
+    }
+    v
+}
+
+/// Normal-force limit on the report's grasp, so that some wrenches are infeasible.
+const REPORT_FMAX: f64 = 100.0;
+
+fn moved(contacts: &[Contact], rng: &mut SplitMix, by: f64) -> Vec<Contact> {
+    contacts
+        .iter()
+        .map(|c| {
+            let (dp, dn) = (rng.unit3(), rng.unit3());
+            Contact {
+                position: std::array::from_fn(|k| c.position[k] + by * dp[k]),
+                normal: std::array::from_fn(|k| c.normal[k] + by * dn[k]),
+                ..*c
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn report_grasp_solves_without_allocating() {
+    let wrenches = report_wrenches();
+    let contacts = report_contacts().to_vec();
+    let alt = moved(&contacts, &mut SplitMix::new(11), 1e-3);
+    let g = report_grasp_matrix();
+    let mut g_alt = g.clone();
+    g_alt
+        .iter_mut()
+        .enumerate()
+        .for_each(|(i, x)| *x += 1e-4 * ((i % 5) as f64 - 2.0));
+    for settings in all_settings() {
+        let settings = Settings {
+            max_normal_force: REPORT_FMAX,
+            ..settings
+        };
+        // Geometry path, new contacts now and then.
+        let solver = Solver::new(&contacts, &settings).unwrap();
+        let mut geometry = |s: &mut Solver, k: usize| {
+            let c = if (k / 7) % 2 == 0 { &alt } else { &contacts };
+            s.set_contacts(c).unwrap();
+        };
+        let name = format!("report contacts, {:?}/{:?}", settings.method, settings.friction_model);
+        let t = run_case(&name, solver, &mut geometry, &wrenches);
+        assert!(
+            t.optimal >= 50 && t.infeasible >= 5,
+            "{name}: workload did not exercise both verdicts"
+        );
+        // Grasp-matrix path, new matrices now and then.
+        let solver = Solver::from_grasp_matrix(&g, &[0.3; 3], &settings).unwrap();
+        let mut geometry = |s: &mut Solver, k: usize| {
+            let m = if (k / 7) % 2 == 0 { &g_alt } else { &g };
+            s.set_grasp_matrix(m, &[0.3; 3]).unwrap();
+        };
+        let name = format!("report matrix, {:?}/{:?}", settings.method, settings.friction_model);
+        let t = run_case(&name, solver, &mut geometry, &wrenches);
+        assert!(
+            t.optimal >= 50 && t.infeasible >= 5,
+            "{name}: workload did not exercise both verdicts"
+        );
+    }
+}
+
+#[test]
+fn twenty_contacts_sixty_four_faces_solve_without_allocating() {
+    let mut rng = SplitMix::new(0x2064);
+    let object = Object::random(&mut rng);
+    let contacts = random_contacts(&mut rng, &object, 20, (0.3, 1.0));
+    let alt = moved(&contacts, &mut rng, 1e-3 * object.scale);
+    let g = grasp_matrix_of(&contacts);
+    // Wrenches balanced by interior forces (feasible), drifting smoothly as in a control loop,
+    // with every 10th one far too heavy for the normal-force limit (infeasible).
+    let models: Vec<ContactModel> = contacts
+        .iter()
+        .map(|c| ContactModel {
+            mu_face: face_mu(FrictionModel::InnerPyramid, c.friction, 64),
+            fmin: 0.0,
+            fmax: 10.0,
+        })
+        .collect();
+    let base = interior_forces(&mut rng, &models, 1.0);
+    let step = interior_forces(&mut rng, &models, 1.0);
+    let wrenches: Vec<[f64; 6]> = (0..100)
+        .map(|k| {
+            if k % 10 == 9 {
+                [1e4, 0.0, 0.0, 0.0, 0.0, 0.0]
+            } else {
+                let t = 0.5 + 0.5 * (k as f64 * 0.1).sin();
+                let f: Vec<f64> = base.iter().zip(&step).map(|(a, b)| a * (1.0 - t) + b * t).collect();
+                wrench_balanced_by(&g, &f)
+            }
+        })
+        .collect();
+    for settings in all_settings() {
+        let settings = Settings {
+            pyramid_faces: 64,
+            max_normal_force: 10.0,
+            // About 20 us per dual-gradient step at this size: a short budget and a looser eps keep
+            // the test quick while still reaching the stop test on most wrenches.
+            max_iterations: 5_000,
+            tolerance: 1e-2,
+            ..settings
+        };
+        let solver = Solver::new(&contacts, &settings).unwrap();
+        let mut geometry = |s: &mut Solver, k: usize| {
+            let c = if (k / 7) % 2 == 0 { &alt } else { &contacts };
+            s.set_contacts(c).unwrap();
+        };
+        let name = format!(
+            "20 contacts, m = 64, {:?}/{:?}",
+            settings.method, settings.friction_model
+        );
+        let t = run_case(&name, solver, &mut geometry, &wrenches);
+        assert!(t.infeasible >= 10, "{name}: the heavy wrenches must be infeasible");
+        assert!(t.optimal + t.other >= 90, "{name}");
+        if settings.method == Method::Exact {
+            assert_eq!(t.optimal, 90, "{name}: the exact method solves every feasible wrench");
+        } else {
+            assert!(t.optimal > 0 && t.other > 0, "{name}: both stop paths exercised");
+        }
+    }
+}
