@@ -178,6 +178,17 @@ impl GfSolver {
     }
 }
 
+/// Test hook (Rust only, not part of the C ABI): the Rust solver behind a handle, for checks
+/// that compare the two views.
+///
+/// # Safety
+/// `solver` must be a live handle, not used mutably while the reference lives.
+#[doc(hidden)]
+pub unsafe fn solver_of<'a>(solver: *const GfSolver) -> &'a Solver {
+    // SAFETY: as the caller promises.
+    unsafe { &(*solver).solver }
+}
+
 /// Test hook (Rust only, not part of the C ABI): the next call on `solver` panics inside its
 /// panic boundary, which must turn it into `GF_INTERNAL_ERROR` and keep the handle usable.
 #[doc(hidden)]

@@ -1,0 +1,131 @@
+//! Turns fuzzer bytes into grasp problems that are mostly sensible, sometimes hostile (NaN, inf,
+//! 1e308, zero vectors, degenerate counts), and checks every success independently of the
+//! library's own report.
+
+use graspforce::{Contact, FrictionModel, Method, Settings, Solver, Status};
+
+pub struct Bytes<'a>(pub &'a [u8]);
+
+impl Bytes<'_> {
+    pub fn byte(&mut self) -> u8 {
+        match self.0.split_first() {
+            Some((&b, rest)) => {
+                self.0 = rest;
+                b
+            }
+            None => 0,
+        }
+    }
+
+    /// Mostly a value in [-2, 2]; sometimes a special one.
+    pub fn f64(&mut self) -> f64 {
+        let sel = self.byte();
+        let raw = u16::from_le_bytes([self.byte(), self.byte()]);
+        let plain = raw as f64 / 16384.0 - 2.0;
+        match sel {
+            0..=219 => plain,
+            220 => f64::NAN,
+            221 => f64::INFINITY,
+            222 => f64::NEG_INFINITY,
+            223 => 0.0,
+            224 => 1e308,
+            225 => -1e308,
+            226 => 1e-308,
+            227 => plain * 1e9,
+            228 => plain * 1e-9,
+            229 => plain * 1e100,
+            _ => f64::from_bits(u64::from(raw) << 48 | u64::from(raw)),
+        }
+    }
+
+    pub fn vec3(&mut self) -> [f64; 3] {
+        [self.f64(), self.f64(), self.f64()]
+    }
+
+    pub fn contact(&mut self) -> Contact {
+        let position = self.vec3();
+        let normal = self.vec3();
+        let tangent = if self.byte() < 128 { [0.0; 3] } else { self.vec3() };
+        let friction = self.f64().abs() + if self.byte() < 250 { 0.05 } else { 0.0 };
+        Contact { position, normal, tangent, friction }
+    }
+
+    pub fn settings(&mut self) -> Settings {
+        let friction_model = match self.byte() % 3 {
+            0 => FrictionModel::OuterPyramid,
+            1 => FrictionModel::InnerPyramid,
+            _ => FrictionModel::ExactCone,
+        };
+        let method = if self.byte() % 4 == 0 { Method::DualGradient } else { Method::Exact };
+        let limits = self.byte();
+        Settings {
+            friction_model,
+            pyramid_faces: u32::from(self.byte() % 70),
+            method,
+            step_size: if self.byte() < 200 { 0.0 } else { self.f64() },
+            tolerance: 1e-6,
+            max_iterations: 1 + u32::from(self.byte()) * 8,
+            min_normal_force: if limits & 1 == 1 { self.f64().abs() } else { 0.0 },
+            max_normal_force: if limits & 2 == 2 { self.f64().abs() * 10.0 } else { f64::INFINITY },
+        }
+    }
+
+    pub fn wrench(&mut self) -> [f64; 6] {
+        std::array::from_fn(|_| self.f64())
+    }
+}
+
+/// The largest violation of the friction model of `settings`, every face scanned.
+fn model_violation(settings: &Settings, mu: &[f64], fmin: f64, fmax: f64, f: &[f64]) -> f64 {
+    let m = settings.pyramid_faces as usize;
+    let mut worst = 0.0f64;
+    for (i, &mu) in mu.iter().enumerate() {
+        let (fnormal, t1, t2) = (f[3 * i], f[3 * i + 1], f[3 * i + 2]);
+        let friction = match settings.friction_model {
+            FrictionModel::ExactCone => t1.hypot(t2) - mu * fnormal,
+            model => {
+                let mu_face = if model == FrictionModel::InnerPyramid { mu * (std::f64::consts::PI / m as f64).cos() } else { mu };
+                (0..m)
+                    .map(|k| {
+                        let th = 2.0 * std::f64::consts::PI * k as f64 / m as f64;
+                        th.cos() * t1 + th.sin() * t2 - mu_face * fnormal
+                    })
+                    .fold(f64::MIN, f64::max)
+            }
+        };
+        worst = worst.max(friction);
+        if fmin > 0.0 {
+            worst = worst.max(fmin - fnormal);
+        }
+        if fmax.is_finite() {
+            worst = worst.max(fnormal - fmax);
+        }
+    }
+    worst
+}
+
+/// Checks a solve's outcome: within its iteration limit, and every success balanced and inside
+/// the friction model (recomputed here, not read from the report).
+pub fn check(solver: &Solver, w: &[f64; 6], mu: &[f64], report: &graspforce::SolveReport) {
+    let s = solver.settings();
+    assert!(report.iterations <= s.max_iterations, "{report:?}");
+    if report.status != Status::Optimal {
+        return;
+    }
+    let f = solver.forces().expect("forces after success");
+    let g = solver.grasp_matrix();
+    let cols = f.len();
+    let residual: f64 = (0..6)
+        .map(|r| ((0..cols).map(|c| g[r + 6 * c] * f[c]).sum::<f64>() + w[r]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let scale = norm(w) + norm(g) * norm(f);
+    assert!(residual <= 1.01e-9 * scale, "equilibrium {residual:e} vs {scale:e}: {report:?}");
+    let violation = model_violation(s, mu, s.min_normal_force, s.max_normal_force, f);
+    let allowed = match s.method {
+        Method::Exact => 1.01e-9 * norm(f),
+        Method::DualGradient => 1.01 * s.tolerance / solver.dual_gradient_step().0,
+    };
+    assert!(violation <= allowed + 1e-15 * norm(f), "friction {violation:e} > {allowed:e}: {report:?}");
+}
