@@ -5,12 +5,15 @@
 //! exact optimum or with a Farkas certificate of infeasibility.
 //!
 //! The Hessian is the identity, so the method needs only `Q R = C_A`, a QR factorisation of the
-//! active constraint normals, updated by Givens rotations as constraints enter and leave. The
-//! constraints are never formed as a matrix: they are found in force space (O(1) per contact)
-//! and carried into h-space one row at a time.
+//! active constraint normals, updated by Givens rotations as constraints enter and leave. It
+//! keeps `B = N Q` instead of `Q`: the null-space basis rotated with the factorisation, in force
+//! space. Then a constraint of contact `i` has coordinates `Q^T c = -B_i^T a` (three rows of `B`,
+//! O(d)), the primal step `N z` is a combination of columns of `B` (O(n d)), and `h` is never
+//! needed: the method works on the forces themselves, where the most violated constraint is
+//! found in O(1) per contact.
 
 use crate::friction::Kind;
-use crate::linalg::{axpy, dot, givens, norm, rotate, two_columns};
+use crate::linalg::{axpy, givens, norm, rotate, two_columns};
 use crate::problem::{Problem, Worst};
 use crate::report::Status;
 
@@ -46,39 +49,39 @@ enum Step {
 /// State of the exact method, kept between solves for warm starts.
 #[derive(Clone, Debug)]
 pub(crate) struct ActiveSet {
-    cap: usize,
+    cols: usize,
     d: usize,
-    /// `Q` (`d x d`, leading dimension `d`).
-    q: Vec<f64>,
-    /// `R` (upper triangular, leading dimension `cap`).
+    /// `B = N Q` (`cols x d`, column-major).
+    b: Vec<f64>,
+    /// `R` (upper triangular, leading dimension `cols`).
     r: Vec<f64>,
     active: Vec<(usize, Kind)>,
     /// Multipliers of the active constraints (scaling of `1/2 ||h||^2`).
     u: Vec<f64>,
-    h: Vec<f64>,
-    np: Vec<f64>,
+    /// `Q^T c` of the constraint being added, then scratch for triangular solves.
     dv: Vec<f64>,
-    z: Vec<f64>,
+    /// Primal step in force space, `N z`.
+    zf: Vec<f64>,
     dir: Vec<f64>,
     g: Vec<f64>,
+    h: Vec<f64>,
     factored: bool,
 }
 
 impl ActiveSet {
     pub(crate) fn new(cols: usize) -> Self {
         ActiveSet {
-            cap: cols,
+            cols,
             d: 0,
-            q: vec![0.0; cols * cols],
+            b: vec![0.0; cols * cols],
             r: vec![0.0; cols * cols],
             active: Vec::with_capacity(cols),
             u: Vec::with_capacity(cols),
-            h: vec![0.0; cols],
-            np: vec![0.0; cols],
             dv: vec![0.0; cols],
-            z: vec![0.0; cols],
+            zf: vec![0.0; cols],
             dir: vec![0.0; cols],
             g: vec![0.0; cols],
+            h: vec![0.0; cols],
             factored: false,
         }
     }
@@ -100,15 +103,14 @@ impl ActiveSet {
             self.refactor(p);
         }
         let mut iterations = 0;
-        self.warm_start(p, &mut iterations);
-        p.force_from_h(&self.h, f);
+        self.warm_start(p, f, &mut iterations);
+        let termination = if p.friction.is_cone() {
+            CONE_TERMINATION
+        } else {
+            TERMINATION
+        };
         loop {
             let worst = p.worst(f);
-            let termination = if p.friction.is_cone() {
-                CONE_TERMINATION
-            } else {
-                TERMINATION
-            };
             if worst.value <= termination * norm(f) {
                 return self.finish(p, f, Status::Optimal, iterations);
             }
@@ -126,74 +128,79 @@ impl ActiveSet {
         }
     }
 
-    /// Loads `np = c = -N_i^T a` for a constraint and returns its norm.
-    fn load_normal(&mut self, p: &Problem, contact: usize, kind: Kind) -> f64 {
+    /// `dv = Q^T c = -B_i^T a` for a constraint of contact `i`; returns `(||c||, ||dv[q..]||)`:
+    /// the normal's length and its part outside the span of the `q` active normals.
+    fn load_dv(&mut self, p: &Problem, contact: usize, kind: Kind, q: usize) -> (f64, f64) {
         let (a, _) = p.row(contact, kind);
-        p.row_in_h(contact, &a, -1.0, &mut self.np);
-        norm(&self.np[..self.d])
-    }
-
-    /// `dv = Q^T np`; returns the norm of its part outside the active span.
-    fn load_dv(&mut self, q: usize) -> f64 {
-        let d = self.d;
-        for k in 0..d {
-            self.dv[k] = dot(&self.q[d * k..d * (k + 1)], &self.np[..d]);
+        let (cols, base) = (self.cols, 3 * contact);
+        for k in 0..self.d {
+            let col = &self.b[cols * k + base..cols * k + base + 3];
+            self.dv[k] = -(a[0] * col[0] + a[1] * col[1] + a[2] * col[2]);
         }
-        norm(&self.dv[q..d])
+        (norm(&self.dv[..self.d]), norm(&self.dv[q..self.d]))
     }
 
-    /// Appends the constraint whose `dv` is loaded as column `q` of `R`, rotating `Q`.
+    /// Appends the constraint whose `dv` is loaded as column `q` of `R`, rotating `B`.
     fn append(&mut self, q: usize) {
-        let d = self.d;
-        for k in (q + 1..d).rev() {
+        let cols = self.cols;
+        for k in (q + 1..self.d).rev() {
             let (c, s) = givens(self.dv[k - 1], self.dv[k]);
             self.dv[k - 1] = c * self.dv[k - 1] + s * self.dv[k];
             self.dv[k] = 0.0;
-            let (a, b) = two_columns(&mut self.q, d, k - 1, k);
-            rotate(c, s, a, b);
+            let (x, y) = two_columns(&mut self.b, cols, k - 1, k);
+            rotate(c, s, x, y);
         }
-        let cap = self.cap;
-        self.r[cap * q..cap * q + q + 1].copy_from_slice(&self.dv[..q + 1]);
+        self.r[cols * q..cols * q + q + 1].copy_from_slice(&self.dv[..q + 1]);
     }
 
     /// Removes active constraint `l`, restoring `R` to triangular form.
     fn remove(&mut self, l: usize) {
-        let (cap, d, q) = (self.cap, self.d, self.active.len());
+        let (cols, q) = (self.cols, self.active.len());
         self.active.remove(l);
         self.u.remove(l);
         for j in l..q - 1 {
-            let (dst, src) = two_columns(&mut self.r, cap, j, j + 1);
+            let (dst, src) = two_columns(&mut self.r, cols, j, j + 1);
             dst[..j + 2].copy_from_slice(&src[..j + 2]);
         }
         for k in l..q - 1 {
-            let (c, s) = givens(self.r[k + cap * k], self.r[k + 1 + cap * k]);
+            let (c, s) = givens(self.r[k + cols * k], self.r[k + 1 + cols * k]);
             for j in k..q - 1 {
-                let (x, y) = (self.r[k + cap * j], self.r[k + 1 + cap * j]);
-                self.r[k + cap * j] = c * x + s * y;
-                self.r[k + 1 + cap * j] = -s * x + c * y;
+                let (x, y) = (self.r[k + cols * j], self.r[k + 1 + cols * j]);
+                self.r[k + cols * j] = c * x + s * y;
+                self.r[k + 1 + cols * j] = -s * x + c * y;
             }
-            let (a, b) = two_columns(&mut self.q, d, k, k + 1);
-            rotate(c, s, a, b);
+            let (x, y) = two_columns(&mut self.b, cols, k, k + 1);
+            rotate(c, s, x, y);
         }
     }
 
     /// Solves `R x = dv[..q]` into `dir`.
     fn back_substitute(&mut self, q: usize) {
-        let cap = self.cap;
+        let cols = self.cols;
         for i in (0..q).rev() {
-            let s: f64 = (i + 1..q).map(|j| self.r[i + cap * j] * self.dir[j]).sum();
-            self.dir[i] = (self.dv[i] - s) / self.r[i + cap * i];
+            let s: f64 = (i + 1..q).map(|j| self.r[i + cols * j] * self.dir[j]).sum();
+            self.dir[i] = (self.dv[i] - s) / self.r[i + cols * i];
         }
     }
 
-    /// Rebuilds `Q R` from the labels of the active set (after a geometry change), dropping
+    /// `f = f_p + sum_k y_k B[:, k]` over the first `q` columns, `y = dv[..q]`.
+    fn forces_from_basis(&self, p: &Problem, q: usize, f: &mut [f64]) {
+        f.copy_from_slice(&p.fp);
+        for k in 0..q {
+            axpy(self.dv[k], &self.b[self.cols * k..self.cols * (k + 1)], f);
+        }
+    }
+
+    /// Rebuilds `B`, `R` from the labels of the active set (after a geometry change), dropping
     /// constraints that no longer exist or became dependent.
     fn refactor(&mut self, p: &Problem) {
-        self.d = p.null_dim();
-        let d = self.d;
-        self.q[..d * d].fill(0.0);
+        let (cols, d) = (self.cols, p.null_dim());
+        self.d = d;
+        let nt = p.nt();
         for k in 0..d {
-            self.q[k * d + k] = 1.0;
+            for c in 0..cols {
+                self.b[cols * k + c] = nt[k + d * c];
+            }
         }
         let mut keep = 0;
         for j in 0..self.active.len() {
@@ -201,8 +208,8 @@ impl ActiveSet {
             if !p.exists(i, kind) {
                 continue;
             }
-            let len = self.load_normal(p, i, kind);
-            if self.load_dv(keep) > DEPENDENT * len {
+            let (len, outside) = self.load_dv(p, i, kind, keep);
+            if outside > DEPENDENT * len {
                 self.append(keep);
                 self.active[keep] = (i, kind);
                 keep += 1;
@@ -217,8 +224,8 @@ impl ActiveSet {
     /// Computes the optimum of the equality-constrained problem on the active set, dropping
     /// constraints with negative multipliers until the start is dual feasible (the method's
     /// invariant). With an unchanged active set this is two triangular solves.
-    fn warm_start(&mut self, p: &Problem, iterations: &mut u32) {
-        let (d, cap) = (self.d, self.cap);
+    fn warm_start(&mut self, p: &Problem, f: &mut [f64], iterations: &mut u32) {
+        let cols = self.cols;
         loop {
             let q = self.active.len();
             for j in 0..q {
@@ -226,26 +233,23 @@ impl ActiveSet {
                 // d_j = a . fp_i - rhs, the report's b_j.
                 self.dv[j] = p.value(i, kind, &p.fp);
             }
+            // R^T y = d, then u = R^{-1} y.
             for i in 0..q {
-                let s: f64 = (0..i).map(|k| self.r[k + cap * i] * self.dv[k]).sum();
-                self.dv[i] = (self.dv[i] - s) / self.r[i + cap * i];
+                let s: f64 = (0..i).map(|k| self.r[k + cols * i] * self.dv[k]).sum();
+                self.dv[i] = (self.dv[i] - s) / self.r[i + cols * i];
             }
             self.back_substitute(q);
-            let worst = (0..q).fold(None, |best: Option<usize>, j| match best {
-                Some(b) if self.dir[b] <= self.dir[j] => Some(b),
-                _ if self.dir[j] < 0.0 => Some(j),
-                _ => best,
-            });
-            if let Some(l) = worst {
+            let most_negative = (0..q)
+                .filter(|&j| self.dir[j] < 0.0)
+                .min_by(|&a, &b| self.dir[a].total_cmp(&self.dir[b]));
+            if let Some(l) = most_negative {
                 self.remove(l);
                 *iterations += 1;
                 continue;
             }
             self.u.copy_from_slice(&self.dir[..q]);
-            self.h[..d].fill(0.0);
-            for k in 0..q {
-                axpy(self.dv[k], &self.q[d * k..d * (k + 1)], &mut self.h[..d]);
-            }
+            // h = Q_1 y, so f = f_p + N Q_1 y = f_p + B_1 y.
+            self.forces_from_basis(p, q, f);
             return;
         }
     }
@@ -253,16 +257,11 @@ impl ActiveSet {
     /// Step 2 of the method: moves towards satisfying `worst`, dropping blocking constraints,
     /// until it can be added. Ends infeasible when it can be neither added nor approached.
     fn add(&mut self, p: &Problem, f: &mut [f64], worst: Worst, iterations: &mut u32, limit: u32) -> Step {
-        let d = self.d;
-        let len = self.load_normal(p, worst.contact, worst.kind);
+        let cols = self.cols;
         let mut u_new = 0.0;
         loop {
             let q = self.active.len();
-            let outside = self.load_dv(q);
-            self.z[..d].fill(0.0);
-            for k in q..d {
-                axpy(self.dv[k], &self.q[d * k..d * (k + 1)], &mut self.z[..d]);
-            }
+            let (len, outside) = self.load_dv(p, worst.contact, worst.kind, q);
             self.back_substitute(q);
             let (t1, l) = (0..q)
                 .filter(|&j| self.dir[j] > 0.0)
@@ -284,8 +283,12 @@ impl ActiveSet {
             }
             u_new += t;
             if t2.is_finite() {
-                axpy(t, &self.z[..d], &mut self.h[..d]);
-                p.force_from_h(&self.h, f);
+                // f += t N z, z = Q_2 dv_2.
+                self.zf.fill(0.0);
+                for k in q..self.d {
+                    axpy(self.dv[k], &self.b[cols * k..cols * (k + 1)], &mut self.zf);
+                }
+                axpy(t, &self.zf, f);
             }
             if t2 <= t1 {
                 self.append(q);
@@ -302,8 +305,7 @@ impl ActiveSet {
 
     fn finish(&mut self, p: &Problem, f: &[f64], status: Status, iterations: u32) -> Outcome {
         // Stationarity h - sum u_j c_j = N^T (f - f_p + sum u_j a_j), in the report's scaling x2.
-        let cols = p.cols();
-        for c in 0..cols {
+        for c in 0..self.cols {
             self.g[c] = f[c] - p.fp[c];
         }
         let mut complementarity = 0.0f64;
@@ -312,8 +314,8 @@ impl ActiveSet {
             axpy(u, &a, &mut self.g[3 * i..3 * i + 3]);
             complementarity = complementarity.max(2.0 * u * p.value(i, kind, f).abs());
         }
-        p.project(&self.g[..cols], &mut self.z);
-        let stationarity = 2.0 * self.z[..self.d].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        p.project(&self.g, &mut self.h);
+        let stationarity = 2.0 * self.h[..self.d].iter().fold(0.0f64, |m, x| m.max(x.abs()));
         let dual = self.u.iter().fold(0.0f64, |m, &u| m.max(-u));
         Outcome {
             status,
