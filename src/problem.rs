@@ -210,17 +210,6 @@ impl Problem {
         }
     }
 
-    /// `out = scale * N_i^T a`: the row of a constraint of contact `i`, carried into h-space.
-    pub(crate) fn row_in_h(&self, i: usize, a: &[f64; 3], scale: f64, out: &mut [f64]) {
-        let d = self.null_dim();
-        let nt = self.nt();
-        out[..d].fill(0.0);
-        for (k, &ak) in a.iter().enumerate() {
-            let c = COMPONENTS * i + k;
-            axpy(scale * ak, &nt[d * c..d * (c + 1)], &mut out[..d]);
-        }
-    }
-
     /// The most violated constraint (per unit row norm) at forces `f`.
     pub(crate) fn worst(&self, f: &[f64]) -> Worst {
         let mut best = Worst {
