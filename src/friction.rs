@@ -80,7 +80,7 @@ impl Friction {
     /// tangent plane along the tangential force (any plane when that force is zero).
     fn worst_friction(&self, f: &[f64]) -> Kind {
         if self.cone {
-            let rho = f[1].hypot(f[2]);
+            let rho = tangential_norm(f);
             let (c, s) = if rho > 0.0 {
                 (f[1] / rho, f[2] / rho)
             } else {
@@ -112,12 +112,22 @@ impl Friction {
     }
 
     /// The face of largest value for the tangential force `(ft1, ft2)`: the one whose angle is
-    /// nearest `atan2(ft2, ft1)`. O(1), whatever `m`.
+    /// nearest `atan2(ft2, ft1)`. O(1), whatever `m`: a cheap angle (error < 1e-5 rad, below
+    /// half the face spacing for every `m <= 4096`) names a face to within one, and the exact
+    /// values of that face and its two neighbours decide.
     pub(crate) fn worst_face(&self, f: &[f64]) -> u32 {
-        let m = self.faces() as f64;
-        let phi = f[2].atan2(f[1]);
-        let k = (phi * m / (2.0 * PI)).round().rem_euclid(m);
-        (k as u32).min(self.faces() as u32 - 1)
+        let m = self.faces();
+        // In [-m/2, m/2]: one wrap-around step brings any neighbour into [0, m).
+        let k = (approx_atan2(f[2], f[1]) * (m as f64 / (2.0 * PI))).round() as isize;
+        let wrap = |j: isize| (if j < 0 { j + m as isize } else if j >= m as isize { j - m as isize } else { j }) as usize;
+        let tangential = |k: usize| self.cos[k] * f[1] + self.sin[k] * f[2];
+        let mut best = wrap(k);
+        for j in [wrap(k - 1), wrap(k + 1)] {
+            if tangential(j) > tangential(best) {
+                best = j;
+            }
+        }
+        best as u32
     }
 
     /// The constraint of this contact with the largest violation per unit row norm, with that
@@ -172,7 +182,33 @@ impl Friction {
 
 /// Violation `max(0, ||ft|| - mu fn)` of the true Coulomb cone.
 pub(crate) fn cone_violation(mu: f64, f: &[f64]) -> f64 {
-    (f[1].hypot(f[2]) - mu * f[0]).max(0.0)
+    (tangential_norm(f) - mu * f[0]).max(0.0)
+}
+
+/// `||(ft1, ft2)||`. Inputs are bounded by `MAX_MAGNITUDE`, so the squares cannot overflow and
+/// `hypot`'s scaling is not needed.
+fn tangential_norm(f: &[f64]) -> f64 {
+    (f[1] * f[1] + f[2] * f[2]).sqrt()
+}
+
+/// `atan2(y, x)` to within 1e-5 rad: octant reduction and an odd minimax polynomial for
+/// `atan` on `[0, 1]`. 0 for `(0, 0)`.
+fn approx_atan2(y: f64, x: f64) -> f64 {
+    let (ax, ay) = (x.abs(), y.abs());
+    let (lo, hi) = if ax < ay { (ax, ay) } else { (ay, ax) };
+    if hi == 0.0 {
+        return 0.0;
+    }
+    let a = lo / hi;
+    let s = a * a;
+    let mut r = a * (0.99997726 + s * (-0.33262347 + s * (0.19354346 + s * (-0.11643287 + s * (0.05265332 - s * 0.01172120)))));
+    if ay > ax {
+        r = PI / 2.0 - r;
+    }
+    if x < 0.0 {
+        r = PI - r;
+    }
+    if y < 0.0 { -r } else { r }
 }
 
 #[cfg(test)]
@@ -194,6 +230,20 @@ mod tests {
         let inner = Friction::new(FrictionModel::InnerPyramid, 4);
         let (a, _) = inner.row(Kind::Face(0), &LIM);
         assert!((a[0] + 0.3 * (PI / 4.0).cos()).abs() < 1e-16);
+    }
+
+    #[test]
+    fn approximate_angle_is_within_1e_minus_5() {
+        let mut worst = 0.0f64;
+        for step in 0..100_003 {
+            let phi = -PI + 2.0 * PI * step as f64 / 100_003.0;
+            let (y, x) = (3.0 * phi.sin(), 3.0 * phi.cos());
+            let mut err = (approx_atan2(y, x) - y.atan2(x)).abs();
+            err = err.min(2.0 * PI - err);
+            worst = worst.max(err);
+        }
+        assert!(worst < 1e-5, "{worst}");
+        assert_eq!(approx_atan2(0.0, 0.0), 0.0);
     }
 
     #[test]

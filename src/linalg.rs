@@ -21,7 +21,8 @@ pub(crate) fn givens(a: f64, b: f64) -> (f64, f64) {
     if b == 0.0 {
         return (1.0, 0.0);
     }
-    let r = a.hypot(b);
+    // The solvers' values are bounded by the input limit (1e100): squares cannot overflow.
+    let r = (a * a + b * b).sqrt();
     (a / r, b / r)
 }
 

@@ -1,0 +1,25 @@
+# The C++/Eigen harness (GoogleTest) and the header compile checks.
+find_package(GTest REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+include(GoogleTest)
+
+add_executable(graspforce_cpp_tests
+  vectors.cpp reference.cpp harness.cpp
+  test_cross_check.cpp test_c_api.cpp test_wrapper.cpp)
+target_link_libraries(graspforce_cpp_tests PRIVATE graspforce::graspforce Eigen3::Eigen GTest::gtest GTest::gtest_main)
+target_compile_definitions(graspforce_cpp_tests PRIVATE
+  GRASPFORCE_VECTORS="${PROJECT_SOURCE_DIR}/tests/data/vectors.txt")
+# Listing the tests runs the executable, which reads the vectors to name its cases.
+gtest_discover_tests(graspforce_cpp_tests NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60)
+
+# graspforce.h standalone and included twice as C99, C11 (where the ABI layout is also pinned)
+# and C++17; graspforce.hpp standalone and twice.
+add_executable(header_c99 header/header_c.c)
+add_executable(header_c11 header/header_c.c)
+set_target_properties(header_c11 PROPERTIES C_STANDARD 11)
+add_executable(header_only_cxx header/header_only_cxx.cpp)
+add_executable(header_cxx header/header_cxx.cpp)
+foreach(t header_c99 header_c11 header_only_cxx header_cxx)
+  target_link_libraries(${t} PRIVATE graspforce::graspforce)
+  add_test(NAME ${t} COMMAND ${t})
+endforeach()

@@ -1,0 +1,90 @@
+// An independent model of the problem in Eigen (DESIGN section 1), written from the documents,
+// not from the Rust code: contact frames, grasp matrix, friction rows, the SVD reduction
+// f = f_p + N h, and the exact optimum by enumeration of active sets (the report's section 3.2).
+#ifndef GRASPFORCE_CPP_TESTS_REFERENCE_HPP
+#define GRASPFORCE_CPP_TESTS_REFERENCE_HPP
+
+#include "graspforce.h"
+
+#include <Eigen/Dense>
+
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+namespace gftest {
+
+using Matrix = Eigen::MatrixXd;
+using Vec = Eigen::VectorXd;
+using Grasp = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+using Wrench = Eigen::Matrix<double, 6, 1>;
+
+/** Relative rank threshold of the reduction: the library's documented RANK_TOLERANCE. */
+constexpr double kRankTolerance = 1e-10;
+
+/**
+ * The frame [n t1 t2] (as columns) of a contact: n normalised; t1 the given tangent, or the
+ * object axis least aligned with n (lowest index on ties), made orthogonal to n; t2 = n x t1.
+ */
+Eigen::Matrix3d contact_frame(const GfContact& contact);
+
+/** G, 6 x 3n: column block i = [[n t1 t2]; [p x n, p x t1, p x t2]]. */
+Grasp grasp_matrix(const std::vector<GfContact>& contacts);
+
+/**
+ * The linear part of the friction model as rows A f <= c: per contact the m pyramid faces (none
+ * for the exact cone), then the normal-force limits.
+ */
+struct Constraints {
+  Matrix a;
+  Vec c;
+};
+
+/** Pyramid rows (outer: mu, inner: mu cos(pi/m)) and the options' normal-force limits. */
+Constraints friction_constraints(const std::vector<double>& friction, const GfOptions& options);
+
+/** Whether the options choose the exact (nonlinear) Coulomb cone. */
+bool is_cone(const GfOptions& options);
+
+/**
+ * Largest violation of the friction model at f (negative: strictly inside): a_j . f - c_j over
+ * the rows and, for the exact cone, ||ft_i|| - mu_i fn_i.
+ */
+double model_violation(const Constraints& con, const std::vector<double>& friction, const GfOptions& options,
+                       const Vec& f);
+
+/** The reduction of G f = -w: f = f_p + N h. */
+struct Reduction {
+  Eigen::Index rank = 0;
+  /** Orthonormal basis of null(G), 3n x (3n - rank). */
+  Matrix null_basis;
+  /** f_p = -G^+ w. */
+  Vec fp;
+  /** ||G f_p + w||: zero (to round-off) iff w lies in range(G). */
+  double range_residual = 0.0;
+};
+
+Reduction reduce(const Grasp& g, const Wrench& w);
+
+/** Whether w lies in range(G), with the same relative tolerance as the equilibrium checks. */
+bool in_range(const Grasp& g, const Wrench& w, const Reduction& red);
+
+/** Result of the enumeration. */
+struct Enumeration {
+  /** The optimum; empty when no active set gives a feasible KKT point (infeasible problem). */
+  std::optional<Vec> optimum;
+  std::size_t subsets = 0;
+  std::size_t candidates = 0;
+};
+
+/**
+ * Exact minimum of ||f||^2 subject to G f = -w and A f <= c: for every set S of at most
+ * d = 3n - rank(G) linearly independent rows, the equality-constrained minimiser with rows S tight
+ * is a candidate when it is feasible and its multipliers are nonnegative; the KKT point of this
+ * strictly convex problem is its optimum. Empty when the subsets would exceed max_subsets.
+ */
+std::optional<Enumeration> enumerate_optimum(const Reduction& red, const Constraints& con, std::size_t max_subsets);
+
+}  // namespace gftest
+
+#endif

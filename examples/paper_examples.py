@@ -1,0 +1,66 @@
+#!/usr/bin/env python3
+"""The report's Examples 1 and 2 through the ctypes binding (python/graspforce.py): the report's
+printed numbers beside both methods. Exits 1 on a mismatch.
+
+    GRASPFORCE_LIB=build/lib/libgraspforce.so python3 examples/paper_examples.py
+"""
+
+import math
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "python"))
+import graspforce as gf  # noqa: E402
+
+S3 = math.sqrt(3.0)
+# The report's grasp matrix (exact entries, DESIGN section 2), row by row; contact 3's frame is
+# the report's left-handed one, so the forces compare component by component.
+ROWS = [
+    [-S3 / 2, 0.5, 0, 1, 0, 0, -S3 / 2, 0.5, 0],
+    [-0.5, -S3 / 2, 0, 0, 1, 0, 0.5, S3 / 2, 0],
+    [0, 0, 1, 0, 0, 1, 0, 0, 1],
+    [0, 0, 1.5 * S3, 0, 0, 0, 0, 0, -1.5 * S3],
+    [0, 0, -0.5, 0, 0, 1, 0, 0, -0.5],
+    [2, -S3, 0, 0, -1, 0, -2, S3, 0],
+]
+GRASP = [ROWS[r][c] for c in range(9) for r in range(6)]
+
+EXAMPLES = [
+    # name, wrench, printed forces, printed norm, printed iterations, exact optimum
+    ("Example 1", [0, 0, -1, 0, 0, 0], [1.1108, 0.0891, 0.3333, 1.8348, 0.0, 0.3333, 1.1108, 0.0891, 0.3333],
+     2.4867, 730, 2.4872326232),
+    ("Example 2", [1, -2, 5, -4, 1, 2], [4.1229, -1.1030, -0.5635, 8.9113, -0.8877, -2.3333, 7.0107, 0.5643, -2.1031],
+     12.5725, 888, 12.5732000947),
+]
+
+METHODS = [
+    ("dual gradient", gf.options(method=gf.GF_METHOD_DUAL_GRADIENT, step_size=0.7, tolerance=1e-4)),
+    ("exact", gf.options()),
+]
+
+
+def main():
+    print(f"graspforce {gf.version()} through ctypes")
+    mismatches = 0
+    for name, wrench, printed, printed_norm, printed_iterations, optimum in EXAMPLES:
+        print(f"\n{name}: report ||f|| = {printed_norm}, {printed_iterations} iterations")
+        for method, opts in METHODS:
+            with gf.Solver.from_grasp_matrix(GRASP, [0.3] * 3, opts) as solver:
+                solver.set_wrench(wrench)
+                report = solver.solve()
+                forces = solver.forces()
+            print(f"  {method:14s} ||f|| = {report.force_norm:.10f}, {report.iterations} iterations, "
+                  f"||Gf+w|| = {report.equilibrium_residual:.1e}")
+            if method == "exact":
+                ok = abs(report.force_norm - optimum) <= 1e-9
+            else:
+                ok = max(abs(a - b) for a, b in zip(forces, printed)) <= 1.5e-3
+            if not ok:
+                print(f"MISMATCH: {name}, {method}")
+                mismatches += 1
+    print("\nall numbers agree" if mismatches == 0 else f"\n{mismatches} mismatch(es)")
+    return 1 if mismatches else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,193 @@
+/*
+ * graspforce.hpp: header-only C++17 RAII wrapper over the C API in graspforce.h.
+ *
+ * Ownership: graspforce::Solver owns one GfSolver handle and destroys it in its destructor. It is
+ * move-only; a moved-from Solver holds no handle, and every call on it throws graspforce::Error
+ * with GF_NULL_POINTER (destroying or assigning to it is fine).
+ *
+ * Errors: usage errors throw, outcomes are returned.
+ *  - graspforce::Error (a std::runtime_error carrying the GfStatus and the library's message from
+ *    gf_solver_last_error) is thrown for GF_INVALID_ARGUMENT, GF_NULL_POINTER,
+ *    GF_BUFFER_TOO_SMALL and GF_INTERNAL_ERROR: bad inputs, wrong buffer sizes, library bugs.
+ *  - solve() returns the GfReport whatever the solve's outcome; report.status says GF_OK,
+ *    GF_INFEASIBLE, GF_MAX_ITERATIONS, GF_DIVERGED or GF_NUMERICAL_ERROR. forces(out, len)
+ *    returns the status of what it read (GF_OK, GF_MAX_ITERATIONS, GF_DIVERGED, GF_NOT_SOLVED).
+ *  Why: a wrench the grasp cannot hold is an expected event in a controller, to be handled on the
+ *  spot, not unwound; and a real-time loop that passes valid arguments never reaches a throw, so
+ *  it never allocates. The convenience forces() returning a std::vector has no other channel and
+ *  throws for every status but GF_OK.
+ *
+ * Eigen: matrices cross as pointer + size, so they map without copies, e.g.
+ *     std::vector<double> g = solver.grasp_matrix();   // 6 x num_forces(), column-major
+ *     Eigen::Map<const Eigen::Matrix<double, 6, Eigen::Dynamic>> G(g.data(), 6, solver.num_forces());
+ *     Eigen::VectorXd f(solver.num_forces());
+ *     solver.forces(f.data(), static_cast<std::size_t>(f.size()));
+ *
+ * Real time: set_wrench(), solve() and forces(out, len) allocate nothing (gf_* guarantees).
+ * Threads: as GfSolver, one thread at a time per Solver; distinct Solvers are independent.
+ */
+
+#ifndef GRASPFORCE_HPP
+#define GRASPFORCE_HPP
+
+#include "graspforce.h"
+
+#include <array>
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace graspforce {
+
+/** A failed call: the GfStatus and the library's message. */
+class Error : public std::runtime_error {
+ public:
+  Error(GfStatus status, const std::string& message) : std::runtime_error(message), status_(status) {}
+
+  GfStatus status() const noexcept { return status_; }
+
+ private:
+  GfStatus status_;
+};
+
+namespace detail {
+
+[[noreturn]] inline void raise(GfStatus status, const GfSolver* solver) {
+  // A NULL handle's failure is recorded in the calling thread's slot, read with NULL as well.
+  throw Error(status, gf_solver_last_error(solver));
+}
+
+/** Throws for every status but GF_OK. */
+inline void require_ok(GfStatus status, const GfSolver* solver) {
+  if (status != GF_OK) {
+    raise(status, solver);
+  }
+}
+
+/** Throws for usage errors, returns outcome statuses (see the header comment). */
+inline GfStatus outcome(GfStatus status, const GfSolver* solver) {
+  switch (status) {
+    case GF_INVALID_ARGUMENT:
+    case GF_NULL_POINTER:
+    case GF_BUFFER_TOO_SMALL:
+    case GF_INTERNAL_ERROR:
+      raise(status, solver);
+    default:
+      return status;
+  }
+}
+
+}  // namespace detail
+
+/** A minimum-force grasp solver for a fixed number of contacts (see GfSolver). */
+class Solver {
+ public:
+  /** Force components per contact: [fn, ft1, ft2]. */
+  static constexpr std::size_t kComponents = 3;
+
+  /** A solver for contacts given by their geometry; the wrench starts at zero. */
+  Solver(const GfContact* contacts, std::size_t num_contacts, const GfOptions& options = gf_options_default())
+      : num_contacts_(num_contacts) {
+    detail::require_ok(gf_solver_create(contacts, num_contacts, &options, &handle_), nullptr);
+  }
+
+  explicit Solver(const std::vector<GfContact>& contacts, const GfOptions& options = gf_options_default())
+      : Solver(contacts.data(), contacts.size(), options) {}
+
+  /** A solver for a raw 6 x 3n column-major grasp matrix and n friction coefficients. */
+  static Solver from_grasp_matrix(const double* grasp_matrix, std::size_t num_contacts, const double* friction,
+                                  const GfOptions& options = gf_options_default()) {
+    GfSolver* handle = nullptr;
+    detail::require_ok(gf_solver_create_from_grasp_matrix(grasp_matrix, num_contacts, friction, &options, &handle),
+                       nullptr);
+    return Solver(handle, num_contacts);
+  }
+
+  ~Solver() { gf_solver_destroy(handle_); }
+
+  Solver(Solver&& other) noexcept
+      : handle_(std::exchange(other.handle_, nullptr)), num_contacts_(std::exchange(other.num_contacts_, 0)) {}
+
+  Solver& operator=(Solver&& other) noexcept {
+    if (this != &other) {
+      gf_solver_destroy(handle_);
+      handle_ = std::exchange(other.handle_, nullptr);
+      num_contacts_ = std::exchange(other.num_contacts_, 0);
+    }
+    return *this;
+  }
+
+  Solver(const Solver&) = delete;
+  Solver& operator=(const Solver&) = delete;
+
+  std::size_t num_contacts() const noexcept { return num_contacts_; }
+  /** Length of the force vector: kComponents * num_contacts(). */
+  std::size_t num_forces() const noexcept { return kComponents * num_contacts_; }
+  /** Values of the grasp matrix: 6 * num_forces(). */
+  std::size_t grasp_matrix_size() const noexcept { return 6 * num_forces(); }
+
+  /** New geometry, same contact count; keeps the warm start. */
+  void set_contacts(const GfContact* contacts, std::size_t num_contacts) {
+    detail::require_ok(gf_solver_set_contacts(handle_, contacts, num_contacts), handle_);
+  }
+
+  void set_contacts(const std::vector<GfContact>& contacts) { set_contacts(contacts.data(), contacts.size()); }
+
+  /** The external wrench [fx fy fz tx ty tz] to balance: 6 values. */
+  void set_wrench(const double* wrench) { detail::require_ok(gf_solver_set_wrench(handle_, wrench), handle_); }
+
+  void set_wrench(const std::array<double, 6>& wrench) { set_wrench(wrench.data()); }
+
+  /** Solves, warm-started; the report's status tells the outcome (throws only for usage errors). */
+  GfReport solve() {
+    GfReport report{};
+    detail::outcome(gf_solver_solve(handle_, &report), handle_);
+    return report;
+  }
+
+  /** Forgets the warm start: the next solve starts from lambda = 0, as the report does. */
+  void reset_warm_start() { detail::require_ok(gf_solver_reset_warm_start(handle_), handle_); }
+
+  /**
+   * Writes the held local forces into out[0 .. num_forces()) without allocating and returns
+   * their status: GF_OK (optimal), GF_MAX_ITERATIONS / GF_DIVERGED (last iterate), or
+   * GF_NOT_SOLVED (nothing written). Throws GF_BUFFER_TOO_SMALL if len < num_forces().
+   */
+  GfStatus forces(double* out, std::size_t len) const {
+    return detail::outcome(gf_solver_forces(handle_, out, len), handle_);
+  }
+
+  /** The optimal local forces; throws unless the last solve returned GF_OK. */
+  std::vector<double> forces() const {
+    std::vector<double> out(num_forces());
+    detail::require_ok(gf_solver_forces(handle_, out.data(), out.size()), handle_);
+    return out;
+  }
+
+  /** Writes the 6 x num_forces() column-major grasp matrix into out (len >= grasp_matrix_size()). */
+  void grasp_matrix(double* out, std::size_t len) const {
+    detail::require_ok(gf_solver_grasp_matrix(handle_, out, len), handle_);
+  }
+
+  std::vector<double> grasp_matrix() const {
+    std::vector<double> out(grasp_matrix_size());
+    grasp_matrix(out.data(), out.size());
+    return out;
+  }
+
+  /** The C handle, for the functions this wrapper does not cover; still owned by this Solver. */
+  GfSolver* handle() noexcept { return handle_; }
+  const GfSolver* handle() const noexcept { return handle_; }
+
+ private:
+  Solver(GfSolver* handle, std::size_t num_contacts) noexcept : handle_(handle), num_contacts_(num_contacts) {}
+
+  GfSolver* handle_ = nullptr;
+  std::size_t num_contacts_ = 0;
+};
+
+}  // namespace graspforce
+
+#endif /* GRASPFORCE_HPP */

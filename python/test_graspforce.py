@@ -1,0 +1,185 @@
+"""The C API through ctypes (python/graspforce.py): the report's examples, error statuses, struct
+layouts, and the shared test vectors. Standard library only:
+
+    GRASPFORCE_LIB=build/lib/libgraspforce.so python3 -m unittest -v test_graspforce   (in python/)
+"""
+
+import ctypes
+import math
+import unittest
+from pathlib import Path
+
+import graspforce as gf
+
+VECTORS = Path(__file__).resolve().parent.parent / "tests" / "data" / "vectors.txt"
+S3 = math.sqrt(3.0)
+EX1 = [0.0, 0.0, -1.0, 0.0, 0.0, 0.0]
+EX2 = [1.0, -2.0, 5.0, -4.0, 1.0, 2.0]
+
+
+def report_contacts():
+    return [
+        gf.contact((0.5, 1.5 * S3, 0.0), (-S3 / 2, -0.5, 0.0), (0.5, -S3 / 2, 0.0), 0.3),
+        gf.contact((-1.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), 0.3),
+        gf.contact((0.5, -1.5 * S3, 0.0), (-S3 / 2, 0.5, 0.0), (0.5, S3 / 2, 0.0), 0.3),
+    ]
+
+
+def solved(wrench, opts=None):
+    solver = gf.Solver.from_contacts(report_contacts(), opts)
+    solver.set_wrench(wrench)
+    return solver, solver.solve()
+
+
+class ReportExamples(unittest.TestCase):
+    def test_exact_method_finds_the_pyramid_optima(self):
+        for wrench, optimum in ((EX1, 2.4872326232), (EX2, 12.5732000947)):
+            solver, report = solved(wrench)
+            self.assertEqual(report.status, gf.GF_OK)
+            self.assertAlmostEqual(report.force_norm, optimum, delta=1e-9)
+            forces = solver.forces()
+            self.assertAlmostEqual(math.sqrt(sum(x * x for x in forces)), report.force_norm, delta=1e-12)
+
+    def test_dual_gradient_reproduces_the_printed_norms(self):
+        opts = gf.options(method=gf.GF_METHOD_DUAL_GRADIENT, step_size=0.7, tolerance=1e-4)
+        for wrench, printed in ((EX1, 2.4867), (EX2, 12.5725)):
+            _, report = solved(wrench, opts)
+            self.assertEqual(report.status, gf.GF_OK)
+            self.assertAlmostEqual(report.force_norm, printed, delta=1.5e-3)
+
+
+class Errors(unittest.TestCase):
+    def test_invalid_geometry_and_options_raise_with_status_and_message(self):
+        contacts = report_contacts()
+        contacts[1].normal = gf._Vec3(0.0, 0.0, 0.0)
+        with self.assertRaises(gf.GraspforceError) as caught:
+            gf.Solver.from_contacts(contacts)
+        self.assertEqual(caught.exception.status, gf.GF_INVALID_ARGUMENT)
+        self.assertIn("contact 1", str(caught.exception))
+        for field, value in (("friction_model", 7), ("method", 2), ("pyramid_faces", 2)):
+            with self.assertRaises(gf.GraspforceError) as caught:
+                gf.Solver.from_contacts(report_contacts(), gf.options(**{field: value}))
+            self.assertEqual(caught.exception.status, gf.GF_INVALID_ARGUMENT, field)
+
+    def test_raw_calls_return_the_documented_statuses(self):
+        out = (ctypes.c_double * 9)()
+        self.assertEqual(gf.lib.gf_solver_forces(None, out, 9), gf.GF_NULL_POINTER)
+        self.assertEqual(gf.lib.gf_solver_set_wrench(None, None), gf.GF_NULL_POINTER)
+        solver = gf.Solver.from_contacts(report_contacts())
+        self.assertEqual(gf.lib.gf_solver_forces(solver._handle, out, 9), gf.GF_NOT_SOLVED)
+        solver.set_wrench(EX1)
+        solver.solve()
+        self.assertEqual(gf.lib.gf_solver_forces(solver._handle, out, 8), gf.GF_BUFFER_TOO_SMALL)
+        self.assertEqual(gf.lib.gf_solver_forces(solver._handle, out, 9), gf.GF_OK)
+        solver.close()
+
+    def test_infeasible_is_a_report_status_and_forces_raise_not_solved(self):
+        solver, report = solved([0.0, 0.0, 100.0, 0.0, 0.0, 0.0], gf.options(max_normal_force=10.0))
+        self.assertEqual(report.status, gf.GF_INFEASIBLE)
+        with self.assertRaises(gf.GraspforceError) as caught:
+            solver.forces()
+        self.assertEqual(caught.exception.status, gf.GF_NOT_SOLVED)
+        solver.set_wrench(EX1)
+        self.assertEqual(solver.solve().status, gf.GF_OK, "the handle recovers")
+
+    def test_status_strings_and_version(self):
+        for unknown in (10, 1000, 2**32 - 1):
+            self.assertEqual(gf.status_string(unknown), "unknown status")
+        self.assertEqual(gf.status_string(gf.GF_OK), "ok")
+        self.assertEqual(gf.version(), "0.1.0")
+
+
+class Layout(unittest.TestCase):
+    """The Structures mirror the C structs; the same offsets are pinned by _Static_assert in
+    cpp_tests/header/header_c.c (compiled as C11)."""
+
+    def test_sizes_and_offsets(self):
+        self.assertEqual(ctypes.sizeof(gf.GfContact), 80)
+        self.assertEqual(ctypes.sizeof(gf.GfOptions), 56)
+        self.assertEqual(gf.GfOptions.step_size.offset, 16)
+        self.assertEqual(gf.GfOptions.max_iterations.offset, 32)
+        self.assertEqual(gf.GfOptions.max_normal_force.offset, 48)
+        self.assertEqual(ctypes.sizeof(gf.GfReport), 56)
+        self.assertEqual(gf.GfReport.force_norm.offset, 8)
+        self.assertEqual(gf.GfReport.active_constraints.offset, 48)
+
+    def test_defaults_cross_by_value(self):
+        o = gf.lib.gf_options_default()
+        self.assertEqual((o.friction_model, o.pyramid_faces, o.method), (0, 12, 0))
+        self.assertEqual((o.tolerance, o.max_iterations), (1e-4, 100000))
+        self.assertTrue(math.isinf(o.max_normal_force))
+
+
+def load_vectors(path=VECTORS):
+    """The shared vectors as dicts (format in the file's header)."""
+    lines = [l.split() for l in path.read_text().splitlines()]
+    lines = iter([t for t in lines if t and not t[0].startswith("#")])
+    cases = []
+    for tokens in lines:
+        case = {"name": tokens[1], "limits": None, "norm": None}
+        for t in lines:
+            key = t[0]
+            if key == "contacts":
+                case["contacts"] = [[float(x) for x in next(lines)] for _ in range(int(t[1]))]
+            elif key == "grasp_matrix":
+                rows = [[float(x) for x in next(lines)] for _ in range(6)]
+                case["grasp_matrix"] = [rows[r][c] for c in range(len(rows[0])) for r in range(6)]
+                case["friction"] = [float(x) for x in next(lines)[1:]]
+            elif key == "options":
+                case["options"] = [int(x) for x in t[1:]]
+            elif key == "normal_limits":
+                case["limits"] = [float(x) for x in t[1:]]
+            elif key == "wrench":
+                case["wrench"] = [float(x) for x in t[1:]]
+            elif key == "expect":
+                case["feasible"] = t[1] == "feasible"
+            elif key == "expect_norm" and t[1] != "-":
+                case["norm"] = (float(t[1]), float(t[2]))
+            elif key == "end":
+                break
+        cases.append(case)
+    return cases
+
+
+def vector_solver(case):
+    model, faces, method = case["options"]
+    opts = gf.options(friction_model=model, pyramid_faces=faces, method=method)
+    if case["limits"]:
+        opts.min_normal_force, opts.max_normal_force = case["limits"]
+    if "contacts" in case:
+        contacts = [gf.contact(c[0:3], c[3:6], c[6:9], c[9]) for c in case["contacts"]]
+        return gf.Solver.from_contacts(contacts, opts)
+    return gf.Solver.from_grasp_matrix(case["grasp_matrix"], case["friction"], opts)
+
+
+class SharedVectors(unittest.TestCase):
+    def test_every_vector_gets_its_verdict_norm_and_equilibrium(self):
+        cases = load_vectors()
+        self.assertGreaterEqual(len(cases), 40)
+        for case in cases:
+            with self.subTest(case["name"]):
+                with vector_solver(case) as solver:
+                    solver.set_wrench(case["wrench"])
+                    report = solver.solve()
+                    if not case["feasible"]:
+                        self.assertEqual(report.status, gf.GF_INFEASIBLE)
+                        continue
+                    self.assertEqual(report.status, gf.GF_OK, gf.status_string(report.status))
+                    self.check_solution(case, solver, report)
+
+    def check_solution(self, case, solver, report):
+        f = solver.forces()
+        g = solver.grasp_matrix()
+        cols = len(f)
+        residual = [sum(g[r + 6 * c] * f[c] for c in range(cols)) + case["wrench"][r] for r in range(6)]
+        w_norm = math.sqrt(sum(x * x for x in case["wrench"]))
+        self.assertLessEqual(math.sqrt(sum(x * x for x in residual)), 1e-9 * (w_norm + report.force_norm))
+        evaluation = solver.evaluate(f)
+        self.assertLessEqual(evaluation.model_violation, 1e-9 * report.force_norm)
+        if case["norm"]:
+            want, tolerance = case["norm"]
+            self.assertAlmostEqual(report.force_norm, want, delta=tolerance)
+
+
+if __name__ == "__main__":
+    unittest.main()

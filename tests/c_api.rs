@@ -1,0 +1,112 @@
+//! The C ABI as a C compiler sees it: `include/graspforce.h` compiled with
+//! `-Wall -Wextra -Wpedantic -Werror` as C99 and as C++17, alone and included twice, and a C
+//! program (`tests/c/smoke.c`) linked against the cdylib cargo built for these tests and run.
+//! Linux only: it relies on the soname that build.rs sets.
+#![cfg(target_os = "linux")]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A scratch directory of this test binary (`CARGO_TARGET_TMPDIR` is per target directory).
+fn scratch(name: &str) -> PathBuf {
+    let dir = PathBuf::from(env!("CARGO_TARGET_TMPDIR")).join("c_api").join(name);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// The C (or C++) compiler cc picks for this host (honouring CC / CXX), warnings as errors.
+fn compiler(cpp: bool, std: &str) -> Command {
+    let host = format!("{}-unknown-linux-gnu", std::env::consts::ARCH);
+    let tool = cc::Build::new()
+        .cpp(cpp)
+        .target(&host)
+        .host(&host)
+        .opt_level(0)
+        .debug(false)
+        .cargo_metadata(false)
+        .cargo_warnings(false)
+        .emit_rerun_if_env_changed(false)
+        .std(std)
+        .warnings(true)
+        .extra_warnings(true)
+        .flag("-Wpedantic")
+        .warnings_into_errors(true)
+        .include(root().join("include"))
+        .get_compiler();
+    // The tool's arguments carry the flags above: -std, -I, -Wall -Wextra -Wpedantic -Werror.
+    tool.to_command()
+}
+
+fn run(mut cmd: Command) -> String {
+    let out = cmd.output().unwrap_or_else(|e| panic!("{cmd:?}: {e}"));
+    let text = String::from_utf8_lossy(&out.stdout).into_owned() + &String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{cmd:?} failed:\n{text}");
+    text
+}
+
+/// The cdylib of this build's profile, `target/<profile>/libgraspforce.so`. Cargo builds only the
+/// rlib for integration tests, so this runs `cargo build --lib` for the same profile and target
+/// directory (the test binary lives in `target/<profile>/deps/`); it is a no-op when fresh.
+fn cdylib() -> PathBuf {
+    let exe = std::env::current_exe().unwrap();
+    let profile_dir = exe.parent().and_then(Path::parent).unwrap();
+    let profile = match profile_dir.file_name().and_then(|n| n.to_str()) {
+        Some("debug") => "dev",
+        Some(other) => other,
+        None => panic!("unexpected test binary location {}", exe.display()),
+    };
+    let mut build = Command::new(env!("CARGO"));
+    build
+        .args(["build", "--lib", "--profile", profile, "--target-dir"])
+        .arg(profile_dir.parent().unwrap())
+        .arg("--manifest-path")
+        .arg(root().join("Cargo.toml"));
+    run(build);
+    profile_dir.join("libgraspforce.so")
+}
+
+#[test]
+fn header_compiles_alone_and_twice_as_c99_and_cxx17() {
+    let dir = scratch("header");
+    let header = root().join("include/graspforce.h");
+    let twice = root().join("tests/c/header_twice.c");
+    for (cpp, std, lang) in [(false, "c99", "c"), (true, "c++17", "c++")] {
+        let mut alone = compiler(cpp, std);
+        alone.args(["-x", lang, "-fsyntax-only"]).arg(&header);
+        run(alone);
+        let mut both = compiler(cpp, std);
+        both.args(["-x", lang, "-c"])
+            .arg(&twice)
+            .arg("-o")
+            .arg(dir.join(format!("twice_{lang}.o")));
+        run(both);
+    }
+}
+
+#[test]
+fn c_program_links_against_the_cdylib_and_solves_example_1() {
+    let dir = scratch("smoke");
+    // The executable records the soname (libgraspforce.so.0); cargo writes only libgraspforce.so.
+    let soname = dir.join("libgraspforce.so.0");
+    let _ = std::fs::remove_file(&soname);
+    std::os::unix::fs::symlink(cdylib(), &soname).unwrap();
+    let exe = dir.join("smoke");
+    let mut build = compiler(false, "c99");
+    build
+        .arg(root().join("tests/c/smoke.c"))
+        .arg(&soname)
+        .arg("-lm")
+        .arg("-o")
+        .arg(&exe);
+    run(build);
+
+    let mut smoke = Command::new(&exe);
+    smoke.env("LD_LIBRARY_PATH", &dir);
+    let out = run(smoke);
+    assert!(!out.contains("FAILED"), "{out}");
+    assert!(out.contains("ex1 norm 2.4872326232"), "{out}");
+}
