@@ -154,12 +154,15 @@ impl DualGradient {
                 break Status::MaxIterations;
             }
             if iterations % WINDOW == 0 {
-                if unstable && delta > 2.0 * window_delta {
+                // Above the stability limit, iterates that stop settling either grow or, held by
+                // the projection, oscillate for ever: both mean the step is too large.
+                let settling = delta < 0.5 * window_delta;
+                if unstable && !settling {
                     break Status::Diverged;
                 }
                 // A multiplier step that stops shrinking is the signature of an unbounded dual
                 // (an infeasible wrench): confirm once with the exact method's certificate.
-                if delta >= 0.5 * window_delta && !feasibility_checked {
+                if !settling && !feasibility_checked {
                     feasibility_checked = true;
                     let check = exact.solve(p, &mut self.scratch, settings.max_iterations);
                     if let Status::Infeasible(why) = check.status {
