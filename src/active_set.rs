@@ -305,18 +305,24 @@ impl ActiveSet {
 
     fn finish(&mut self, p: &Problem, f: &[f64], status: Status, iterations: u32) -> Outcome {
         // Stationarity h - sum u_j c_j = N^T (f - f_p + sum u_j a_j), in the report's scaling x2.
-        for c in 0..self.cols {
-            self.g[c] = f[c] - p.fp[c];
+        for ((g, &fc), &pc) in self.g.iter_mut().zip(f).zip(&p.fp) {
+            *g = fc - pc;
         }
-        let mut complementarity = 0.0f64;
+        let (mut complementarity, mut dual) = (0.0f64, 0.0f64);
         for (&(i, kind), &u) in self.active.iter().zip(&self.u) {
-            let (a, _) = p.row(i, kind);
-            axpy(u, &a, &mut self.g[3 * i..3 * i + 3]);
-            complementarity = complementarity.max(2.0 * u * p.value(i, kind, f).abs());
+            let (a, rhs) = p.row(i, kind);
+            let g = &mut self.g[3 * i..3 * i + 3];
+            let fi = &f[3 * i..3 * i + 3];
+            let mut value = -rhs;
+            for k in 0..3 {
+                g[k] += u * a[k];
+                value += a[k] * fi[k];
+            }
+            complementarity = complementarity.max(2.0 * u * value.abs());
+            dual = dual.max(-u);
         }
         p.project(&self.g, &mut self.h);
         let stationarity = 2.0 * self.h[..self.d].iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        let dual = self.u.iter().fold(0.0f64, |m, &u| m.max(-u));
         Outcome {
             status,
             iterations,

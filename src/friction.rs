@@ -118,8 +118,19 @@ impl Friction {
     pub(crate) fn worst_face(&self, f: &[f64]) -> u32 {
         let m = self.faces();
         // In [-m/2, m/2]: one wrap-around step brings any neighbour into [0, m).
-        let k = (approx_atan2(f[2], f[1]) * (m as f64 / (2.0 * PI))).round() as isize;
-        let wrap = |j: isize| (if j < 0 { j + m as isize } else if j >= m as isize { j - m as isize } else { j }) as usize;
+        let x = approx_atan2(f[2], f[1]) * (m as f64 / (2.0 * PI));
+        // Rounding half away from zero by a truncating cast: `f64::round` is a library call on
+        // baseline x86-64, and the neighbour check below absorbs any tie.
+        let k = (x + 0.5f64.copysign(x)) as isize;
+        let wrap = |j: isize| {
+            (if j < 0 {
+                j + m as isize
+            } else if j >= m as isize {
+                j - m as isize
+            } else {
+                j
+            }) as usize
+        };
         let tangential = |k: usize| self.cos[k] * f[1] + self.sin[k] * f[2];
         let mut best = wrap(k);
         for j in [wrap(k - 1), wrap(k + 1)] {
@@ -201,7 +212,8 @@ fn approx_atan2(y: f64, x: f64) -> f64 {
     }
     let a = lo / hi;
     let s = a * a;
-    let mut r = a * (0.99997726 + s * (-0.33262347 + s * (0.19354346 + s * (-0.11643287 + s * (0.05265332 - s * 0.01172120)))));
+    let mut r =
+        a * (0.99997726 + s * (-0.33262347 + s * (0.19354346 + s * (-0.11643287 + s * (0.05265332 - s * 0.01172120)))));
     if ay > ax {
         r = PI / 2.0 - r;
     }

@@ -191,21 +191,23 @@ impl Problem {
 
     /// `f = f_p + N h`.
     pub(crate) fn force_from_h(&self, h: &[f64], f: &mut [f64]) {
+        f.copy_from_slice(&self.fp);
         let d = self.null_dim();
-        let nt = self.nt();
-        for (c, fc) in f.iter_mut().enumerate() {
-            *fc = self.fp[c] + dot(&nt[d * c..d * (c + 1)], &h[..d]);
+        if d > 0 {
+            for (fc, col) in f.iter_mut().zip(self.nt().chunks_exact(d)) {
+                *fc += dot(col, &h[..d]);
+            }
         }
     }
 
     /// `h = N^T g` for a force-space vector `g`.
     pub(crate) fn project(&self, g: &[f64], h: &mut [f64]) {
         let d = self.null_dim();
-        let nt = self.nt();
-        h[..d].fill(0.0);
-        for (c, &gc) in g.iter().enumerate() {
-            if gc != 0.0 {
-                axpy(gc, &nt[d * c..d * (c + 1)], &mut h[..d]);
+        let h = &mut h[..d];
+        h.fill(0.0);
+        if d > 0 {
+            for (col, &gc) in self.nt().chunks_exact(d).zip(g) {
+                axpy(gc, col, h);
             }
         }
     }
@@ -241,15 +243,16 @@ impl Problem {
 
     /// Norm, equilibrium residual and friction violations of `f`.
     pub(crate) fn assess(&self, f: &[f64]) -> Assessment {
-        let residual: f64 = (0..6)
-            .map(|r| {
-                let gf: f64 = (0..self.cols()).map(|c| self.g[r + 6 * c] * f[c]).sum();
-                (gf + self.w[r]).powi(2)
-            })
-            .sum();
+        // G f + w, a column of G at a time (contiguous).
+        let mut r = self.w;
+        for (col, &fc) in self.g.chunks_exact(6).zip(f) {
+            for k in 0..6 {
+                r[k] += col[k] * fc;
+            }
+        }
         let mut a = Assessment {
             force_norm: norm(f),
-            equilibrium_residual: residual.sqrt(),
+            equilibrium_residual: norm(&r),
             ..Assessment::default()
         };
         for (i, lim) in self.limits.iter().enumerate() {

@@ -106,12 +106,9 @@ impl Reduction {
     /// Writes `f_p = -G^+ w` and returns the part of the (row-scaled) wrench outside the range of
     /// the grasp matrix, relative to the wrench: 0 when the grasp can balance it.
     pub(crate) fn particular(&self, w: &[f64; 6], fp: &mut [f64]) -> f64 {
-        let cols = self.cols;
         fp.fill(0.0);
-        for (k, wk) in w.iter().enumerate() {
-            for c in 0..cols {
-                fp[c] += self.pinv[c + cols * k] * wk;
-            }
+        for (col, &wk) in self.pinv.chunks_exact(self.cols).zip(w) {
+            crate::linalg::axpy(wk, col, fp);
         }
         let dw: [f64; 6] = std::array::from_fn(|k| w[k] * self.row_scale(k));
         let outside: f64 = (0..6)
