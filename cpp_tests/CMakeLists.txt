@@ -23,3 +23,13 @@ foreach(t header_c99 header_c11 header_only_cxx header_cxx)
   target_link_libraries(${t} PRIVATE graspforce::graspforce)
   add_test(NAME ${t} COMMAND ${t})
 endforeach()
+
+# The C API's steady state under valgrind: as many allocations for 1000 control ticks as for 10.
+add_executable(steady_state steady_state.c)
+target_link_libraries(steady_state PRIVATE graspforce::graspforce m)
+find_program(VALGRIND valgrind)
+if(VALGRIND AND NOT GRASPFORCE_SANITIZE)
+  add_test(NAME valgrind_heap_steady_state
+           COMMAND ${CMAKE_COMMAND} -D VALGRIND=${VALGRIND} -D PROGRAM=$<TARGET_FILE:steady_state>
+                   -P ${PROJECT_SOURCE_DIR}/cmake/heap_steady_state.cmake)
+endif()

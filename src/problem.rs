@@ -78,10 +78,6 @@ impl Problem {
         self.n
     }
 
-    pub(crate) fn cols(&self) -> usize {
-        COMPONENTS * self.n
-    }
-
     fn check_count(&self, n: usize) -> Result<(), Error> {
         if n == self.n {
             Ok(())
