@@ -104,7 +104,10 @@ fn friction_too_low_for_a_planar_grasp_is_infeasible() {
 #[test]
 fn far_oversized_step_that_only_oscillates_is_also_diverged() {
     // 25 times the stability limit: the projection keeps the iterates bounded, they never settle.
-    let mut s = report_solver(&Settings { step_size: 100.0, ..Settings::report() });
+    let mut s = report_solver(&Settings {
+        step_size: 100.0,
+        ..Settings::report()
+    });
     s.set_wrench(&EX1).unwrap();
     let r = s.solve();
     assert_eq!(r.status, Status::Diverged, "{r:?}");
