@@ -12,6 +12,7 @@
 //! needed: the method works on the forces themselves, where the most violated constraint is
 //! found in O(1) per contact.
 
+use crate::cone_newton::ConeNewton;
 use crate::friction::Kind;
 use crate::linalg::{axpy, givens, norm, rotate, two_columns};
 use crate::problem::{Problem, Worst};
@@ -24,7 +25,16 @@ const TERMINATION: f64 = 1e-13;
 /// The same for the exact cone, whose tangent planes converge on the optimum: a violation `v`
 /// leaves neighbouring planes `sqrt(8 v / mu)` apart in angle, so this keeps the active normals
 /// well conditioned (`~1e5`) while staying far below the acceptance tolerance.
-const CONE_TERMINATION: f64 = 1e-12;
+pub(crate) const CONE_TERMINATION: f64 = 1e-12;
+
+/// Below this violation (relative to `||f||`) the cutting planes have found which contacts sit on
+/// their cones, and the Newton polish takes over (once per solve). Measured (instruction counts,
+/// random grasps of 3 to 10 contacts): 1e-3 beats 1e-2 (wrong active sets) and 1e-4 (more planes).
+const CONE_HANDOFF: f64 = 1e-3;
+
+/// The polish pays only while its dense steps (`O(k d^2)`) are small: up to this null-space
+/// dimension (about 10 contacts). At 20 contacts the cutting planes alone are cheaper.
+const POLISH_MAX_DIM: usize = 24;
 
 /// A constraint whose normal has less than this fraction of its length outside the span of the
 /// active normals counts as linearly dependent on them.
@@ -65,6 +75,7 @@ pub(crate) struct ActiveSet {
     dir: Vec<f64>,
     g: Vec<f64>,
     h: Vec<f64>,
+    newton: ConeNewton,
     factored: bool,
 }
 
@@ -82,6 +93,7 @@ impl ActiveSet {
             dir: vec![0.0; cols],
             g: vec![0.0; cols],
             h: vec![0.0; cols],
+            newton: ConeNewton::new(cols),
             factored: false,
         }
     }
@@ -104,15 +116,26 @@ impl ActiveSet {
         }
         let mut iterations = 0;
         self.warm_start(p, f, &mut iterations);
-        let termination = if p.friction.is_cone() {
-            CONE_TERMINATION
-        } else {
-            TERMINATION
-        };
+        let cone = p.friction.is_cone();
+        let termination = if cone { CONE_TERMINATION } else { TERMINATION };
+        let mut polish = cone && self.d <= POLISH_MAX_DIM;
         loop {
             let worst = p.worst(f);
             if worst.value <= termination * norm(f) {
                 return self.finish(p, f, Status::Optimal, iterations);
+            }
+            if polish && worst.value <= CONE_HANDOFF * norm(f) {
+                polish = false;
+                if let Some(done) = self.newton.polish(p, &self.active, &self.u, f) {
+                    f.copy_from_slice(&self.newton.f);
+                    let iterations = iterations + done.steps;
+                    return Outcome {
+                        status: Status::Optimal,
+                        iterations,
+                        kkt: done.kkt,
+                        active: done.active,
+                    };
+                }
             }
             if iterations >= max_iterations {
                 return self.finish(p, f, Status::MaxIterations, iterations);

@@ -147,6 +147,42 @@ pub(crate) fn max_symmetric_eigenvalue(a: &mut [f64], n: usize) -> f64 {
     (0..n).map(|i| a[i + n * i]).fold(f64::NEG_INFINITY, f64::max)
 }
 
+/// In-place Cholesky factorisation `A = L L^T` of the symmetric `n x n` matrix `a` (lower
+/// triangle used and overwritten by `L`). `false` if `A` is not numerically positive definite.
+pub(crate) fn cholesky(a: &mut [f64], n: usize) -> bool {
+    for j in 0..n {
+        let mut diag = a[j + n * j];
+        for k in 0..j {
+            diag -= a[j + n * k] * a[j + n * k];
+        }
+        if !(diag > 0.0) {
+            return false;
+        }
+        let l = diag.sqrt();
+        a[j + n * j] = l;
+        for i in j + 1..n {
+            let mut v = a[i + n * j];
+            for k in 0..j {
+                v -= a[i + n * k] * a[j + n * k];
+            }
+            a[i + n * j] = v / l;
+        }
+    }
+    true
+}
+
+/// Solves `L L^T x = b` in place with the factor from [`cholesky`].
+pub(crate) fn cholesky_solve(l: &[f64], n: usize, b: &mut [f64]) {
+    for i in 0..n {
+        let s: f64 = (0..i).map(|k| l[i + n * k] * b[k]).sum();
+        b[i] = (b[i] - s) / l[i + n * i];
+    }
+    for i in (0..n).rev() {
+        let s: f64 = (i + 1..n).map(|k| l[k + n * i] * b[k]).sum();
+        b[i] = (b[i] - s) / l[i + n * i];
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -199,6 +235,18 @@ mod tests {
         assert!((max_symmetric_eigenvalue(&mut a, 2) - 3.0).abs() < 1e-14);
         let mut d = vec![5.0, 0.0, 0.0, -1.0];
         assert_eq!(max_symmetric_eigenvalue(&mut d, 2), 5.0);
+    }
+
+    #[test]
+    fn cholesky_solves_and_refuses_indefinite() {
+        let mut a = vec![4.0, 2.0, 2.0, 3.0];
+        assert!(cholesky(&mut a, 2));
+        let mut b = [2.0, 1.0];
+        cholesky_solve(&a, 2, &mut b);
+        // [[4,2],[2,3]] x = [2,1] -> x = [0.5, 0]
+        assert!((b[0] - 0.5).abs() < 1e-15 && b[1].abs() < 1e-15);
+        let mut bad = vec![1.0, 2.0, 2.0, 1.0];
+        assert!(!cholesky(&mut bad, 2));
     }
 
     #[test]

@@ -1,0 +1,300 @@
+//! Newton polish for the exact cone. The cutting-plane active-set method converges on the
+//! cone's optimum only linearly (each tangent plane halves the angular error), so once it has
+//! identified which contacts sit on their cones, Newton's method on the KKT system of
+//!
+//! `min ||h||^2  s.t.  ||ft_i(h)|| - mu_i fn_i(h) = 0 (contacts on the cone), l_j(h) = 0 (active limits)`
+//!
+//! converges quadratically. Its answer is accepted only if it is a KKT point of the whole
+//! problem — non-negative multipliers, every other contact inside its cone and limits — which by
+//! convexity makes it the global optimum; otherwise the cutting planes simply continue.
+//!
+//! The Hessian of the Lagrangian is `2I + sum_i (lambda_i / rho_i) p_i p_i^T` (the cone's
+//! curvature is rank one: `p_i` is the tangential direction orthogonal to the force), so each
+//! step is a Cholesky factorisation of size `d` and one of the size of the active set.
+
+use crate::friction::Kind;
+use crate::linalg::{axpy, cholesky, cholesky_solve, dot, norm};
+use crate::problem::Problem;
+
+/// At most this many Newton steps; from a good start it needs three or four.
+const MAX_STEPS: u32 = 8;
+
+/// Newton stops when the KKT residual is below this fraction of `||f||`.
+const CONVERGED: f64 = 1e-14;
+
+/// A multiplier above `-NEGATIVE * ||f||` counts as non-negative (round-off).
+const NEGATIVE: f64 = 1e-12;
+
+/// A contact with active cone planes whose force is below this fraction of `||f||` sits at its
+/// cone's apex, where the cone is not smooth: it is held at zero force instead.
+const APEX: f64 = 1e-6;
+
+/// One equality of the Newton system.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Row {
+    /// Contact on its cone's smooth surface: `||ft|| - mu fn = 0`.
+    Cone(usize),
+    /// Component `k` of a contact at its cone's apex: `f_ik = 0`. Its three multipliers `nu`
+    /// must satisfy `-nu` in the dual cone, `mu ||nu_t|| <= -nu_n`.
+    Apex(usize, usize),
+    /// An active normal-force limit.
+    Limit(usize, Kind),
+}
+
+/// What a successful polish reports.
+pub(crate) struct Polished {
+    pub steps: u32,
+    pub kkt: f64,
+    pub active: u32,
+}
+
+/// Buffers of the polish, sized once for `cols = 3n` force components.
+#[derive(Clone, Debug)]
+pub(crate) struct ConeNewton {
+    rows: Vec<Row>,
+    lambda: Vec<f64>,
+    next: Vec<f64>,
+    value: Vec<f64>,
+    /// Constraint gradients in h-space, one column of length `d` per row.
+    jac: Vec<f64>,
+    /// `H^{-1} J^T`, same layout.
+    x: Vec<f64>,
+    curvature: Vec<f64>,
+    hess: Vec<f64>,
+    schur: Vec<f64>,
+    h: Vec<f64>,
+    y: Vec<f64>,
+    scratch: Vec<f64>,
+    /// The polished forces, valid after a successful polish.
+    pub(crate) f: Vec<f64>,
+}
+
+impl ConeNewton {
+    pub(crate) fn new(cols: usize) -> Self {
+        ConeNewton {
+            rows: Vec::with_capacity(cols),
+            lambda: vec![0.0; cols],
+            next: vec![0.0; cols],
+            value: vec![0.0; cols],
+            jac: vec![0.0; cols * cols],
+            x: vec![0.0; cols * cols],
+            curvature: vec![0.0; cols * cols],
+            hess: vec![0.0; cols * cols],
+            schur: vec![0.0; cols * cols],
+            h: vec![0.0; cols],
+            y: vec![0.0; cols],
+            scratch: vec![0.0; cols],
+            f: vec![0.0; cols],
+        }
+    }
+
+    /// Polishes the forces `f` of the active-set method, whose active constraints and
+    /// multipliers (scaling `1/2 ||h||^2`) are `active`, `u`. `Some` only for a verified optimum,
+    /// then held in `self.f`.
+    pub(crate) fn polish(&mut self, p: &Problem, active: &[(usize, Kind)], u: &[f64], f: &[f64]) -> Option<Polished> {
+        self.gather(p, active, u, f);
+        let d = p.null_dim();
+        for (s, (&fc, &pc)) in self.scratch.iter_mut().zip(f.iter().zip(&p.fp)) {
+            *s = fc - pc;
+        }
+        p.project(&self.scratch, &mut self.h);
+        for steps in 0..=MAX_STEPS {
+            p.force_from_h(&self.h, &mut self.f);
+            let scale = norm(&self.f);
+            let residual = self.linearise(p)?;
+            if residual <= CONVERGED * scale {
+                return self.verify(p, steps, residual, scale);
+            }
+            if steps == MAX_STEPS || !self.step(p) {
+                return None;
+            }
+        }
+        None
+    }
+
+    /// One row per contact with a positive multiplier on its cone planes (multipliers summed),
+    /// three per contact at its apex, one per active limit; multipliers in the report's scaling
+    /// (`2u`, for the apex rows `sum 2u a`, the planes' combined force-space multiplier).
+    fn gather(&mut self, p: &Problem, active: &[(usize, Kind)], u: &[f64], f: &[f64]) {
+        self.rows.clear();
+        let scale = norm(f);
+        for (&(i, kind), &uj) in active.iter().zip(u) {
+            if uj <= 0.0 {
+                continue;
+            }
+            let at_apex = norm(&f[3 * i..3 * i + 3]) <= APEX * scale;
+            match kind {
+                Kind::ConePlane { .. } if at_apex => {
+                    let (a, _) = p.row(i, kind);
+                    for (k, ak) in a.iter().enumerate() {
+                        self.accumulate(Row::Apex(i, k), 2.0 * uj * ak);
+                    }
+                }
+                Kind::ConePlane { .. } => self.accumulate(Row::Cone(i), 2.0 * uj),
+                other => self.accumulate(Row::Limit(i, other), 2.0 * uj),
+            }
+        }
+    }
+
+    /// Adds `lambda` to the multiplier of `row`, creating the row if new.
+    fn accumulate(&mut self, row: Row, lambda: f64) {
+        match self.rows.iter().position(|&r| r == row) {
+            Some(r) => self.lambda[r] += lambda,
+            None => {
+                self.lambda[self.rows.len()] = lambda;
+                self.rows.push(row);
+            }
+        }
+    }
+
+    /// Values, h-space gradients and curvature directions of the rows at `self.f`; returns the
+    /// KKT residual `max(||2h + J^T lambda||_inf, max |g|)`, or `None` at a cone's apex.
+    fn linearise(&mut self, p: &Problem) -> Option<f64> {
+        let d = p.null_dim();
+        let nt = p.nt();
+        for c in 0..d {
+            self.scratch[c] = 2.0 * self.h[c];
+        }
+        let mut worst = 0.0f64;
+        for (r, &row) in self.rows.iter().enumerate() {
+            let (i, a, value, perp) = match row {
+                Row::Cone(i) => {
+                    let fi = &self.f[3 * i..3 * i + 3];
+                    let rho = (fi[1] * fi[1] + fi[2] * fi[2]).sqrt();
+                    if !(rho > 0.0) {
+                        return None;
+                    }
+                    let (c, s) = (fi[1] / rho, fi[2] / rho);
+                    let mu = p.limits[i].mu;
+                    (
+                        i,
+                        [-mu, c, s],
+                        rho - mu * fi[0],
+                        Some(([0.0, -s, c], self.lambda[r] / rho)),
+                    )
+                }
+                Row::Apex(i, k) => {
+                    let mut a = [0.0; 3];
+                    a[k] = 1.0;
+                    (i, a, self.f[3 * i + k], None)
+                }
+                Row::Limit(i, kind) => {
+                    let (a, _) = p.row(i, kind);
+                    (i, a, p.value(i, kind, &self.f), None)
+                }
+            };
+            self.value[r] = value;
+            worst = worst.max(value.abs());
+            combine(nt, d, i, &a, &mut self.jac[d * r..d * (r + 1)]);
+            axpy(self.lambda[r], &self.jac[d * r..d * (r + 1)], &mut self.scratch[..d]);
+            let col = &mut self.curvature[d * r..d * (r + 1)];
+            match perp {
+                Some((v, weight)) => {
+                    combine(nt, d, i, &v, col);
+                    col.iter_mut().for_each(|x| *x *= weight.max(0.0).sqrt());
+                }
+                None => col.fill(0.0),
+            }
+        }
+        let stationarity = self.scratch[..d].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        Some(worst.max(stationarity))
+    }
+
+    /// One Newton step: `H dh + J^T lambda' = -2h`, `J dh = -g`, through the Schur complement.
+    fn step(&mut self, p: &Problem) -> bool {
+        let d = p.null_dim();
+        let k = self.rows.len();
+        if !self.dual_feasible(p, 0.0) {
+            return false;
+        }
+        let hess = &mut self.hess[..d * d];
+        hess.fill(0.0);
+        for c in 0..d {
+            hess[c + d * c] = 2.0;
+        }
+        for r in 0..k {
+            let v = &self.curvature[d * r..d * (r + 1)];
+            for b in 0..d {
+                for a in b..d {
+                    hess[a + d * b] += v[a] * v[b];
+                }
+            }
+        }
+        if !cholesky(hess, d) {
+            return false;
+        }
+        for r in 0..k {
+            self.x[d * r..d * (r + 1)].copy_from_slice(&self.jac[d * r..d * (r + 1)]);
+            cholesky_solve(hess, d, &mut self.x[d * r..d * (r + 1)]);
+        }
+        for c in 0..d {
+            self.y[c] = 2.0 * self.h[c];
+        }
+        cholesky_solve(hess, d, &mut self.y[..d]);
+        let schur = &mut self.schur[..k * k];
+        for a in 0..k {
+            for b in 0..=a {
+                schur[a + k * b] = dot(&self.jac[d * a..d * (a + 1)], &self.x[d * b..d * (b + 1)]);
+            }
+            self.next[a] = self.value[a] - dot(&self.jac[d * a..d * (a + 1)], &self.y[..d]);
+        }
+        if !cholesky(schur, k) {
+            return false;
+        }
+        cholesky_solve(schur, k, &mut self.next[..k]);
+        axpy(-1.0, &self.y[..d], &mut self.h[..d]);
+        for r in 0..k {
+            axpy(-self.next[r], &self.x[d * r..d * (r + 1)], &mut self.h[..d]);
+        }
+        self.lambda[..k].copy_from_slice(&self.next[..k]);
+        true
+    }
+
+    /// Multipliers of inequalities non-negative, those of apex contacts in the dual cone, within
+    /// `slack`.
+    fn dual_feasible(&self, p: &Problem, slack: f64) -> bool {
+        self.rows
+            .iter()
+            .zip(&self.lambda)
+            .enumerate()
+            .all(|(r, (&row, &l))| match row {
+                Row::Cone(_) | Row::Limit(..) => l >= -slack,
+                Row::Apex(i, 0) => {
+                    let nu = &self.lambda[r..r + 3];
+                    debug_assert!(self.rows[r + 2] == Row::Apex(i, 2));
+                    let mu = p.limits[i].mu;
+                    mu * (nu[1] * nu[1] + nu[2] * nu[2]).sqrt() <= -nu[0] + slack
+                }
+                Row::Apex(..) => true,
+            })
+    }
+
+    /// Accepts a converged point only if it is a KKT point of the whole problem.
+    fn verify(&self, p: &Problem, steps: u32, residual: f64, scale: f64) -> Option<Polished> {
+        let k = self.rows.len();
+        if !self.dual_feasible(p, NEGATIVE * scale) {
+            return None;
+        }
+        let a = p.assess(&self.f);
+        if a.model_violation > crate::active_set::CONE_TERMINATION * scale {
+            return None;
+        }
+        let complementarity = (0..k)
+            .map(|r| (self.lambda[r] * self.value[r]).abs())
+            .fold(0.0, f64::max);
+        Some(Polished {
+            steps,
+            kkt: residual.max(complementarity),
+            active: self.lambda[..k].iter().filter(|&&l| l > 0.0).count() as u32,
+        })
+    }
+}
+
+/// `out = N_i^T a`: a force-space row of contact `i` carried into h-space.
+fn combine(nt: &[f64], d: usize, i: usize, a: &[f64; 3], out: &mut [f64]) {
+    out.fill(0.0);
+    for (k, &ak) in a.iter().enumerate() {
+        let c = 3 * i + k;
+        axpy(ak, &nt[d * c..d * (c + 1)], out);
+    }
+}
