@@ -93,7 +93,6 @@ impl ConeNewton {
     /// then held in `self.f`.
     pub(crate) fn polish(&mut self, p: &Problem, active: &[(usize, Kind)], u: &[f64], f: &[f64]) -> Option<Polished> {
         self.gather(p, active, u, f);
-        let d = p.null_dim();
         for (s, (&fc, &pc)) in self.scratch.iter_mut().zip(f.iter().zip(&p.fp)) {
             *s = fc - pc;
         }
@@ -161,7 +160,7 @@ impl ConeNewton {
                 Row::Cone(i) => {
                     let fi = &self.f[3 * i..3 * i + 3];
                     let rho = (fi[1] * fi[1] + fi[2] * fi[2]).sqrt();
-                    if !(rho > 0.0) {
+                    if rho.is_nan() || rho <= 0.0 {
                         return None;
                     }
                     let (c, s) = (fi[1] / rho, fi[2] / rho);

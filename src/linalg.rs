@@ -155,7 +155,7 @@ pub(crate) fn cholesky(a: &mut [f64], n: usize) -> bool {
         for k in 0..j {
             diag -= a[j + n * k] * a[j + n * k];
         }
-        if !(diag > 0.0) {
+        if diag.is_nan() || diag <= 0.0 {
             return false;
         }
         let l = diag.sqrt();
