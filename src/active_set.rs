@@ -126,7 +126,8 @@ impl ActiveSet {
             }
             if polish && worst.value <= CONE_HANDOFF * norm(f) {
                 polish = false;
-                if let Some(done) = self.newton.polish(p, &self.active, &self.u, f) {
+                let budget = max_iterations.saturating_sub(iterations);
+                if let Some(done) = self.newton.polish(p, &self.active, &self.u, f, budget) {
                     f.copy_from_slice(&self.newton.f);
                     let iterations = iterations + done.steps;
                     return Outcome {

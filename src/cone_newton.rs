@@ -89,22 +89,30 @@ impl ConeNewton {
     }
 
     /// Polishes the forces `f` of the active-set method, whose active constraints and
-    /// multipliers (scaling `1/2 ||h||^2`) are `active`, `u`. `Some` only for a verified optimum,
-    /// then held in `self.f`.
-    pub(crate) fn polish(&mut self, p: &Problem, active: &[(usize, Kind)], u: &[f64], f: &[f64]) -> Option<Polished> {
+    /// multipliers (scaling `1/2 ||h||^2`) are `active`, `u`, in at most `budget` steps. `Some`
+    /// only for a verified optimum, then held in `self.f`.
+    pub(crate) fn polish(
+        &mut self,
+        p: &Problem,
+        active: &[(usize, Kind)],
+        u: &[f64],
+        f: &[f64],
+        budget: u32,
+    ) -> Option<Polished> {
+        let max_steps = budget.min(MAX_STEPS);
         self.gather(p, active, u, f);
         for (s, (&fc, &pc)) in self.scratch.iter_mut().zip(f.iter().zip(&p.fp)) {
             *s = fc - pc;
         }
         p.project(&self.scratch, &mut self.h);
-        for steps in 0..=MAX_STEPS {
+        for steps in 0..=max_steps {
             p.force_from_h(&self.h, &mut self.f);
             let scale = norm(&self.f);
             let residual = self.linearise(p)?;
             if residual <= CONVERGED * scale {
                 return self.verify(p, steps, residual, scale);
             }
-            if steps == MAX_STEPS || !self.step(p) {
+            if steps == max_steps || !self.step(p) {
                 return None;
             }
         }

@@ -290,3 +290,28 @@ fn warm_started_sequence_with_exact_zeros_matches_cold_solves() {
         assert!(max_abs_diff(warm.forces().unwrap(), cold.forces().unwrap()) < 1e-10);
     }
 }
+
+/// Regression (found by the fuzzer): the cone's Newton steps count as iterations and must stay
+/// within the limit.
+#[test]
+fn every_method_stays_within_its_iteration_limit() {
+    for model in [
+        FrictionModel::OuterPyramid,
+        FrictionModel::InnerPyramid,
+        FrictionModel::ExactCone,
+    ] {
+        for limit in 1..40 {
+            let mut s = report_solver(&Settings {
+                friction_model: model,
+                max_iterations: limit,
+                ..Settings::default()
+            });
+            for w in [EX1, EX2] {
+                s.set_wrench(&w).unwrap();
+                let r = s.solve();
+                assert!(r.iterations <= limit, "{model:?} limit {limit}: {r:?}");
+                assert!(matches!(r.status, Status::Optimal | Status::MaxIterations), "{r:?}");
+            }
+        }
+    }
+}
