@@ -15,7 +15,7 @@
 use crate::cone_newton::ConeNewton;
 use crate::friction::Kind;
 use crate::linalg::{axpy, givens, norm, rotate, two_columns};
-use crate::problem::{Problem, Worst};
+use crate::problem::{Problem, Scan, Worst};
 use crate::report::Status;
 
 /// The method stops when no constraint is violated by more than this fraction of `||f||` (per
@@ -48,6 +48,17 @@ pub(crate) struct Outcome {
     /// Stationarity and complementarity part of the KKT residual (report's scaling).
     pub kkt: f64,
     pub active: u32,
+    /// A scan of the final forces, when the method made one (saves the report a second pass).
+    pub scan: Option<Scan>,
+}
+
+impl Outcome {
+    fn with_scan(self, scan: Scan) -> Self {
+        Outcome {
+            scan: Some(scan),
+            ..self
+        }
+    }
 }
 
 enum Step {
@@ -120,9 +131,10 @@ impl ActiveSet {
         let termination = if cone { CONE_TERMINATION } else { TERMINATION };
         let mut polish = cone && self.d <= POLISH_MAX_DIM;
         loop {
-            let worst = p.worst(f);
+            let scan = p.scan(f);
+            let worst = scan.worst;
             if worst.value <= termination * norm(f) {
-                return self.finish(p, f, Status::Optimal, iterations);
+                return self.finish(p, f, Status::Optimal, iterations).with_scan(scan);
             }
             if polish && worst.value <= CONE_HANDOFF * norm(f) {
                 polish = false;
@@ -135,11 +147,12 @@ impl ActiveSet {
                         iterations,
                         kkt: done.kkt,
                         active: done.active,
+                        scan: None,
                     };
                 }
             }
             if iterations >= max_iterations {
-                return self.finish(p, f, Status::MaxIterations, iterations);
+                return self.finish(p, f, Status::MaxIterations, iterations).with_scan(scan);
             }
             match self.add(p, f, worst, &mut iterations, max_iterations) {
                 Step::Added => {}
@@ -352,6 +365,7 @@ impl ActiveSet {
             iterations,
             kkt: stationarity.max(complementarity).max(2.0 * dual),
             active: self.u.iter().filter(|&&u| u > 0.0).count() as u32,
+            scan: None,
         }
     }
 }

@@ -201,6 +201,7 @@ impl DualGradient {
             iterations,
             kkt: stationarity.max(complementarity),
             active,
+            scan: None,
         }
     }
 }

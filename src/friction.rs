@@ -22,11 +22,25 @@ pub(crate) enum Kind {
     MaxNormal,
 }
 
+/// One contact's constraints examined at some forces.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Examined {
+    /// The constraint of largest violation per unit row norm,
+    pub kind: Kind,
+    /// and that normalised value (negative: satisfied).
+    pub value: f64,
+    /// Largest raw violation `max(0, a . f - rhs)`.
+    pub violation: f64,
+}
+
 /// The per-contact data the constraints depend on.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct Limits {
     /// Friction coefficient `mu` of the contact.
     pub mu: f64,
+    /// `1 / sqrt(1 + mu'^2)`: normalises the friction rows (set with `mu`, see
+    /// [`Friction::set_mu`]).
+    pub inv_row_norm: f64,
     pub fmin: f64,
     pub fmax: f64,
 }
@@ -69,6 +83,12 @@ impl Friction {
 
     pub(crate) fn is_cone(&self) -> bool {
         self.cone
+    }
+
+    /// Sets a contact's friction coefficient with the row normalisation that depends on it.
+    pub(crate) fn set_mu(&self, lim: &mut Limits, mu: f64) {
+        lim.mu = mu;
+        lim.inv_row_norm = 1.0 / (1.0 + (self.mu_scale * mu).powi(2)).sqrt();
     }
 
     /// Pyramid faces (0 for the cone).
@@ -141,31 +161,26 @@ impl Friction {
         best as u32
     }
 
-    /// The constraint of this contact with the largest violation per unit row norm, with that
-    /// normalised value. Normalising keeps contacts with different `mu` comparable.
-    pub(crate) fn worst(&self, lim: &Limits, f: &[f64]) -> (Kind, f64) {
+    /// The constraints of one contact at `f`, searched once: the most violated per unit row norm
+    /// (normalising keeps contacts with different `mu` comparable) and the largest raw violation.
+    pub(crate) fn examine(&self, lim: &Limits, f: &[f64]) -> Examined {
         let face = self.worst_friction(f);
-        let face_norm = (1.0 + (self.mu_scale * lim.mu).powi(2)).sqrt();
-        let mut best = (face, self.value(face, lim, f) / face_norm);
+        let raw = self.value(face, lim, f);
+        let mut e = Examined {
+            kind: face,
+            value: raw * lim.inv_row_norm,
+            violation: raw.max(0.0),
+        };
         for (kind, active) in [(Kind::MinNormal, lim.has_min()), (Kind::MaxNormal, lim.has_max())] {
-            let v = self.value(kind, lim, f);
-            if active && v > best.1 {
-                best = (kind, v);
+            if active {
+                let v = self.value(kind, lim, f);
+                e.violation = e.violation.max(v);
+                if v > e.value {
+                    (e.kind, e.value) = (kind, v);
+                }
             }
         }
-        best
-    }
-
-    /// Largest raw violation `max(0, a . f - rhs)` over the constraints of this contact.
-    pub(crate) fn violation(&self, lim: &Limits, f: &[f64]) -> f64 {
-        let mut v = self.value(self.worst_friction(f), lim, f);
-        if lim.has_min() {
-            v = v.max(self.value(Kind::MinNormal, lim, f));
-        }
-        if lim.has_max() {
-            v = v.max(self.value(Kind::MaxNormal, lim, f));
-        }
-        v.max(0.0)
+        e
     }
 
     /// `sum of a a^T` over the rows of one contact (3 x 3, row-major): its block of `A^T A`.
@@ -227,8 +242,10 @@ fn approx_atan2(y: f64, x: f64) -> f64 {
 mod tests {
     use super::*;
 
+    /// `mu = 0.3` with the outer pyramid's row normalisation `1 / sqrt(1 + 0.09)`.
     const LIM: Limits = Limits {
         mu: 0.3,
+        inv_row_norm: 0.9578262852211514,
         fmin: 0.0,
         fmax: f64::INFINITY,
     };
@@ -283,7 +300,7 @@ mod tests {
             let phi = 2.0 * PI * step as f64 / 360.0;
             // A force on the cone surface: accepted by the outer pyramid.
             let on = [1.0, 0.3 * phi.cos(), 0.3 * phi.sin()];
-            assert!(outer.violation(&LIM, &on) < 1e-15);
+            assert!(outer.examine(&LIM, &on).violation < 1e-15);
             // The inner pyramid's boundary point in this direction lies inside the cone.
             let face = inner.worst_face(&on);
             let (a, _) = inner.row(Kind::Face(face), &LIM);
@@ -298,13 +315,14 @@ mod tests {
         let p = Friction::new(FrictionModel::OuterPyramid, 8);
         let lim = Limits {
             mu: 0.5,
+            inv_row_norm: 0.8944271909999159,
             fmin: 2.0,
             fmax: 3.0,
         };
-        assert_eq!(p.worst(&lim, &[1.0, 0.0, 0.0]).0, Kind::MinNormal);
-        assert_eq!(p.worst(&lim, &[4.0, 0.0, 0.0]).0, Kind::MaxNormal);
-        assert!((p.violation(&lim, &[4.0, 0.0, 0.0]) - 1.0).abs() < 1e-15);
-        assert_eq!(p.violation(&LIM, &[4.0, 0.0, 0.0]), 0.0);
+        assert_eq!(p.examine(&lim, &[1.0, 0.0, 0.0]).kind, Kind::MinNormal);
+        assert_eq!(p.examine(&lim, &[4.0, 0.0, 0.0]).kind, Kind::MaxNormal);
+        assert!((p.examine(&lim, &[4.0, 0.0, 0.0]).violation - 1.0).abs() < 1e-15);
+        assert_eq!(p.examine(&LIM, &[4.0, 0.0, 0.0]).violation, 0.0);
         let g = p.gram(&lim);
         assert!((g[0][0] - (8.0 * 0.25 + 2.0)).abs() < 1e-12 && (g[1][1] - 4.0).abs() < 1e-12);
     }
@@ -319,16 +337,17 @@ mod cone_tests {
         let cone = Friction::new(FrictionModel::ExactCone, 12);
         let lim = Limits {
             mu: 0.5,
+            inv_row_norm: 0.8944271909999159,
             fmin: 0.0,
             fmax: f64::INFINITY,
         };
         for f in [[1.0, 3.0, -4.0], [2.0, 0.1, 0.2], [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0]] {
-            let (kind, _) = cone.worst(&lim, &f);
+            let kind = cone.examine(&lim, &f).kind;
             assert!(matches!(kind, Kind::ConePlane { .. }));
             let v = cone.value(kind, &lim, &f);
             let want = f[1].hypot(f[2]) - 0.5 * f[0];
             assert!((v - want).abs() < 1e-15, "{f:?}");
-            assert!((cone.violation(&lim, &f) - cone_violation(0.5, &f)).abs() < 1e-15);
+            assert!((cone.examine(&lim, &f).violation - cone_violation(0.5, &f)).abs() < 1e-15);
         }
         assert_eq!(cone.faces(), 0);
     }

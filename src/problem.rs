@@ -23,6 +23,16 @@ pub(crate) struct Worst {
     pub value: f64,
 }
 
+/// One pass over the contacts at some forces.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Scan {
+    pub worst: Worst,
+    /// Largest raw violation of the friction model.
+    pub model_violation: f64,
+    /// Largest violation of the true Coulomb cone.
+    pub cone_violation: f64,
+}
+
 /// Quality figures of a force vector.
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct Assessment {
@@ -56,17 +66,20 @@ impl Problem {
     /// Buffers for `n` contacts; the grasp is loaded separately.
     pub(crate) fn new(n: usize, settings: &Settings) -> Self {
         let cols = COMPONENTS * n;
-        let lim = Limits {
+        let friction = Friction::new(settings.friction_model, settings.pyramid_faces);
+        let mut lim = Limits {
             mu: 1.0,
+            inv_row_norm: 1.0,
             fmin: settings.min_normal_force,
             fmax: settings.max_normal_force,
         };
+        friction.set_mu(&mut lim, 1.0);
         Problem {
             n,
             g: vec![0.0; 6 * cols],
             g_norm: 0.0,
             limits: vec![lim; n],
-            friction: Friction::new(settings.friction_model, settings.pyramid_faces),
+            friction,
             red: Reduction::new(cols),
             w: [0.0; 6],
             fp: vec![0.0; cols],
@@ -100,7 +113,7 @@ impl Problem {
             let c = contact(i);
             let frame: Frame = validate_contact(&c)?;
             grasp_block(&c.position, &frame, &mut self.g[18 * i..18 * (i + 1)]);
-            self.limits[i].mu = c.friction;
+            self.friction.set_mu(&mut self.limits[i], c.friction);
         }
         self.reduce();
         Ok(())
@@ -122,7 +135,7 @@ impl Problem {
         }
         self.g.copy_from_slice(g);
         for (lim, &mu) in self.limits.iter_mut().zip(friction) {
-            lim.mu = mu;
+            self.friction.set_mu(lim, mu);
         }
         self.reduce();
         Ok(())
@@ -208,24 +221,32 @@ impl Problem {
         }
     }
 
-    /// The most violated constraint (per unit row norm) at forces `f`.
-    pub(crate) fn worst(&self, f: &[f64]) -> Worst {
-        let mut best = Worst {
-            contact: 0,
-            kind: Kind::Face(0),
-            value: f64::NEG_INFINITY,
+    /// The most violated constraint (per unit row norm) at forces `f`, with the friction figures
+    /// of the report, in one pass over the contacts.
+    pub(crate) fn scan(&self, f: &[f64]) -> Scan {
+        let mut scan = Scan {
+            worst: Worst {
+                contact: 0,
+                kind: Kind::Face(0),
+                value: f64::NEG_INFINITY,
+            },
+            model_violation: 0.0,
+            cone_violation: 0.0,
         };
         for (i, lim) in self.limits.iter().enumerate() {
-            let (kind, value) = self.friction.worst(lim, self.contact(f, i));
-            if value > best.value {
-                best = Worst {
+            let fi = self.contact(f, i);
+            let e = self.friction.examine(lim, fi);
+            if e.value > scan.worst.value {
+                scan.worst = Worst {
                     contact: i,
-                    kind,
-                    value,
+                    kind: e.kind,
+                    value: e.value,
                 };
             }
+            scan.model_violation = scan.model_violation.max(e.violation);
+            scan.cone_violation = scan.cone_violation.max(cone_violation(lim.mu, fi));
         }
-        best
+        scan
     }
 
     /// `a . f_i - rhs` for one constraint.
@@ -239,6 +260,11 @@ impl Problem {
 
     /// Norm, equilibrium residual and friction violations of `f`.
     pub(crate) fn assess(&self, f: &[f64]) -> Assessment {
+        self.assess_with(f, None)
+    }
+
+    /// [`Problem::assess`], reusing the friction figures of a scan of the same forces.
+    pub(crate) fn assess_with(&self, f: &[f64], scanned: Option<&Scan>) -> Assessment {
         // G f + w, a column of G at a time (contiguous).
         let mut r = self.w;
         for (col, &fc) in self.g.chunks_exact(6).zip(f) {
@@ -246,17 +272,19 @@ impl Problem {
                 r[k] += col[k] * fc;
             }
         }
-        let mut a = Assessment {
+        let friction = match scanned {
+            Some(scan) => (scan.model_violation, scan.cone_violation),
+            None => {
+                let scan = self.scan(f);
+                (scan.model_violation, scan.cone_violation)
+            }
+        };
+        Assessment {
             force_norm: norm(f),
             equilibrium_residual: norm(&r),
-            ..Assessment::default()
-        };
-        for (i, lim) in self.limits.iter().enumerate() {
-            let fi = self.contact(f, i);
-            a.model_violation = a.model_violation.max(self.friction.violation(lim, fi));
-            a.cone_violation = a.cone_violation.max(cone_violation(lim.mu, fi));
+            model_violation: friction.0,
+            cone_violation: friction.1,
         }
-        a
     }
 
     /// The acceptance test every reported success must pass (`model_tolerance` in force units).

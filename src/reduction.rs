@@ -104,11 +104,15 @@ impl Reduction {
     }
 
     /// Writes `f_p = -G^+ w` and returns the part of the (row-scaled) wrench outside the range of
-    /// the grasp matrix, relative to the wrench: 0 when the grasp can balance it.
+    /// the grasp matrix, relative to the wrench: 0 when the grasp can balance it (always at full
+    /// rank).
     pub(crate) fn particular(&self, w: &[f64; 6], fp: &mut [f64]) -> f64 {
         fp.fill(0.0);
         for (col, &wk) in self.pinv.chunks_exact(self.cols).zip(w) {
             crate::linalg::axpy(wk, col, fp);
+        }
+        if self.rank == 6 {
+            return 0.0;
         }
         let dw: [f64; 6] = std::array::from_fn(|k| w[k] * self.row_scale(k));
         let outside: f64 = (0..6)

@@ -154,6 +154,7 @@ impl Solver {
                 iterations: 0,
                 kkt: 0.0,
                 active: 0,
+                scan: None,
             }
         } else {
             match self.settings.method {
@@ -166,7 +167,7 @@ impl Solver {
                 }
             }
         };
-        let a = self.problem.assess(&self.forces);
+        let a = self.problem.assess_with(&self.forces, outcome.scan.as_ref());
         let status = match outcome.status {
             Status::Optimal if !self.problem.accepts(&a, self.model_tolerance(a.force_norm)) => Status::Numerical,
             s => s,
