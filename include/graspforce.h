@@ -198,11 +198,11 @@ typedef struct GfOptions {
      */
     uint32_t max_iterations;
     /**
-     * Smallest normal force of every contact, >= 0. Default 0.
+     * Smallest normal force of every contact, in `[0, 1e100]`. Default 0.
      */
     double min_normal_force;
     /**
-     * Largest normal force of every contact, >= `min_normal_force`; may be `INFINITY`.
+     * Largest normal force of every contact, >= `min_normal_force` and <= 1e100, or `INFINITY`.
      * Default `INFINITY`.
      */
     double max_normal_force;
@@ -227,7 +227,7 @@ typedef struct GfContact {
      */
     double tangent[3];
     /**
-     * Friction coefficient `mu > 0`.
+     * Friction coefficient, `0 < mu <= 1e100`.
      */
     double friction;
 } GfContact;

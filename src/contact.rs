@@ -15,7 +15,7 @@ pub struct Contact {
     /// First tangent `t1`. All zero: chosen deterministically (see [`contact_frame`]); otherwise
     /// Gram–Schmidt'ed against the normal. `t2 = normal x t1`.
     pub tangent: [f64; 3],
-    /// Friction coefficient `mu > 0`.
+    /// Friction coefficient, `0 < mu <= 1e100`.
     pub friction: f64,
 }
 
@@ -95,10 +95,10 @@ pub(crate) fn validate_contact(c: &Contact) -> Result<Frame, Error> {
 }
 
 pub(crate) fn check_friction(mu: f64) -> Result<(), Error> {
-    if mu.is_finite() && mu > 0.0 {
+    if mu > 0.0 && mu <= crate::problem::MAX_MAGNITUDE {
         Ok(())
     } else {
-        invalid(format!("friction coefficient {mu} (must be finite and > 0)"))
+        invalid(format!("friction coefficient {mu} (must be > 0 and <= 1e100)"))
     }
 }
 

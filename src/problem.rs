@@ -147,10 +147,6 @@ impl Problem {
         self.check_count(max.len())?;
         for (i, (&lo, &hi)) in min.iter().zip(max).enumerate() {
             check_normal_limits(lo, hi).map_err(|e| prefix(e, i))?;
-            check_magnitude(&[lo], "min_normal_force")?;
-            if hi.is_finite() {
-                check_magnitude(&[hi], "max_normal_force")?;
-            }
         }
         for ((lim, &lo), &hi) in self.limits.iter_mut().zip(min).zip(max) {
             lim.fmin = lo;

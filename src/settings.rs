@@ -1,6 +1,7 @@
 //! Solver settings: one struct, every field with its documented default, and `validate()`.
 
 use crate::error::{Error, invalid};
+use crate::problem::MAX_MAGNITUDE;
 
 /// Largest number of pyramid faces accepted. At 4096 faces the outer and inner pyramids differ
 /// from the true cone by 3e-7 relative, so more faces only cost memory (the dual gradient keeps
@@ -52,10 +53,10 @@ pub struct Settings {
     /// Iteration limit, at least 1: gradient steps, or active-set changes of the exact method.
     /// Default: 100000 (the report's Example 3 needs 13255 steps at one sample).
     pub max_iterations: u32,
-    /// Smallest normal force of every contact, `>= 0` (a margin against slip). Default: 0.
+    /// Smallest normal force of every contact, in `[0, 1e100]` (a margin against slip). Default: 0.
     pub min_normal_force: f64,
-    /// Largest normal force of every contact (actuator limit), `>= min_normal_force`, may be
-    /// `+inf`. Default: `+inf`.
+    /// Largest normal force of every contact (actuator limit), `>= min_normal_force` and at most
+    /// `1e100`, or `+inf`. Default: `+inf`.
     pub max_normal_force: f64,
 }
 
@@ -110,14 +111,15 @@ impl Settings {
     }
 }
 
-/// Checks one pair of normal-force limits: `0 <= min <= max`, `min` finite, `max` finite or `+inf`.
+/// Checks one pair of normal-force limits: `0 <= min <= max`, both at most `1e100` in magnitude,
+/// `max` may be `+inf`.
 pub(crate) fn check_normal_limits(min: f64, max: f64) -> Result<(), Error> {
-    if !(min.is_finite() && min >= 0.0) {
-        return invalid(format!("min_normal_force = {min} (must be finite and >= 0)"));
+    if !((0.0..=MAX_MAGNITUDE).contains(&min)) {
+        return invalid(format!("min_normal_force = {min} (must be in [0, 1e100])"));
     }
-    if max.is_nan() || max < min {
+    if max.is_nan() || max < min || (max.is_finite() && max > MAX_MAGNITUDE) {
         return invalid(format!(
-            "max_normal_force = {max} (must be >= min_normal_force = {min}, may be +inf)"
+            "max_normal_force = {max} (must be >= min_normal_force = {min} and <= 1e100, or +inf)"
         ));
     }
     Ok(())

@@ -544,3 +544,92 @@ fn report_and_object_forces_through_the_c_api() {
     assert_eq!(n, 3);
     gf_solver_destroy(h);
 }
+
+/// The hostile values of the issue in every double a caller passes.
+const HOSTILE: [f64; 4] = [f64::NAN, f64::INFINITY, f64::NEG_INFINITY, 1e308];
+
+/// The documented verdict on one hostile value in one field. Directions (normal, tangent) are
+/// normalised, so a finite 1e308 in them is a valid direction; every other double must be
+/// finite and at most 1e100 in magnitude; `max_normal_force` may be `+inf`; `step_size` and
+/// `tolerance` only need to be finite (and the tolerance positive).
+fn verdict(field: &str, x: f64) -> GfStatus {
+    let finite_direction = matches!(field, "normal" | "tangent") && x.is_finite();
+    let any_finite = matches!(field, "step_size" | "tolerance") && x.is_finite();
+    let unlimited = field == "max_normal_force" && x == f64::INFINITY;
+    if finite_direction || any_finite || unlimited {
+        OK
+    } else {
+        INVALID
+    }
+}
+
+#[test]
+fn nan_inf_and_1e308_in_every_double_field_get_their_documented_status() {
+    let (_, h) = create(&report_contacts_c(), &gf_options_default());
+    let mut checked = 0;
+    for &x in &HOSTILE {
+        for (field, k) in [("position", 0), ("normal", 1), ("tangent", 2), ("friction", 3)] {
+            for component in 0..if k == 3 { 1 } else { 3 } {
+                let mut c = report_contacts_c();
+                match k {
+                    0 => c[0].position[component] = x,
+                    1 => c[0].normal[component] = x,
+                    2 => c[0].tangent[component] = x,
+                    _ => c[0].friction = x,
+                }
+                let got = gf_solver_set_contacts(h, c.as_ptr(), 3);
+                assert_eq!(got, verdict(field, x), "{field}[{component}] = {x}: {}", message(h));
+                assert_still_solves(h);
+                checked += 1;
+            }
+        }
+        for component in 0..6 {
+            let mut w = EX1;
+            w[component] = x;
+            assert_eq!(
+                gf_solver_set_wrench(h, w.as_ptr()),
+                INVALID,
+                "wrench[{component}] = {x}"
+            );
+            assert_still_solves(h);
+            checked += 1;
+        }
+        for field in ["step_size", "tolerance", "min_normal_force", "max_normal_force"] {
+            let mut o = gf_options_default();
+            match field {
+                "step_size" => o.step_size = x,
+                "tolerance" => o.tolerance = x,
+                "min_normal_force" => o.min_normal_force = x,
+                _ => o.max_normal_force = x,
+            }
+            let (got, t) = create(&report_contacts_c(), &o);
+            assert_eq!(got, verdict(field, x), "{field} = {x}: {}", message(null()));
+            gf_solver_destroy(t);
+            let limits = |v: f64| {
+                if field == "min_normal_force" {
+                    ([v; 3], [f64::INFINITY; 3])
+                } else {
+                    ([0.0; 3], [v; 3])
+                }
+            };
+            if field.ends_with("normal_force") {
+                let (lo, hi) = limits(x);
+                assert_eq!(
+                    gf_solver_set_normal_force_limits(h, lo.as_ptr(), hi.as_ptr(), 3),
+                    verdict(field, x),
+                    "{field} = {x}"
+                );
+                let (lo, hi) = limits(if field == "min_normal_force" {
+                    0.0
+                } else {
+                    f64::INFINITY
+                });
+                assert_eq!(gf_solver_set_normal_force_limits(h, lo.as_ptr(), hi.as_ptr(), 3), OK);
+                assert_still_solves(h);
+            }
+            checked += 1;
+        }
+    }
+    gf_solver_destroy(h);
+    assert_eq!(checked, 4 * (10 + 6 + 4));
+}

@@ -139,3 +139,29 @@ fn a_panic_inside_an_ffi_call_becomes_internal_error_and_the_handle_survives() {
     }
     gf_solver_destroy(h.0);
 }
+
+/// Run to run: a child process (this same test binary) computes the digest of the same solves
+/// and must print exactly the parent's.
+#[test]
+fn another_process_computes_bitwise_the_same_forces() {
+    const CHILD: &str = "GRASPFORCE_DIGEST_CHILD";
+    let h = create();
+    let mine = digest(&h, 10_000);
+    gf_solver_destroy(h.0);
+    if std::env::var_os(CHILD).is_some() {
+        println!("digest={mine:016x}");
+        return;
+    }
+    let out = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--exact",
+            "another_process_computes_bitwise_the_same_forces",
+            "--nocapture",
+            "--test-threads=1",
+        ])
+        .env(CHILD, "1")
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains(&format!("digest={mine:016x}")), "child printed: {text}");
+}

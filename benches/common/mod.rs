@@ -19,28 +19,17 @@ use std::path::PathBuf;
 // The report's grasp (DESIGN §2)
 // ---------------------------------------------------------------------------------------------
 
-const S3: f64 = 1.7320508075688772;
+/// The report's fixtures, shared with the tests: one definition of the report's grasp.
+#[path = "../../tests/common/mod.rs"]
+mod fixtures;
+// Each bench binary uses its own subset of the shared items.
+#[allow(unused_imports)]
+pub use fixtures::{EX1, EX2, report_grasp_matrix};
+
 /// Friction coefficient of the report's examples.
 pub const REPORT_MU: f64 = 0.3;
-/// Example 1: the object's weight.
-pub const EX1: [f64; 6] = [0.0, 0.0, -1.0, 0.0, 0.0, 0.0];
-/// Example 2: a general wrench.
-pub const EX2: [f64; 6] = [1.0, -2.0, 5.0, -4.0, 1.0, 2.0];
 /// Samples of Example 3's trajectory.
 pub const EX3_STEPS: usize = 100;
-
-/// The report's grasp matrix with exact entries, column-major 6 x 9 (same as tests/common).
-pub fn report_grasp_matrix() -> Vec<f64> {
-    let rows: [[f64; 9]; 6] = [
-        [-S3 / 2.0, 0.5, 0.0, 1.0, 0.0, 0.0, -S3 / 2.0, 0.5, 0.0],
-        [-0.5, -S3 / 2.0, 0.0, 0.0, 1.0, 0.0, 0.5, S3 / 2.0, 0.0],
-        [0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0],
-        [0.0, 0.0, 1.5 * S3, 0.0, 0.0, 0.0, 0.0, 0.0, -1.5 * S3],
-        [0.0, 0.0, -0.5, 0.0, 0.0, 1.0, 0.0, 0.0, -0.5],
-        [2.0, -S3, 0.0, 0.0, -1.0, 0.0, -2.0, S3, 0.0],
-    ];
-    (0..9).flat_map(|c| (0..6).map(move |r| rows[r][c])).collect()
-}
 
 /// Example 3: `w = (cos a, sin a, 0, 0, 0, 0)`, `a = 2 pi k / 100`.
 pub fn ex3_trajectory() -> Vec<[f64; 6]> {

@@ -82,7 +82,7 @@ pub struct GfContact {
     /// least aligned with the normal, made orthogonal to it); otherwise Gram-Schmidt'ed against
     /// the normal. `t2 = normal x t1`.
     pub tangent: [f64; 3],
-    /// Friction coefficient `mu > 0`.
+    /// Friction coefficient, `0 < mu <= 1e100`.
     pub friction: f64,
 }
 
@@ -105,9 +105,9 @@ pub struct GfOptions {
     pub tolerance: f64,
     /// Iteration limit, >= 1: gradient steps or active-set changes. Default 100000.
     pub max_iterations: u32,
-    /// Smallest normal force of every contact, >= 0. Default 0.
+    /// Smallest normal force of every contact, in `[0, 1e100]`. Default 0.
     pub min_normal_force: f64,
-    /// Largest normal force of every contact, >= `min_normal_force`; may be `INFINITY`.
+    /// Largest normal force of every contact, >= `min_normal_force` and <= 1e100, or `INFINITY`.
     /// Default `INFINITY`.
     pub max_normal_force: f64,
 }
