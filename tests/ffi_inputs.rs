@@ -453,7 +453,118 @@ fn cases() -> Vec<Case> {
         NULL,
         Box::new(|h| gf_solver_num_contacts(h, null_mut())),
     ));
+    v.extend(null_pointer_cases());
     v
+}
+
+/// The pointer arguments not covered above, each NULL in turn, and the count rules of the
+/// remaining setters.
+fn null_pointer_cases() -> Vec<Case> {
+    let g = report_grasp_matrix;
+    vec![
+        (
+            "create from matrix: NULL out_solver",
+            NULL,
+            Box::new(move |_| {
+                gf_solver_create_from_grasp_matrix(g().as_ptr(), 3, [0.3; 3].as_ptr(), null(), null_mut())
+            }),
+        ),
+        (
+            "create: 1 contact is valid",
+            OK,
+            Box::new(|_| {
+                let mut t = null_mut();
+                let s = gf_solver_create(report_contacts_c().as_ptr(), 1, null(), &mut t);
+                gf_solver_destroy(t);
+                s
+            }),
+        ),
+        (
+            "set_grasp_matrix: NULL handle",
+            NULL,
+            Box::new(move |_| gf_solver_set_grasp_matrix(null_mut(), g().as_ptr(), 3, [0.3; 3].as_ptr())),
+        ),
+        (
+            "set_grasp_matrix: NULL matrix",
+            NULL,
+            Box::new(|h| gf_solver_set_grasp_matrix(h, null(), 3, [0.3; 3].as_ptr())),
+        ),
+        (
+            "set_grasp_matrix: NULL friction",
+            NULL,
+            Box::new(move |h| gf_solver_set_grasp_matrix(h, g().as_ptr(), 3, null())),
+        ),
+        (
+            "set_grasp_matrix: other count",
+            INVALID,
+            Box::new(move |h| gf_solver_set_grasp_matrix(h, g().as_ptr(), 2, [0.3; 3].as_ptr())),
+        ),
+        (
+            "limits: NULL handle",
+            NULL,
+            Box::new(|_| gf_solver_set_normal_force_limits(null_mut(), [0.0; 3].as_ptr(), [1.0; 3].as_ptr(), 3)),
+        ),
+        (
+            "limits: NULL min",
+            NULL,
+            Box::new(|h| gf_solver_set_normal_force_limits(h, null(), [1.0; 3].as_ptr(), 3)),
+        ),
+        (
+            "limits: absurd count",
+            INVALID,
+            Box::new(|h| gf_solver_set_normal_force_limits(h, [0.0; 3].as_ptr(), [1.0; 3].as_ptr(), usize::MAX)),
+        ),
+        (
+            "object_forces: NULL buffer",
+            NULL,
+            Box::new(|h| {
+                gf_solver_solve(h, null_mut());
+                gf_solver_object_forces(h, null_mut(), 9)
+            }),
+        ),
+        (
+            "object_forces: too small",
+            GfStatus::GfBufferTooSmall,
+            Box::new(|h| {
+                gf_solver_solve(h, null_mut());
+                gf_solver_object_forces(h, [0.0; 9].as_mut_ptr(), 8)
+            }),
+        ),
+        (
+            "grasp_matrix: NULL handle",
+            NULL,
+            Box::new(|_| gf_solver_grasp_matrix(null(), [0.0; 54].as_mut_ptr(), 54)),
+        ),
+        (
+            "report: NULL handle",
+            NULL,
+            Box::new(|_| {
+                let mut r = std::mem::MaybeUninit::<GfReport>::zeroed();
+                gf_solver_report(null(), r.as_mut_ptr())
+            }),
+        ),
+        (
+            "evaluate: NULL handle",
+            NULL,
+            Box::new(|_| {
+                let mut e = std::mem::MaybeUninit::<GfEvaluation>::zeroed();
+                gf_solver_evaluate(null(), [0.0; 9].as_ptr(), 9, e.as_mut_ptr())
+            }),
+        ),
+        (
+            "evaluate: NULL out",
+            NULL,
+            Box::new(|h| gf_solver_evaluate(h, [0.0; 9].as_ptr(), 9, null_mut())),
+        ),
+        (
+            "num_contacts: NULL handle",
+            NULL,
+            Box::new(|_| {
+                let mut n = 0usize;
+                gf_solver_num_contacts(null(), &mut n)
+            }),
+        ),
+    ]
 }
 
 /// Puts recognisable messages in the handle's and the thread's slot.
