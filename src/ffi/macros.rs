@@ -11,23 +11,15 @@ macro_rules! ffi_guard {
     }};
 }
 
-/// Borrows a handle pointer, or returns `GF_NULL_POINTER` (message in the thread's slot).
+/// Borrows a handle pointer mutably (`as_mut`, the default) or shared (`as_ref`), or returns
+/// `GF_NULL_POINTER` (message in the thread's slot).
 macro_rules! try_handle {
     ($ptr:expr) => {
-        match unsafe { $ptr.as_mut() } {
-            Some(h) => {
-                h.check_fault();
-                h
-            }
-            None => return $crate::ffi::fail_without_handle(&$crate::ffi::NullArgument("solver")),
-        }
+        try_handle!($ptr, as_mut)
     };
-}
-
-/// Borrows a const handle pointer, or returns `GF_NULL_POINTER`.
-macro_rules! try_handle_ref {
-    ($ptr:expr) => {
-        match unsafe { $ptr.as_ref() } {
+    ($ptr:expr, $borrow:ident) => {
+        // SAFETY: NULL or a live handle, as every function documents.
+        match unsafe { $ptr.$borrow() } {
             Some(h) => {
                 h.check_fault();
                 h

@@ -211,7 +211,7 @@ pub extern "C" fn gf_solver_solve(solver: *mut GfSolver, out_report: *mut GfRepo
 #[unsafe(no_mangle)]
 pub extern "C" fn gf_solver_report(solver: *const GfSolver, out_report: *mut GfReport) -> GfStatus {
     ffi_guard!(solver, {
-        let h = try_handle_ref!(solver);
+        let h = try_handle!(solver, as_ref);
         // SAFETY: NULL or a writable GfReport, as documented.
         match unsafe { out_report.as_mut() } {
             Some(out) => *out = GfReport::from(h.solver.report()),
@@ -261,14 +261,14 @@ fn write_held(h: &GfSolver, out: *mut f64, len: usize, object_frame: bool) -> Gf
 /// and returns `GF_NOT_SOLVED`. Allocates nothing.
 #[unsafe(no_mangle)]
 pub extern "C" fn gf_solver_forces(solver: *const GfSolver, out_forces: *mut f64, len: usize) -> GfStatus {
-    ffi_guard!(solver, write_held(try_handle_ref!(solver), out_forces, len, false))
+    ffi_guard!(solver, write_held(try_handle!(solver, as_ref), out_forces, len, false))
 }
 
 /// Reads the forces in the object frame (3 values per contact: the force each contact applies to
 /// the object). Same rules as `gf_solver_forces`.
 #[unsafe(no_mangle)]
 pub extern "C" fn gf_solver_object_forces(solver: *const GfSolver, out_forces: *mut f64, len: usize) -> GfStatus {
-    ffi_guard!(solver, write_held(try_handle_ref!(solver), out_forces, len, true))
+    ffi_guard!(solver, write_held(try_handle!(solver, as_ref), out_forces, len, true))
 }
 
 /// Reads the grasp matrix: `6 x 3 num_contacts` values, column-major, into `out` (`len` = its
@@ -276,7 +276,7 @@ pub extern "C" fn gf_solver_object_forces(solver: *const GfSolver, out_forces: *
 #[unsafe(no_mangle)]
 pub extern "C" fn gf_solver_grasp_matrix(solver: *const GfSolver, out: *mut f64, len: usize) -> GfStatus {
     ffi_guard!(solver, {
-        let h = try_handle_ref!(solver);
+        let h = try_handle!(solver, as_ref);
         let g = h.solver.grasp_matrix();
         if out.is_null() {
             return fail(Some(h), &NullArgument("out"));
@@ -298,7 +298,7 @@ pub extern "C" fn gf_solver_evaluate(
     out_evaluation: *mut GfEvaluation,
 ) -> GfStatus {
     ffi_guard!(solver, {
-        let h = try_handle_ref!(solver);
+        let h = try_handle!(solver, as_ref);
         if out_evaluation.is_null() {
             return fail(Some(h), &NullArgument("out_evaluation"));
         }
@@ -321,7 +321,7 @@ pub extern "C" fn gf_solver_evaluate(
 #[unsafe(no_mangle)]
 pub extern "C" fn gf_solver_num_contacts(solver: *const GfSolver, out_num_contacts: *mut usize) -> GfStatus {
     ffi_guard!(solver, {
-        let h = try_handle_ref!(solver);
+        let h = try_handle!(solver, as_ref);
         // SAFETY: NULL or writable, as documented.
         match unsafe { out_num_contacts.as_mut() } {
             Some(out) => *out = h.solver.num_contacts(),
