@@ -98,7 +98,8 @@ impl Friction {
 
     /// The friction constraint of largest value at `f`: nearest pyramid face, or the cone's
     /// tangent plane along the tangential force (any plane when that force is zero).
-    fn worst_friction(&self, f: &[f64]) -> Kind {
+    /// Returns it with its value `a . f - rhs`.
+    fn worst_friction(&self, lim: &Limits, f: &[f64]) -> (Kind, f64) {
         if self.cone {
             let rho = tangential_norm(f);
             let (c, s) = if rho > 0.0 {
@@ -106,9 +107,10 @@ impl Friction {
             } else {
                 (1.0, 0.0)
             };
-            Kind::ConePlane { c, s }
+            (Kind::ConePlane { c, s }, rho - lim.mu * f[0])
         } else {
-            Kind::Face(self.worst_face(f))
+            let (k, tangential) = self.worst_face(f);
+            (Kind::Face(k), tangential - self.mu_scale * lim.mu * f[0])
         }
     }
 
@@ -135,7 +137,8 @@ impl Friction {
     /// nearest `atan2(ft2, ft1)`. O(1), whatever `m`: a cheap angle (error < 1e-5 rad, below
     /// half the face spacing for every `m <= 4096`) names a face to within one, and the exact
     /// values of that face and its two neighbours decide.
-    pub(crate) fn worst_face(&self, f: &[f64]) -> u32 {
+    /// Returns the face with its tangential part `cos ft1 + sin ft2`.
+    pub(crate) fn worst_face(&self, f: &[f64]) -> (u32, f64) {
         let m = self.faces();
         // In [-m/2, m/2]: one wrap-around step brings any neighbour into [0, m).
         let x = approx_atan2(f[2], f[1]) * (m as f64 / (2.0 * PI));
@@ -152,33 +155,37 @@ impl Friction {
             }) as usize
         };
         let tangential = |k: usize| self.cos[k] * f[1] + self.sin[k] * f[2];
-        let mut best = wrap(k);
+        let mut best = (wrap(k), 0.0);
+        best.1 = tangential(best.0);
         for j in [wrap(k - 1), wrap(k + 1)] {
-            if tangential(j) > tangential(best) {
-                best = j;
+            let t = tangential(j);
+            if t > best.1 {
+                best = (j, t);
             }
         }
-        best as u32
+        (best.0 as u32, best.1)
     }
 
     /// The constraints of one contact at `f`, searched once: the most violated per unit row norm
     /// (normalising keeps contacts with different `mu` comparable) and the largest raw violation.
     pub(crate) fn examine(&self, lim: &Limits, f: &[f64]) -> Examined {
-        let face = self.worst_friction(f);
-        let raw = self.value(face, lim, f);
+        let (face, raw) = self.worst_friction(lim, f);
         let mut e = Examined {
             kind: face,
             value: raw * lim.inv_row_norm,
             violation: raw.max(0.0),
         };
-        for (kind, active) in [(Kind::MinNormal, lim.has_min()), (Kind::MaxNormal, lim.has_max())] {
-            if active {
-                let v = self.value(kind, lim, f);
-                e.violation = e.violation.max(v);
-                if v > e.value {
-                    (e.kind, e.value) = (kind, v);
-                }
+        let mut limit = |kind: Kind, v: f64| {
+            e.violation = e.violation.max(v);
+            if v > e.value {
+                (e.kind, e.value) = (kind, v);
             }
+        };
+        if lim.has_min() {
+            limit(Kind::MinNormal, lim.fmin - f[0]);
+        }
+        if lim.has_max() {
+            limit(Kind::MaxNormal, f[0] - lim.fmax);
         }
         e
     }
@@ -282,7 +289,7 @@ mod tests {
             for step in 0..997 {
                 let phi = -PI + 2.0 * PI * step as f64 / 997.0;
                 let f = [1.0, 2.0 * phi.cos(), 2.0 * phi.sin()];
-                let fast = p.value(Kind::Face(p.worst_face(&f)), &LIM, &f);
+                let fast = p.value(Kind::Face(p.worst_face(&f).0), &LIM, &f);
                 let scan = (0..m)
                     .map(|k| p.value(Kind::Face(k), &LIM, &f))
                     .fold(f64::MIN, f64::max);
@@ -302,7 +309,7 @@ mod tests {
             let on = [1.0, 0.3 * phi.cos(), 0.3 * phi.sin()];
             assert!(outer.examine(&LIM, &on).violation < 1e-15);
             // The inner pyramid's boundary point in this direction lies inside the cone.
-            let face = inner.worst_face(&on);
+            let face = inner.worst_face(&on).0;
             let (a, _) = inner.row(Kind::Face(face), &LIM);
             let scale = -a[0] / (a[1] * on[1] + a[2] * on[2]);
             let edge = [1.0, on[1] * scale, on[2] * scale];
