@@ -263,7 +263,7 @@ impl Problem {
     pub(crate) fn assess_with(&self, f: &[f64], scanned: Option<&Scan>) -> Assessment {
         // G f + w, a column of G at a time (contiguous).
         let mut r = self.w;
-        for (col, &fc) in self.g.chunks_exact(6).zip(f) {
+        for (col, &fc) in self.g.as_chunks::<6>().0.iter().zip(f) {
             for k in 0..6 {
                 r[k] += col[k] * fc;
             }

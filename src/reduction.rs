@@ -21,8 +21,8 @@ pub(crate) struct Reduction {
     usig: Vec<f64>,
     v: [f64; 36],
     in_range: [bool; 6],
-    /// `-(D G)^+ D` (`cols x 6`): `f_p = pinv * w`.
-    pinv: Vec<f64>,
+    /// `-(D G)^+ D` (`cols x 6`), one row per force component: `f_p[c] = pinv[c] . w`.
+    pinv: Vec<[f64; 6]>,
     /// `N^T` (`d x cols`, column-major, leading dimension `d`).
     nt: Vec<f64>,
     scratch: Vec<f64>,
@@ -38,7 +38,7 @@ impl Reduction {
             usig: vec![0.0; cols * 6],
             v: [0.0; 36],
             in_range: [false; 6],
-            pinv: vec![0.0; cols * 6],
+            pinv: vec![[0.0; 6]; cols],
             nt: vec![0.0; cols * cols],
             scratch: vec![0.0; cols * 6],
             tau: [0.0; 6],
@@ -69,13 +69,13 @@ impl Reduction {
         self.in_range = std::array::from_fn(|j| smax > 0.0 && sigma[j] > RANK_TOLERANCE * smax);
         self.rank = self.in_range.iter().filter(|&&b| b).count();
 
-        self.pinv.fill(0.0);
+        self.pinv.fill([0.0; 6]);
         for (r, j) in (0..6).filter(|&j| self.in_range[j]).enumerate() {
             let col = &self.usig[cols * j..cols * (j + 1)];
             for k in 0..6 {
                 let coef = -self.v[k + 6 * j] * self.row_scale(k) / (sigma[j] * sigma[j]);
                 for c in 0..cols {
-                    self.pinv[c + cols * k] += coef * col[c];
+                    self.pinv[c][k] += coef * col[c];
                 }
             }
             for c in 0..cols {
@@ -107,9 +107,8 @@ impl Reduction {
     /// the grasp matrix, relative to the wrench: 0 when the grasp can balance it (always at full
     /// rank).
     pub(crate) fn particular(&self, w: &[f64; 6], fp: &mut [f64]) -> f64 {
-        fp.fill(0.0);
-        for (col, &wk) in self.pinv.chunks_exact(self.cols).zip(w) {
-            crate::linalg::axpy(wk, col, fp);
+        for (fc, row) in fp.iter_mut().zip(&self.pinv) {
+            *fc = row.iter().zip(w).map(|(p, w)| p * w).sum();
         }
         if self.rank == 6 {
             return 0.0;
