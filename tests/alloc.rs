@@ -216,7 +216,7 @@ fn report_grasp_solves_without_allocating() {
         // Geometry path, new contacts now and then.
         let solver = Solver::new(&contacts, &settings).unwrap();
         let mut geometry = |s: &mut Solver, k: usize| {
-            let c = if (k / 7) % 2 == 0 { &alt } else { &contacts };
+            let c = if (k / 7).is_multiple_of(2) { &alt } else { &contacts };
             s.set_contacts(c).unwrap();
         };
         let name = format!("report contacts, {:?}/{:?}", settings.method, settings.friction_model);
@@ -228,7 +228,7 @@ fn report_grasp_solves_without_allocating() {
         // Grasp-matrix path, new matrices now and then.
         let solver = Solver::from_grasp_matrix(&g, &[0.3; 3], &settings).unwrap();
         let mut geometry = |s: &mut Solver, k: usize| {
-            let m = if (k / 7) % 2 == 0 { &g_alt } else { &g };
+            let m = if (k / 7).is_multiple_of(2) { &g_alt } else { &g };
             s.set_grasp_matrix(m, &[0.3; 3]).unwrap();
         };
         let name = format!("report matrix, {:?}/{:?}", settings.method, settings.friction_model);
@@ -282,7 +282,7 @@ fn twenty_contacts_sixty_four_faces_solve_without_allocating() {
         };
         let solver = Solver::new(&contacts, &settings).unwrap();
         let mut geometry = |s: &mut Solver, k: usize| {
-            let c = if (k / 7) % 2 == 0 { &alt } else { &contacts };
+            let c = if (k / 7).is_multiple_of(2) { &alt } else { &contacts };
             s.set_contacts(c).unwrap();
         };
         let name = format!(
