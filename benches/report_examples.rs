@@ -71,16 +71,7 @@ fn bench_capi(group: &mut BenchmarkGroup<WallTime>, grasp: &Grasp) {
         &mut h,
     );
     assert_eq!(st, GfStatus::GfOk);
-    let mut report = GfReport {
-        status: 0,
-        iterations: 0,
-        force_norm: 0.0,
-        equilibrium_residual: 0.0,
-        model_violation: 0.0,
-        cone_violation: 0.0,
-        kkt_residual: 0.0,
-        active_constraints: 0,
-    };
+    let mut report = GfReport::default();
     let cold = |h: *mut GfSolver, w: &[f64; 6], report: &mut GfReport| {
         gf_solver_reset_warm_start(h);
         gf_solver_set_wrench(h, w.as_ptr());

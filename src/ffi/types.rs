@@ -259,6 +259,14 @@ impl GfOptions {
     }
 }
 
+/// The report of no solve (status `GF_NOT_SOLVED`, all figures zero), for callers that need an
+/// initialised value before the first `gf_solver_solve`.
+impl Default for GfReport {
+    fn default() -> Self {
+        GfReport::from(&SolveReport::default())
+    }
+}
+
 impl From<&SolveReport> for GfReport {
     fn from(r: &SolveReport) -> Self {
         GfReport {
