@@ -13,9 +13,8 @@
 //! found in O(1) per contact.
 
 use crate::cone_newton::ConeNewton;
-use crate::friction::Kind;
-use crate::linalg::{axpy, givens, norm, rotate, two_columns};
-use crate::problem::{Problem, Scan, Worst};
+use crate::linalg::{axpy, dot, givens, norm, rotate, solve_upper, solve_upper_transposed, two_columns};
+use crate::problem::{Constraint, Problem, Scan, Worst, local, local_mut};
 use crate::report::Status;
 
 /// The method stops when no constraint is violated by more than this fraction of `||f||` (per
@@ -76,7 +75,7 @@ pub(crate) struct ActiveSet {
     b: Vec<f64>,
     /// `R` (upper triangular, leading dimension `cols`).
     r: Vec<f64>,
-    active: Vec<(usize, Kind)>,
+    active: Vec<Constraint>,
     /// Multipliers of the active constraints (scaling of `1/2 ||h||^2`).
     u: Vec<f64>,
     /// `Q^T c` of the constraint being added, then scratch for triangular solves.
@@ -85,7 +84,6 @@ pub(crate) struct ActiveSet {
     zf: Vec<f64>,
     dir: Vec<f64>,
     g: Vec<f64>,
-    h: Vec<f64>,
     newton: ConeNewton,
     factored: bool,
 }
@@ -103,7 +101,6 @@ impl ActiveSet {
             zf: vec![0.0; cols],
             dir: vec![0.0; cols],
             g: vec![0.0; cols],
-            h: vec![0.0; cols],
             newton: ConeNewton::new(cols),
             factored: false,
         }
@@ -167,12 +164,11 @@ impl ActiveSet {
 
     /// `dv = Q^T c = -B_i^T a` for a constraint of contact `i`; returns `(||c||, ||dv[q..]||)`:
     /// the normal's length and its part outside the span of the `q` active normals.
-    fn load_dv(&mut self, p: &Problem, contact: usize, kind: Kind, q: usize) -> (f64, f64) {
-        let (a, _) = p.row(contact, kind);
-        let (cols, base) = (self.cols, 3 * contact);
-        for k in 0..self.d {
-            let col = &self.b[cols * k + base..cols * k + base + 3];
-            self.dv[k] = -(a[0] * col[0] + a[1] * col[1] + a[2] * col[2]);
+    fn load_dv(&mut self, c: &Constraint, q: usize) -> (f64, f64) {
+        let a = c.a;
+        for (dv, col) in self.dv[..self.d].iter_mut().zip(self.b.chunks_exact(self.cols)) {
+            let col = local(col, c.contact);
+            *dv = -(a[0] * col[0] + a[1] * col[1] + a[2] * col[2]);
         }
         (norm(&self.dv[..self.d]), norm(&self.dv[q..self.d]))
     }
@@ -213,11 +209,8 @@ impl ActiveSet {
 
     /// Solves `R x = dv[..q]` into `dir`.
     fn back_substitute(&mut self, q: usize) {
-        let cols = self.cols;
-        for i in (0..q).rev() {
-            let s: f64 = (i + 1..q).map(|j| self.r[i + cols * j] * self.dir[j]).sum();
-            self.dir[i] = (self.dv[i] - s) / self.r[i + cols * i];
-        }
+        self.dir[..q].copy_from_slice(&self.dv[..q]);
+        solve_upper(&self.r, self.cols, &mut self.dir[..q]);
     }
 
     /// `f = f_p + sum_k y_k B[:, k]` over the first `q` columns, `y = dv[..q]`.
@@ -241,14 +234,15 @@ impl ActiveSet {
         }
         let mut keep = 0;
         for j in 0..self.active.len() {
-            let (i, kind) = self.active[j];
+            let (i, kind) = (self.active[j].contact, self.active[j].kind);
             if !p.exists(i, kind) {
                 continue;
             }
-            let (len, outside) = self.load_dv(p, i, kind, keep);
+            let c = p.constraint(i, kind);
+            let (len, outside) = self.load_dv(&c, keep);
             if outside > DEPENDENT * len {
                 self.append(keep);
-                self.active[keep] = (i, kind);
+                self.active[keep] = c;
                 keep += 1;
             }
         }
@@ -262,19 +256,14 @@ impl ActiveSet {
     /// constraints with negative multipliers until the start is dual feasible (the method's
     /// invariant). With an unchanged active set this is two triangular solves.
     fn warm_start(&mut self, p: &Problem, f: &mut [f64], iterations: &mut u32) {
-        let cols = self.cols;
         loop {
             let q = self.active.len();
-            for j in 0..q {
-                let (i, kind) = self.active[j];
+            for (dv, c) in self.dv.iter_mut().zip(&self.active) {
                 // d_j = a . fp_i - rhs, the report's b_j.
-                self.dv[j] = p.value(i, kind, &p.fp);
+                *dv = c.value(&p.fp);
             }
             // R^T y = d, then u = R^{-1} y.
-            for i in 0..q {
-                let s: f64 = (0..i).map(|k| self.r[k + cols * i] * self.dv[k]).sum();
-                self.dv[i] = (self.dv[i] - s) / self.r[i + cols * i];
-            }
+            solve_upper_transposed(&self.r, self.cols, &mut self.dv[..q]);
             self.back_substitute(q);
             let most_negative = (0..q)
                 .filter(|&j| self.dir[j] < 0.0)
@@ -295,16 +284,17 @@ impl ActiveSet {
     /// until it can be added. Ends infeasible when it can be neither added nor approached.
     fn add(&mut self, p: &Problem, f: &mut [f64], worst: Worst, iterations: &mut u32, limit: u32) -> Step {
         let cols = self.cols;
+        let c = p.constraint(worst.contact, worst.kind);
         let mut u_new = 0.0;
         loop {
             let q = self.active.len();
-            let (len, outside) = self.load_dv(p, worst.contact, worst.kind, q);
+            let (len, outside) = self.load_dv(&c, q);
             self.back_substitute(q);
             let (t1, l) = (0..q)
                 .filter(|&j| self.dir[j] > 0.0)
                 .map(|j| (self.u[j] / self.dir[j], j))
                 .fold((f64::INFINITY, 0), |a, b| if b.0 < a.0 { b } else { a });
-            let slack = -p.value(worst.contact, worst.kind, f);
+            let slack = -c.value(f);
             let t2 = if outside > DEPENDENT * len {
                 (-slack / (outside * outside)).max(0.0)
             } else {
@@ -329,7 +319,7 @@ impl ActiveSet {
             }
             if t2 <= t1 {
                 self.append(q);
-                self.active.push((worst.contact, worst.kind));
+                self.active.push(c);
                 self.u.push(u_new);
                 return Step::Added;
             }
@@ -345,26 +335,30 @@ impl ActiveSet {
         for ((g, &fc), &pc) in self.g.iter_mut().zip(f).zip(&p.fp) {
             *g = fc - pc;
         }
-        let (mut complementarity, mut dual) = (0.0f64, 0.0f64);
-        for (&(i, kind), &u) in self.active.iter().zip(&self.u) {
-            let (a, rhs) = p.row(i, kind);
-            let g = &mut self.g[3 * i..3 * i + 3];
-            let fi = &f[3 * i..3 * i + 3];
-            let mut value = -rhs;
-            for k in 0..3 {
-                g[k] += u * a[k];
-                value += a[k] * fi[k];
+        let (mut complementarity, mut dual, mut positive) = (0.0f64, 0.0f64, 0);
+        for (c, &u) in self.active.iter().zip(&self.u) {
+            let g = local_mut(&mut self.g, c.contact);
+            for (g, a) in g.iter_mut().zip(c.a) {
+                *g += u * a;
             }
-            complementarity = complementarity.max(2.0 * u * value.abs());
+            complementarity = complementarity.max(2.0 * u * c.value(f).abs());
             dual = dual.max(-u);
+            positive += u32::from(u > 0.0);
         }
-        p.project(&self.g, &mut self.h);
-        let stationarity = 2.0 * self.h[..self.d].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        // Measured through B^T = Q^T N^T: the same 2-norm, one contiguous dot product per column.
+        let stationarity = 2.0
+            * self
+                .b
+                .chunks_exact(self.cols)
+                .take(self.d)
+                .map(|col| dot(col, &self.g).powi(2))
+                .sum::<f64>()
+                .sqrt();
         Outcome {
             status,
             iterations,
             kkt: stationarity.max(complementarity).max(2.0 * dual),
-            active: self.u.iter().filter(|&&u| u > 0.0).count() as u32,
+            active: positive,
             scan: None,
         }
     }

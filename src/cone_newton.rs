@@ -14,7 +14,7 @@
 
 use crate::friction::Kind;
 use crate::linalg::{axpy, cholesky, cholesky_solve, dot, norm};
-use crate::problem::Problem;
+use crate::problem::{Constraint, Problem};
 
 /// At most this many Newton steps; from a good start it needs three or four.
 const MAX_STEPS: u32 = 8;
@@ -94,13 +94,13 @@ impl ConeNewton {
     pub(crate) fn polish(
         &mut self,
         p: &Problem,
-        active: &[(usize, Kind)],
+        active: &[Constraint],
         u: &[f64],
         f: &[f64],
         budget: u32,
     ) -> Option<Polished> {
         let max_steps = budget.min(MAX_STEPS);
-        self.gather(p, active, u, f);
+        self.gather(active, u, f);
         for (s, (&fc, &pc)) in self.scratch.iter_mut().zip(f.iter().zip(&p.fp)) {
             *s = fc - pc;
         }
@@ -122,18 +122,18 @@ impl ConeNewton {
     /// One row per contact with a positive multiplier on its cone planes (multipliers summed),
     /// three per contact at its apex, one per active limit; multipliers in the report's scaling
     /// (`2u`, for the apex rows `sum 2u a`, the planes' combined force-space multiplier).
-    fn gather(&mut self, p: &Problem, active: &[(usize, Kind)], u: &[f64], f: &[f64]) {
+    fn gather(&mut self, active: &[Constraint], u: &[f64], f: &[f64]) {
         self.rows.clear();
         let scale = norm(f);
-        for (&(i, kind), &uj) in active.iter().zip(u) {
+        for (c, &uj) in active.iter().zip(u) {
             if uj <= 0.0 {
                 continue;
             }
+            let i = c.contact;
             let at_apex = norm(&f[3 * i..3 * i + 3]) <= APEX * scale;
-            match kind {
+            match c.kind {
                 Kind::ConePlane { .. } if at_apex => {
-                    let (a, _) = p.row(i, kind);
-                    for (k, ak) in a.iter().enumerate() {
+                    for (k, ak) in c.a.iter().enumerate() {
                         self.accumulate(Row::Apex(i, k), 2.0 * uj * ak);
                     }
                 }
@@ -203,7 +203,7 @@ impl ConeNewton {
                 None => col.fill(0.0),
             }
         }
-        let stationarity = self.scratch[..d].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let stationarity = norm(&self.scratch[..d]);
         Some(worst.max(stationarity))
     }
 
@@ -211,9 +211,6 @@ impl ConeNewton {
     fn step(&mut self, p: &Problem) -> bool {
         let d = p.null_dim();
         let k = self.rows.len();
-        if !self.dual_feasible(p, 0.0) {
-            return false;
-        }
         let hess = &mut self.hess[..d * d];
         hess.fill(0.0);
         for c in 0..d {

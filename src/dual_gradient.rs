@@ -8,7 +8,7 @@
 
 use crate::active_set::{ActiveSet, Outcome};
 use crate::friction::Kind;
-use crate::linalg::{axpy, max_symmetric_eigenvalue};
+use crate::linalg::{axpy, max_symmetric_eigenvalue, norm};
 use crate::problem::Problem;
 use crate::report::Status;
 use crate::settings::Settings;
@@ -195,7 +195,7 @@ impl DualGradient {
             }
         }
         p.project(&self.g, &mut self.h);
-        let stationarity = self.h[..p.null_dim()].iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let stationarity = norm(&self.h[..p.null_dim()]);
         Outcome {
             status,
             iterations,

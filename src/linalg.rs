@@ -171,15 +171,40 @@ pub(crate) fn cholesky(a: &mut [f64], n: usize) -> bool {
     true
 }
 
-/// Solves `L L^T x = b` in place with the factor from [`cholesky`].
+/// Solves `L L^T x = b` in place with the factor from [`cholesky`]. Both sweeps run down the
+/// columns of `L`, which are contiguous.
 pub(crate) fn cholesky_solve(l: &[f64], n: usize, b: &mut [f64]) {
-    for i in 0..n {
-        let s: f64 = (0..i).map(|k| l[i + n * k] * b[k]).sum();
-        b[i] = (b[i] - s) / l[i + n * i];
+    let b = &mut b[..n];
+    for j in 0..n {
+        let col = &l[n * j..n * (j + 1)];
+        let (head, tail) = b.split_at_mut(j + 1);
+        head[j] /= col[j];
+        axpy(-head[j], &col[j + 1..], tail);
     }
     for i in (0..n).rev() {
-        let s: f64 = (i + 1..n).map(|k| l[k + n * i] * b[k]).sum();
-        b[i] = (b[i] - s) / l[i + n * i];
+        let col = &l[n * i..n * (i + 1)];
+        let (head, tail) = b.split_at_mut(i + 1);
+        head[i] = (head[i] - dot(&col[i + 1..], tail)) / col[i];
+    }
+}
+
+/// Solves `U x = b` in place (`x` holds `b`, `q = x.len()` unknowns) for the upper triangle `U`
+/// of `u` (column-major, leading dimension `ld`), a contiguous column at a time.
+pub(crate) fn solve_upper(u: &[f64], ld: usize, x: &mut [f64]) {
+    for j in (0..x.len()).rev() {
+        let col = &u[ld * j..ld * j + j + 1];
+        let (head, tail) = x.split_at_mut(j);
+        tail[0] /= col[j];
+        axpy(-tail[0], &col[..j], head);
+    }
+}
+
+/// Solves `U^T x = b` in place, as [`solve_upper`]: one dot product with each column of `U`.
+pub(crate) fn solve_upper_transposed(u: &[f64], ld: usize, x: &mut [f64]) {
+    for i in 0..x.len() {
+        let col = &u[ld * i..ld * i + i + 1];
+        let (head, tail) = x.split_at_mut(i);
+        tail[0] = (tail[0] - dot(&col[..i], head)) / col[i];
     }
 }
 

@@ -23,6 +23,38 @@ pub(crate) struct Worst {
     pub value: f64,
 }
 
+/// One constraint `a . f_i <= rhs` with its row evaluated at the current geometry: valid until
+/// the contacts, friction or limits change (methods rebuild theirs then).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Constraint {
+    pub contact: usize,
+    pub kind: Kind,
+    pub a: [f64; 3],
+    pub rhs: f64,
+}
+
+impl Constraint {
+    /// `a . f_i - rhs` (positive: violated) for the forces `f` of all contacts.
+    pub(crate) fn value(&self, f: &[f64]) -> f64 {
+        let fi = local(f, self.contact);
+        self.a[0] * fi[0] + self.a[1] * fi[1] + self.a[2] * fi[2] - self.rhs
+    }
+}
+
+/// The local force of contact `i` in `f`, as a fixed-size array (one bounds check).
+pub(crate) fn local(f: &[f64], i: usize) -> &[f64; 3] {
+    f[COMPONENTS * i..COMPONENTS * (i + 1)]
+        .try_into()
+        .expect("3 components")
+}
+
+/// [`local`], mutable.
+pub(crate) fn local_mut(f: &mut [f64], i: usize) -> &mut [f64; 3] {
+    (&mut f[COMPONENTS * i..COMPONENTS * (i + 1)])
+        .try_into()
+        .expect("3 components")
+}
+
 /// One pass over the contacts at some forces.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Scan {
@@ -189,11 +221,6 @@ impl Problem {
         self.outside <= EQUILIBRIUM_TOLERANCE
     }
 
-    /// The local force of contact `i` in `f`.
-    pub(crate) fn contact<'a>(&self, f: &'a [f64], i: usize) -> &'a [f64] {
-        &f[COMPONENTS * i..COMPONENTS * (i + 1)]
-    }
-
     /// `f = f_p + N h`.
     pub(crate) fn force_from_h(&self, h: &[f64], f: &mut [f64]) {
         f.copy_from_slice(&self.fp);
@@ -230,7 +257,7 @@ impl Problem {
             cone_violation: 0.0,
         };
         for (i, lim) in self.limits.iter().enumerate() {
-            let fi = self.contact(f, i);
+            let fi = local(f, i);
             let e = self.friction.examine(lim, fi);
             if e.value > scan.worst.value {
                 scan.worst = Worst {
@@ -247,11 +274,22 @@ impl Problem {
 
     /// `a . f_i - rhs` for one constraint.
     pub(crate) fn value(&self, i: usize, kind: Kind, f: &[f64]) -> f64 {
-        self.friction.value(kind, &self.limits[i], self.contact(f, i))
+        self.friction.value(kind, &self.limits[i], local(f, i))
     }
 
     pub(crate) fn row(&self, i: usize, kind: Kind) -> ([f64; 3], f64) {
         self.friction.row(kind, &self.limits[i])
+    }
+
+    /// Constraint `kind` of contact `i` with its row.
+    pub(crate) fn constraint(&self, i: usize, kind: Kind) -> Constraint {
+        let (a, rhs) = self.row(i, kind);
+        Constraint {
+            contact: i,
+            kind,
+            a,
+            rhs,
+        }
     }
 
     /// Norm, equilibrium residual and friction violations of `f`.
