@@ -31,10 +31,6 @@ pub(crate) const CONE_TERMINATION: f64 = 1e-12;
 /// random grasps of 3 to 10 contacts): 1e-3 beats 1e-2 (wrong active sets) and 1e-4 (more planes).
 const CONE_HANDOFF: f64 = 1e-3;
 
-/// The polish pays only while its dense steps (`O(k d^2)`) are small: up to this null-space
-/// dimension (about 10 contacts). At 20 contacts the cutting planes alone are cheaper.
-const POLISH_MAX_DIM: usize = 24;
-
 /// A constraint whose normal has less than this fraction of its length outside the span of the
 /// active normals counts as linearly dependent on them.
 const DEPENDENT: f64 = 1e-12;
@@ -126,7 +122,7 @@ impl ActiveSet {
         self.warm_start(p, f, &mut iterations);
         let cone = p.friction.is_cone();
         let termination = if cone { CONE_TERMINATION } else { TERMINATION };
-        let mut polish = cone && self.d <= POLISH_MAX_DIM;
+        let mut polish = cone;
         loop {
             let scan = p.scan(f);
             let worst = scan.worst;

@@ -9,18 +9,21 @@
 //! convexity makes it the global optimum; otherwise the cutting planes simply continue.
 //!
 //! The Hessian of the Lagrangian is `2I + sum_i (lambda_i / rho_i) p_i p_i^T` (the cone's
-//! curvature is rank one: `p_i` is the tangential direction orthogonal to the force), so each
-//! step is a Cholesky factorisation of size `d` and one of the size of the active set.
+//! curvature is rank one: `p_i` is the tangential direction orthogonal to the force), a
+//! low-rank update of `2I`: each step factors two matrices of the size of its row set, never one
+//! of size `d`.
 
 use crate::friction::Kind;
-use crate::linalg::{axpy, cholesky, cholesky_solve, dot, norm};
+use crate::linalg::{axpy, cholesky, cholesky_solve, dot, norm, solve_lower, solve_lower_transposed};
 use crate::problem::{Constraint, Problem};
 
 /// At most this many Newton steps; from a good start it needs three or four.
 const MAX_STEPS: u32 = 8;
 
-/// Newton stops when the KKT residual is below this fraction of `||f||`.
-const CONVERGED: f64 = 1e-14;
+/// Newton stops when the KKT residual is below this fraction of `||f||`: the cutting planes'
+/// own termination level, so both paths end equally close to the cone. (One more quadratic
+/// step from there would only reach round-off.)
+const CONVERGED: f64 = crate::active_set::CONE_TERMINATION;
 
 /// A multiplier above `-NEGATIVE * ||f||` counts as non-negative (round-off).
 const NEGATIVE: f64 = 1e-12;
@@ -52,18 +55,25 @@ pub(crate) struct Polished {
 #[derive(Clone, Debug)]
 pub(crate) struct ConeNewton {
     rows: Vec<Row>,
+    /// Rows whose curvature enters the Hessian in the current step.
+    curved: Vec<usize>,
     lambda: Vec<f64>,
     next: Vec<f64>,
     value: Vec<f64>,
     /// Constraint gradients in h-space, one column of length `d` per row.
     jac: Vec<f64>,
-    /// `H^{-1} J^T`, same layout.
-    x: Vec<f64>,
+    /// `W = L^{-1} V^T J^T` of a step (`kv x k`, column-major).
+    w: Vec<f64>,
+    /// The cone's curvature direction of each row in h-space (zero for linear rows),
     curvature: Vec<f64>,
-    hess: Vec<f64>,
+    /// and its weight `lambda / rho` is taken from `rho`, the row's tangential force.
+    rho: Vec<f64>,
+    /// `M = 2 D^{-1} + V^T V` of a step, then its Cholesky factor `L`.
+    m: Vec<f64>,
     schur: Vec<f64>,
     h: Vec<f64>,
-    y: Vec<f64>,
+    /// `t = L^{-1} V^T h` of a step.
+    t: Vec<f64>,
     scratch: Vec<f64>,
     /// The polished forces, valid after a successful polish.
     pub(crate) f: Vec<f64>,
@@ -73,16 +83,18 @@ impl ConeNewton {
     pub(crate) fn new(cols: usize) -> Self {
         ConeNewton {
             rows: Vec::with_capacity(cols),
+            curved: Vec::with_capacity(cols),
             lambda: vec![0.0; cols],
             next: vec![0.0; cols],
             value: vec![0.0; cols],
             jac: vec![0.0; cols * cols],
-            x: vec![0.0; cols * cols],
+            w: vec![0.0; cols * cols],
             curvature: vec![0.0; cols * cols],
-            hess: vec![0.0; cols * cols],
+            rho: vec![0.0; cols],
+            m: vec![0.0; cols * cols],
             schur: vec![0.0; cols * cols],
             h: vec![0.0; cols],
-            y: vec![0.0; cols],
+            t: vec![0.0; cols],
             scratch: vec![0.0; cols],
             f: vec![0.0; cols],
         }
@@ -108,11 +120,15 @@ impl ConeNewton {
         for steps in 0..=max_steps {
             p.force_from_h(&self.h, &mut self.f);
             let scale = norm(&self.f);
-            let residual = self.linearise(p)?;
+            let worst_value = self.linearise(p)?;
+            if steps == 0 {
+                self.least_squares_multipliers(p.null_dim());
+            }
+            let residual = worst_value.max(self.stationarity(p.null_dim()));
             if residual <= CONVERGED * scale {
                 return self.verify(p, steps, residual, scale);
             }
-            if steps == max_steps || !self.step(p) {
+            if steps == max_steps || !self.step(p.null_dim()) {
                 return None;
             }
         }
@@ -155,13 +171,10 @@ impl ConeNewton {
     }
 
     /// Values, h-space gradients and curvature directions of the rows at `self.f`; returns the
-    /// KKT residual `max(||2h + J^T lambda||_inf, max |g|)`, or `None` at a cone's apex.
+    /// largest `|value|`, or `None` at a cone's apex.
     fn linearise(&mut self, p: &Problem) -> Option<f64> {
         let d = p.null_dim();
         let nt = p.nt();
-        for c in 0..d {
-            self.scratch[c] = 2.0 * self.h[c];
-        }
         let mut worst = 0.0f64;
         for (r, &row) in self.rows.iter().enumerate() {
             let (i, a, value, perp) = match row {
@@ -173,12 +186,7 @@ impl ConeNewton {
                     }
                     let (c, s) = (fi[1] / rho, fi[2] / rho);
                     let mu = p.limits[i].mu;
-                    (
-                        i,
-                        [-mu, c, s],
-                        rho - mu * fi[0],
-                        Some(([0.0, -s, c], self.lambda[r] / rho)),
-                    )
+                    (i, [-mu, c, s], rho - mu * fi[0], Some(([0.0, -s, c], rho)))
                 }
                 Row::Apex(i, k) => {
                     let mut a = [0.0; 3];
@@ -193,62 +201,113 @@ impl ConeNewton {
             self.value[r] = value;
             worst = worst.max(value.abs());
             combine(nt, d, i, &a, &mut self.jac[d * r..d * (r + 1)]);
-            axpy(self.lambda[r], &self.jac[d * r..d * (r + 1)], &mut self.scratch[..d]);
             let col = &mut self.curvature[d * r..d * (r + 1)];
             match perp {
-                Some((v, weight)) => {
+                Some((v, rho)) => {
                     combine(nt, d, i, &v, col);
-                    col.iter_mut().for_each(|x| *x *= weight.max(0.0).sqrt());
+                    self.rho[r] = rho;
                 }
-                None => col.fill(0.0),
+                None => {
+                    col.fill(0.0);
+                    self.rho[r] = f64::INFINITY;
+                }
             }
         }
-        let stationarity = norm(&self.scratch[..d]);
-        Some(worst.max(stationarity))
+        Some(worst)
     }
 
-    /// One Newton step: `H dh + J^T lambda' = -2h`, `J dh = -g`, through the Schur complement.
-    fn step(&mut self, p: &Problem) -> bool {
-        let d = p.null_dim();
+    /// `||2h + J^T lambda||`.
+    fn stationarity(&mut self, d: usize) -> f64 {
+        for (s, &h) in self.scratch[..d].iter_mut().zip(&self.h) {
+            *s = 2.0 * h;
+        }
+        for (r, &l) in self.lambda[..self.rows.len()].iter().enumerate() {
+            axpy(l, &self.jac[d * r..d * (r + 1)], &mut self.scratch[..d]);
+        }
+        norm(&self.scratch[..d])
+    }
+
+    /// The multipliers that best satisfy stationarity at the start, `min ||2h + J^T lambda||`:
+    /// the cutting planes' multipliers belong to their polyhedral model, and a poor start costs
+    /// Newton steps. Kept as gathered if the rows are numerically dependent.
+    fn least_squares_multipliers(&mut self, d: usize) {
         let k = self.rows.len();
-        let hess = &mut self.hess[..d * d];
-        hess.fill(0.0);
-        for c in 0..d {
-            hess[c + d * c] = 2.0;
-        }
-        for r in 0..k {
-            let v = &self.curvature[d * r..d * (r + 1)];
-            for b in 0..d {
-                for a in b..d {
-                    hess[a + d * b] += v[a] * v[b];
-                }
-            }
-        }
-        if !cholesky(hess, d) {
-            return false;
-        }
-        for r in 0..k {
-            self.x[d * r..d * (r + 1)].copy_from_slice(&self.jac[d * r..d * (r + 1)]);
-            cholesky_solve(hess, d, &mut self.x[d * r..d * (r + 1)]);
-        }
-        for c in 0..d {
-            self.y[c] = 2.0 * self.h[c];
-        }
-        cholesky_solve(hess, d, &mut self.y[..d]);
         let schur = &mut self.schur[..k * k];
         for a in 0..k {
+            let ja = &self.jac[d * a..d * (a + 1)];
             for b in 0..=a {
-                schur[a + k * b] = dot(&self.jac[d * a..d * (a + 1)], &self.x[d * b..d * (b + 1)]);
+                schur[a + k * b] = dot(ja, &self.jac[d * b..d * (b + 1)]);
             }
-            self.next[a] = self.value[a] - dot(&self.jac[d * a..d * (a + 1)], &self.y[..d]);
+            self.next[a] = -2.0 * dot(ja, &self.h[..d]);
+        }
+        if cholesky(schur, k) {
+            cholesky_solve(schur, k, &mut self.next[..k]);
+            self.lambda[..k].copy_from_slice(&self.next[..k]);
+        }
+    }
+
+    /// One Newton step: `H dh + J^T lambda' = -2h`, `J dh = -g`, through the Schur complement
+    /// `S = J H^{-1} J^T`. The Hessian is `H = 2I + V D V^T` (`V`: the curvature directions of
+    /// the rows with a positive weight `D = lambda / rho`; a negative multiplier, a transient of
+    /// the iteration, contributes none), so `H^{-1} = (I - V M^{-1} V^T) / 2` with
+    /// `M = 2 D^{-1} + V^T V` (Woodbury): with `L L^T = M`, `W = L^{-1} V^T J^T`,
+    /// `t = L^{-1} V^T h`, it takes `S = (J J^T - W^T W) / 2`, `S lambda' = g - J h + W^T t`, and
+    /// `h' = V L^{-T} (t + W lambda' / 2) - J^T lambda' / 2`. Only Gram products of the `k` rows
+    /// (`O(k^2 d)`) and `k x k` factorisations: no `d x d` matrix, whatever the grasp's size.
+    fn step(&mut self, d: usize) -> bool {
+        let k = self.rows.len();
+        self.curved.clear();
+        for r in 0..k {
+            let weight = self.lambda[r] / self.rho[r];
+            if weight > 0.0 {
+                self.curved.push(r);
+            }
+        }
+        let kv = self.curved.len();
+        let m = &mut self.m[..kv * kv];
+        for (a, &ra) in self.curved.iter().enumerate() {
+            let va = column(&self.curvature, d, ra);
+            for (b, &rb) in self.curved.iter().enumerate().take(a + 1) {
+                m[a + kv * b] = dot(va, column(&self.curvature, d, rb));
+            }
+            m[a + kv * a] += 2.0 * self.rho[ra] / self.lambda[ra];
+            self.t[a] = dot(va, &self.h[..d]);
+            for r in 0..k {
+                self.w[a + kv * r] = dot(va, column(&self.jac, d, r));
+            }
+        }
+        if !cholesky(m, kv) {
+            return false;
+        }
+        solve_lower(m, kv, &mut self.t);
+        for r in 0..k {
+            solve_lower(m, kv, &mut self.w[kv * r..kv * (r + 1)]);
+        }
+        let schur = &mut self.schur[..k * k];
+        for a in 0..k {
+            let ja = column(&self.jac, d, a);
+            let wa = &self.w[kv * a..kv * (a + 1)];
+            for b in 0..=a {
+                schur[a + k * b] = 0.5 * (dot(ja, column(&self.jac, d, b)) - dot(wa, &self.w[kv * b..kv * (b + 1)]));
+            }
+            self.next[a] = self.value[a] - dot(ja, &self.h[..d]) + dot(wa, &self.t[..kv]);
         }
         if !cholesky(schur, k) {
             return false;
         }
         cholesky_solve(schur, k, &mut self.next[..k]);
-        axpy(-1.0, &self.y[..d], &mut self.h[..d]);
+        let c = &mut self.scratch[..kv];
+        c.copy_from_slice(&self.t[..kv]);
         for r in 0..k {
-            axpy(-self.next[r], &self.x[d * r..d * (r + 1)], &mut self.h[..d]);
+            axpy(0.5 * self.next[r], &self.w[kv * r..kv * (r + 1)], c);
+        }
+        solve_lower_transposed(m, kv, c);
+        self.h[..d].fill(0.0);
+        for (&ca, &ra) in c.iter().zip(&self.curved) {
+            axpy(ca, column(&self.curvature, d, ra), &mut self.h[..d]);
+        }
+        for r in 0..k {
+            axpy(-0.5 * self.next[r], column(&self.jac, d, r), &mut self.h[..d]);
         }
         self.lambda[..k].copy_from_slice(&self.next[..k]);
         true
@@ -292,6 +351,11 @@ impl ConeNewton {
             active: self.lambda[..k].iter().filter(|&&l| l > 0.0).count() as u32,
         })
     }
+}
+
+/// Column `r` of a matrix with `d` rows.
+fn column(m: &[f64], d: usize, r: usize) -> &[f64] {
+    &m[d * r..d * (r + 1)]
 }
 
 /// `out = N_i^T a`: a force-space row of contact `i` carried into h-space.

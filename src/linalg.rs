@@ -171,9 +171,15 @@ pub(crate) fn cholesky(a: &mut [f64], n: usize) -> bool {
     true
 }
 
-/// Solves `L L^T x = b` in place with the factor from [`cholesky`]. Both sweeps run down the
-/// columns of `L`, which are contiguous.
+/// Solves `L L^T x = b` in place with the factor from [`cholesky`].
 pub(crate) fn cholesky_solve(l: &[f64], n: usize, b: &mut [f64]) {
+    solve_lower(l, n, b);
+    solve_lower_transposed(l, n, b);
+}
+
+/// Solves `L x = b` in place (`n` unknowns) for the factor of [`cholesky`], a contiguous
+/// column of `L` at a time.
+pub(crate) fn solve_lower(l: &[f64], n: usize, b: &mut [f64]) {
     let b = &mut b[..n];
     for j in 0..n {
         let col = &l[n * j..n * (j + 1)];
@@ -181,6 +187,11 @@ pub(crate) fn cholesky_solve(l: &[f64], n: usize, b: &mut [f64]) {
         head[j] /= col[j];
         axpy(-head[j], &col[j + 1..], tail);
     }
+}
+
+/// Solves `L^T x = b` in place, as [`solve_lower`]: one dot product with each column of `L`.
+pub(crate) fn solve_lower_transposed(l: &[f64], n: usize, b: &mut [f64]) {
+    let b = &mut b[..n];
     for i in (0..n).rev() {
         let col = &l[n * i..n * (i + 1)];
         let (head, tail) = b.split_at_mut(i + 1);
