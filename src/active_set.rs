@@ -140,7 +140,7 @@ impl ActiveSet {
                         iterations,
                         kkt: done.kkt,
                         active: done.active,
-                        scan: None,
+                        scan: Some(done.scan),
                     };
                 }
             }
@@ -222,12 +222,7 @@ impl ActiveSet {
     fn refactor(&mut self, p: &Problem) {
         let (cols, d) = (self.cols, p.null_dim());
         self.d = d;
-        let nt = p.nt();
-        for k in 0..d {
-            for c in 0..cols {
-                self.b[cols * k + c] = nt[k + d * c];
-            }
-        }
+        self.b[..cols * d].copy_from_slice(p.n());
         let mut keep = 0;
         for j in 0..self.active.len() {
             let (i, kind) = (self.active[j].contact, self.active[j].kind);

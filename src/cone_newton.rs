@@ -15,7 +15,7 @@
 
 use crate::friction::Kind;
 use crate::linalg::{axpy, cholesky, cholesky_solve, dot, norm, solve_lower, solve_lower_transposed};
-use crate::problem::{Constraint, Problem};
+use crate::problem::{Constraint, Problem, Scan};
 
 /// At most this many Newton steps; from a good start it needs three or four.
 const MAX_STEPS: u32 = 8;
@@ -49,6 +49,8 @@ pub(crate) struct Polished {
     pub steps: u32,
     pub kkt: f64,
     pub active: u32,
+    /// The scan of the polished forces that verified them.
+    pub scan: Scan,
 }
 
 /// Buffers of the polish, sized once for `cols = 3n` force components.
@@ -338,8 +340,8 @@ impl ConeNewton {
         if !self.dual_feasible(p, NEGATIVE * scale) {
             return None;
         }
-        let a = p.assess(&self.f);
-        if a.model_violation > crate::active_set::CONE_TERMINATION * scale {
+        let scan = p.scan(&self.f);
+        if scan.model_violation > crate::active_set::CONE_TERMINATION * scale {
             return None;
         }
         let complementarity = (0..k)
@@ -349,6 +351,7 @@ impl ConeNewton {
             steps,
             kkt: residual.max(complementarity),
             active: self.lambda[..k].iter().filter(|&&l| l > 0.0).count() as u32,
+            scan,
         })
     }
 }

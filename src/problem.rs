@@ -221,26 +221,23 @@ impl Problem {
         self.outside <= EQUILIBRIUM_TOLERANCE
     }
 
+    /// `N` (`3n x d`, column-major).
+    pub(crate) fn n(&self) -> &[f64] {
+        self.red.n()
+    }
+
     /// `f = f_p + N h`.
     pub(crate) fn force_from_h(&self, h: &[f64], f: &mut [f64]) {
         f.copy_from_slice(&self.fp);
-        let d = self.null_dim();
-        if d > 0 {
-            for (fc, col) in f.iter_mut().zip(self.nt().chunks_exact(d)) {
-                *fc += dot(col, &h[..d]);
-            }
+        for (col, &hk) in self.n().chunks_exact(f.len()).zip(h) {
+            axpy(hk, col, f);
         }
     }
 
     /// `h = N^T g` for a force-space vector `g`.
     pub(crate) fn project(&self, g: &[f64], h: &mut [f64]) {
-        let d = self.null_dim();
-        let h = &mut h[..d];
-        h.fill(0.0);
-        if d > 0 {
-            for (col, &gc) in self.nt().chunks_exact(d).zip(g) {
-                axpy(gc, col, h);
-            }
+        for (hk, col) in h.iter_mut().zip(self.n().chunks_exact(g.len())) {
+            *hk = dot(col, g);
         }
     }
 

@@ -23,8 +23,10 @@ pub(crate) struct Reduction {
     in_range: [bool; 6],
     /// `-(D G)^+ D` (`cols x 6`), one row per force component: `f_p[c] = pinv[c] . w`.
     pinv: Vec<[f64; 6]>,
-    /// `N^T` (`d x cols`, column-major, leading dimension `d`).
+    /// `N^T` (`d x cols`, column-major, leading dimension `d`): a contact's rows are contiguous.
     nt: Vec<f64>,
+    /// `N` (`cols x d`, column-major): each basis vector is contiguous.
+    n: Vec<f64>,
     scratch: Vec<f64>,
     tau: [f64; 6],
 }
@@ -40,6 +42,7 @@ impl Reduction {
             in_range: [false; 6],
             pinv: vec![[0.0; 6]; cols],
             nt: vec![0.0; cols * cols],
+            n: vec![0.0; cols * cols],
             scratch: vec![0.0; cols * 6],
             tau: [0.0; 6],
         }
@@ -83,6 +86,12 @@ impl Reduction {
             }
         }
         orthogonal_complement(&mut self.scratch, cols, self.rank, &mut self.tau, &mut self.nt);
+        let d = self.null_dim();
+        for k in 0..d {
+            for c in 0..cols {
+                self.n[c + cols * k] = self.nt[k + d * c];
+            }
+        }
     }
 
     fn row_scale(&self, row: usize) -> f64 {
@@ -101,6 +110,11 @@ impl Reduction {
     /// `N^T`, `d x cols`, column-major with leading dimension `d`.
     pub(crate) fn nt(&self) -> &[f64] {
         &self.nt[..self.null_dim() * self.cols]
+    }
+
+    /// `N`, `cols x d`, column-major.
+    pub(crate) fn n(&self) -> &[f64] {
+        &self.n[..self.null_dim() * self.cols]
     }
 
     /// Writes `f_p = -G^+ w` and returns the part of the (row-scaled) wrench outside the range of
