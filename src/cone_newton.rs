@@ -2,20 +2,23 @@
 //! cone's optimum only linearly (each tangent plane halves the angular error), so once it has
 //! identified which contacts sit on their cones, Newton's method on the KKT system of
 //!
-//! `min ||h||^2  s.t.  ||ft_i(h)|| - mu_i fn_i(h) = 0 (contacts on the cone), l_j(h) = 0 (active limits)`
+//! `min ||f||^2  s.t.  G f = -w,  ||ft_i|| - mu_i fn_i = 0 (contacts on the cone), l_j(f) = 0 (active limits)`
 //!
 //! converges quadratically. Its answer is accepted only if it is a KKT point of the whole
 //! problem — non-negative multipliers, every other contact inside its cone and limits — which by
 //! convexity makes it the global optimum; otherwise the cutting planes simply continue.
 //!
-//! The Hessian of the Lagrangian is `2I + sum_i (lambda_i / rho_i) p_i p_i^T` (the cone's
-//! curvature is rank one: `p_i` is the tangential direction orthogonal to the force), a
-//! low-rank update of `2I`: each step factors two matrices of the size of its row set, never one
-//! of size `d`.
+//! The steps are taken in force space, where everything but equilibrium is per contact. The
+//! Hessian of the Lagrangian, `2I + sum_i (lambda_i / rho_i) p_i p_i^T` (`p_i`: the tangential
+//! direction orthogonal to the force), is block diagonal and inverted in closed form, and so is
+//! the rows' Jacobian; each contact's unknowns are eliminated locally, leaving one system in the
+//! equilibrium multipliers of the size of `G`'s rank (at most 6). The equilibrium rows are taken
+//! in the reduction's basis, `V^T D G`, whose Gram matrix is diagonal, so contacts without rows
+//! add nothing to that system: a step costs `O(n)`, whatever the grasp's size.
 
 use crate::friction::Kind;
-use crate::linalg::{axpy, cholesky, cholesky_solve, dot, norm, solve_lower, solve_lower_transposed};
-use crate::problem::{Constraint, Problem, Scan};
+use crate::linalg::{cholesky, cholesky_solve, forward_substitute, norm};
+use crate::problem::{Constraint, Problem, Scan, local};
 
 /// At most this many Newton steps; from a good start it needs three or four.
 const MAX_STEPS: u32 = 8;
@@ -32,16 +35,214 @@ const NEGATIVE: f64 = 1e-12;
 /// cone's apex, where the cone is not smooth: it is held at zero force instead.
 const APEX: f64 = 1e-6;
 
-/// One equality of the Newton system.
+/// Rows per contact at most: its cone (or the three components at the apex) and its limits.
+const MAX_ROWS: usize = 3;
+
+/// One equality of the Newton system, of one contact.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Row {
-    /// Contact on its cone's smooth surface: `||ft|| - mu fn = 0`.
-    Cone(usize),
-    /// Component `k` of a contact at its cone's apex: `f_ik = 0`. Its three multipliers `nu`
-    /// must satisfy `-nu` in the dual cone, `mu ||nu_t|| <= -nu_n`.
-    Apex(usize, usize),
+    /// On the cone's smooth surface: `||ft|| - mu fn = 0`.
+    Cone,
+    /// Component `k` at the cone's apex: `f_k = 0`. The three multipliers `nu` must satisfy
+    /// `-nu` in the dual cone, `mu ||nu_t|| <= -nu_n`.
+    Apex(usize),
     /// An active normal-force limit.
-    Limit(usize, Kind),
+    Limit(Kind),
+}
+
+/// A contact with rows, and the pieces of a step it contributes.
+#[derive(Clone, Copy, Debug)]
+struct Local {
+    contact: usize,
+    rows: usize,
+    row: [Row; MAX_ROWS],
+    lambda: [f64; MAX_ROWS],
+    /// Row gradients and values at the current forces.
+    a: [[f64; 3]; MAX_ROWS],
+    value: [f64; MAX_ROWS],
+    /// Cone row: `p` and `rho = ||ft||` of the curvature term.
+    perp: [f64; 3],
+    rho: f64,
+    /// Of a step: `H^{-1} = (I - kappa p p^T) / 2`, `Y = H^{-1} J^T` (one column per row),
+    /// the Cholesky factor `L` of `T = J Y` (padded to `MAX_ROWS` with the identity, so every
+    /// size runs the same unrolled code), the columns `v_r` of `Y L^{-T}`, which make
+    /// `M = H^{-1} - Y T^{-1} Y^T = H^{-1} - sum_r v_r v_r^T`, and `u = 2 M f_i + Y T^{-1} g`.
+    kappa: f64,
+    y: [[f64; 3]; MAX_ROWS],
+    t: [[f64; MAX_ROWS]; MAX_ROWS],
+    v: [[f64; 3]; MAX_ROWS],
+    u: [f64; 3],
+}
+
+impl Local {
+    fn new(contact: usize) -> Self {
+        Local {
+            contact,
+            rows: 0,
+            row: [Row::Cone; MAX_ROWS],
+            lambda: [0.0; MAX_ROWS],
+            a: [[0.0; 3]; MAX_ROWS],
+            value: [0.0; MAX_ROWS],
+            perp: [0.0; 3],
+            rho: f64::INFINITY,
+            kappa: 0.0,
+            y: [[0.0; 3]; MAX_ROWS],
+            t: [[0.0; MAX_ROWS]; MAX_ROWS],
+            v: [[0.0; 3]; MAX_ROWS],
+            u: [0.0; 3],
+        }
+    }
+
+    /// Adds `row` if new; `false` if the contact has no room for it.
+    fn add(&mut self, row: Row) -> bool {
+        if self.row[..self.rows].contains(&row) {
+            return true;
+        }
+        if self.rows == MAX_ROWS {
+            return false;
+        }
+        self.row[self.rows] = row;
+        self.rows += 1;
+        true
+    }
+
+    /// Values and gradients of the rows at the contact's force `fi`; `None` on a cone row with
+    /// no tangential force (the apex, where the cone is not smooth).
+    fn linearise(&mut self, p: &Problem, fi: &[f64; 3]) -> Option<f64> {
+        let mut worst = 0.0f64;
+        for r in 0..self.rows {
+            let (a, value) = match self.row[r] {
+                Row::Cone => {
+                    let rho = (fi[1] * fi[1] + fi[2] * fi[2]).sqrt();
+                    if rho.is_nan() || rho <= 0.0 {
+                        return None;
+                    }
+                    let (c, s) = (fi[1] / rho, fi[2] / rho);
+                    let mu = p.limits[self.contact].mu;
+                    (self.perp, self.rho) = ([0.0, -s, c], rho);
+                    ([-mu, c, s], rho - mu * fi[0])
+                }
+                Row::Apex(k) => {
+                    let mut a = [0.0; 3];
+                    a[k] = 1.0;
+                    (a, fi[k])
+                }
+                Row::Limit(kind) => {
+                    let (a, rhs) = p.row(self.contact, kind);
+                    (a, dot3(&a, fi) - rhs)
+                }
+            };
+            (self.a[r], self.value[r]) = (a, value);
+            worst = worst.max(value.abs());
+        }
+        Some(worst)
+    }
+
+    /// `kappa = w / (2 + w)` of `H^{-1}`, `w = lambda / rho` of the cone row (Sherman–Morrison).
+    /// A negative multiplier, a transient of the iteration, adds no curvature, keeping `H`
+    /// definite; so does a step without curvature.
+    fn kappa(&self, curvature: bool) -> f64 {
+        let cone = self.row[..self.rows].iter().position(|&r| r == Row::Cone);
+        let w = match cone {
+            Some(r) if curvature => (self.lambda[r] / self.rho).max(0.0),
+            _ => 0.0,
+        };
+        w / (2.0 + w)
+    }
+
+    /// `H^{-1} x`.
+    fn inverse_hessian(&self, x: &[f64; 3]) -> [f64; 3] {
+        let px = self.kappa * dot3(&self.perp, x);
+        std::array::from_fn(|c| 0.5 * (x[c] - self.perp[c] * px))
+    }
+
+    /// `M x`.
+    fn apply_m(&self, x: &[f64; 3]) -> [f64; 3] {
+        let mut out = self.inverse_hessian(x);
+        for v in &self.v[..self.rows] {
+            let vx = dot3(v, x);
+            for (o, vc) in out.iter_mut().zip(v) {
+                *o -= vc * vx;
+            }
+        }
+        out
+    }
+
+    /// Factors the contact's part of a step and sets `u`; `None` if its rows are dependent.
+    /// `g` is the rows' values (Newton) or zero (least squares). Rows beyond `self.rows` have
+    /// zero gradient and value, so they drop out.
+    fn eliminate(&mut self, fi: &[f64; 3], newton: bool) -> Option<()> {
+        self.kappa = self.kappa(newton);
+        self.y = self.a.map(|a| self.inverse_hessian(&a));
+        for r in 0..MAX_ROWS {
+            for s in 0..MAX_ROWS {
+                self.t[r][s] = if r >= self.rows && r == s {
+                    1.0
+                } else {
+                    dot3(&self.a[r], &self.y[s])
+                };
+            }
+        }
+        if !cholesky(&mut self.t) {
+            return None;
+        }
+        for c in 0..3 {
+            let mut z = self.y.map(|y| y[c]);
+            forward_substitute(&self.t, &mut z);
+            for (v, z) in self.v.iter_mut().zip(z) {
+                v[c] = z;
+            }
+        }
+        let mut tg = if newton { self.value } else { [0.0; MAX_ROWS] };
+        forward_substitute(&self.t, &mut tg);
+        let mf = self.apply_m(fi);
+        self.u = std::array::from_fn(|c| 2.0 * mf[c] + (0..self.rows).map(|r| self.v[r][c] * tg[r]).sum::<f64>());
+        Some(())
+    }
+
+    /// `G_i (M - I/2) G_i^T = -kappa/2 (G_i p)(G_i p)^T - sum_r (G_i v_r)(G_i v_r)^T`, added to `a`.
+    fn add_schur(&self, g: &[[f64; 6]; 3], a: &mut [[f64; 6]; 6]) {
+        let mut rank_one = |coef: f64, x: &[f64; 3]| {
+            let mut gx = [0.0; 6];
+            for (xk, gk) in x.iter().zip(g) {
+                axpy6(*xk, gk, &mut gx);
+            }
+            for (row, &gxj) in a.iter_mut().zip(&gx) {
+                axpy6(coef * gxj, &gx, row);
+            }
+        };
+        if self.kappa > 0.0 {
+            rank_one(-0.5 * self.kappa, &self.perp);
+        }
+        for v in &self.v[..self.rows] {
+            rank_one(-1.0, v);
+        }
+    }
+
+    /// New multipliers `T^{-1} (g - Y^T (2 f_i + G_i^T nu))` from the step's `x = 2 f_i + G_i^T nu`.
+    fn multipliers(&mut self, x: &[f64; 3], newton: bool) {
+        let g = if newton { self.value } else { [0.0; MAX_ROWS] };
+        let mut l: [f64; MAX_ROWS] = std::array::from_fn(|r| g[r] - dot3(&self.y[r], x));
+        cholesky_solve(&self.t, &mut l);
+        self.lambda = l;
+    }
+
+    /// Multipliers of inequalities non-negative, at the apex in the dual cone, within `slack`.
+    fn dual_feasible(&self, mu: f64, slack: f64) -> bool {
+        let mut nu = [0.0; 3];
+        let mut apex = false;
+        for r in 0..self.rows {
+            match self.row[r] {
+                Row::Cone | Row::Limit(_) if self.lambda[r] < -slack => return false,
+                Row::Apex(k) => {
+                    nu[k] = self.lambda[r];
+                    apex = true;
+                }
+                _ => {}
+            }
+        }
+        !apex || mu * (nu[1] * nu[1] + nu[2] * nu[2]).sqrt() <= -nu[0] + slack
+    }
 }
 
 /// What a successful polish reports.
@@ -53,58 +254,33 @@ pub(crate) struct Polished {
     pub scan: Scan,
 }
 
-/// Buffers of the polish, sized once for `cols = 3n` force components.
+/// Buffers of the polish, sized once for `n` contacts.
 #[derive(Clone, Debug)]
 pub(crate) struct ConeNewton {
-    rows: Vec<Row>,
-    /// Rows whose curvature enters the Hessian in the current step.
-    curved: Vec<usize>,
-    lambda: Vec<f64>,
-    next: Vec<f64>,
-    value: Vec<f64>,
-    /// Constraint gradients in h-space, one column of length `d` per row.
-    jac: Vec<f64>,
-    /// `W = L^{-1} V^T J^T` of a step (`kv x k`, column-major).
-    w: Vec<f64>,
-    /// The cone's curvature direction of each row in h-space (zero for linear rows),
-    curvature: Vec<f64>,
-    /// and its weight `lambda / rho` is taken from `rho`, the row's tangential force.
-    rho: Vec<f64>,
-    /// `M = 2 D^{-1} + V^T V` of a step, then its Cholesky factor `L`.
-    m: Vec<f64>,
-    schur: Vec<f64>,
-    h: Vec<f64>,
-    /// `t = L^{-1} V^T h` of a step.
-    t: Vec<f64>,
-    scratch: Vec<f64>,
+    locals: Vec<Local>,
+    /// Multipliers of the equilibrium rows.
+    nu: [f64; 6],
+    /// The equilibrium rows' values `V^T D G f` at the start; steps keep them.
+    balance: [f64; 6],
     /// The polished forces, valid after a successful polish.
     pub(crate) f: Vec<f64>,
+    next: Vec<f64>,
 }
 
 impl ConeNewton {
     pub(crate) fn new(cols: usize) -> Self {
         ConeNewton {
-            rows: Vec::with_capacity(cols),
-            curved: Vec::with_capacity(cols),
-            lambda: vec![0.0; cols],
-            next: vec![0.0; cols],
-            value: vec![0.0; cols],
-            jac: vec![0.0; cols * cols],
-            w: vec![0.0; cols * cols],
-            curvature: vec![0.0; cols * cols],
-            rho: vec![0.0; cols],
-            m: vec![0.0; cols * cols],
-            schur: vec![0.0; cols * cols],
-            h: vec![0.0; cols],
-            t: vec![0.0; cols],
-            scratch: vec![0.0; cols],
+            locals: Vec::with_capacity(cols / 3),
+            nu: [0.0; 6],
+            balance: [0.0; 6],
             f: vec![0.0; cols],
+            next: vec![0.0; cols],
         }
     }
 
     /// Polishes the forces `f` of the active-set method, whose active constraints and
-    /// multipliers (scaling `1/2 ||h||^2`) are `active`, `u`, in at most `budget` steps. `Some`
-    /// only for a verified optimum, then held in `self.f`.
+    /// multipliers are `active`, `u`, in at most `budget` steps. `Some` only for a verified
+    /// optimum, then held in `self.f`.
     pub(crate) fn polish(
         &mut self,
         p: &Problem,
@@ -114,258 +290,179 @@ impl ConeNewton {
         budget: u32,
     ) -> Option<Polished> {
         let max_steps = budget.min(MAX_STEPS);
-        self.gather(active, u, f);
-        for (s, (&fc, &pc)) in self.scratch.iter_mut().zip(f.iter().zip(&p.fp)) {
-            *s = fc - pc;
-        }
-        p.project(&self.scratch, &mut self.h);
-        for steps in 0..=max_steps {
-            p.force_from_h(&self.h, &mut self.f);
-            let scale = norm(&self.f);
-            let worst_value = self.linearise(p)?;
-            if steps == 0 {
-                self.least_squares_multipliers(p.null_dim());
+        self.gather(active, u, f)?;
+        self.f.copy_from_slice(f);
+        let (columns, _) = p.range_rows();
+        self.balance = [0.0; 6];
+        for (col, &fc) in columns.iter().zip(f) {
+            for (b, g) in self.balance.iter_mut().zip(col) {
+                *b += g * fc;
             }
-            let residual = worst_value.max(self.stationarity(p.null_dim()));
+        }
+        for steps in 0..=max_steps {
+            let scale = norm(&self.f);
+            let mut worst = 0.0f64;
+            for l in self.locals.iter_mut() {
+                worst = worst.max(l.linearise(p, local(&self.f, l.contact))?);
+            }
+            if steps == 0 {
+                // The planes' multipliers belong to their polyhedral model: start from those
+                // that best satisfy stationarity here, `min ||2f + G^T nu + J^T lambda||`.
+                self.step(p, false)?;
+            }
+            let residual = worst.max(self.stationarity(p));
             if residual <= CONVERGED * scale {
                 return self.verify(p, steps, residual, scale);
             }
-            if steps == max_steps || !self.step(p.null_dim()) {
+            if steps == max_steps {
                 return None;
             }
+            self.step(p, true)?;
         }
         None
     }
 
-    /// One row per contact with a positive multiplier on its cone planes (multipliers summed),
-    /// three per contact at its apex, one per active limit; multipliers in the report's scaling
-    /// (`2u`, for the apex rows `sum 2u a`, the planes' combined force-space multiplier).
-    fn gather(&mut self, active: &[Constraint], u: &[f64], f: &[f64]) {
-        self.rows.clear();
+    /// One `Local` per contact with a positive multiplier on a cone plane or limit: its cone row
+    /// (or three apex rows when its force is negligible) and its limits.
+    fn gather(&mut self, active: &[Constraint], u: &[f64], f: &[f64]) -> Option<()> {
+        self.locals.clear();
         let scale = norm(f);
-        for (c, &uj) in active.iter().zip(u) {
-            if uj <= 0.0 {
-                continue;
-            }
+        for (c, _) in active.iter().zip(u).filter(|&(_, &uj)| uj > 0.0) {
             let i = c.contact;
-            let at_apex = norm(&f[3 * i..3 * i + 3]) <= APEX * scale;
-            match c.kind {
-                Kind::ConePlane { .. } if at_apex => {
-                    for (k, ak) in c.a.iter().enumerate() {
-                        self.accumulate(Row::Apex(i, k), 2.0 * uj * ak);
-                    }
-                }
-                Kind::ConePlane { .. } => self.accumulate(Row::Cone(i), 2.0 * uj),
-                other => self.accumulate(Row::Limit(i, other), 2.0 * uj),
-            }
-        }
-    }
-
-    /// Adds `lambda` to the multiplier of `row`, creating the row if new.
-    fn accumulate(&mut self, row: Row, lambda: f64) {
-        match self.rows.iter().position(|&r| r == row) {
-            Some(r) => self.lambda[r] += lambda,
-            None => {
-                self.lambda[self.rows.len()] = lambda;
-                self.rows.push(row);
-            }
-        }
-    }
-
-    /// Values, h-space gradients and curvature directions of the rows at `self.f`; returns the
-    /// largest `|value|`, or `None` at a cone's apex.
-    fn linearise(&mut self, p: &Problem) -> Option<f64> {
-        let d = p.null_dim();
-        let nt = p.nt();
-        let mut worst = 0.0f64;
-        for (r, &row) in self.rows.iter().enumerate() {
-            let (i, a, value, perp) = match row {
-                Row::Cone(i) => {
-                    let fi = &self.f[3 * i..3 * i + 3];
-                    let rho = (fi[1] * fi[1] + fi[2] * fi[2]).sqrt();
-                    if rho.is_nan() || rho <= 0.0 {
-                        return None;
-                    }
-                    let (c, s) = (fi[1] / rho, fi[2] / rho);
-                    let mu = p.limits[i].mu;
-                    (i, [-mu, c, s], rho - mu * fi[0], Some(([0.0, -s, c], rho)))
-                }
-                Row::Apex(i, k) => {
-                    let mut a = [0.0; 3];
-                    a[k] = 1.0;
-                    (i, a, self.f[3 * i + k], None)
-                }
-                Row::Limit(i, kind) => {
-                    let (a, _) = p.row(i, kind);
-                    (i, a, p.value(i, kind, &self.f), None)
+            let l = match self.locals.iter().position(|l| l.contact == i) {
+                Some(l) => l,
+                None => {
+                    self.locals.push(Local::new(i));
+                    self.locals.len() - 1
                 }
             };
-            self.value[r] = value;
-            worst = worst.max(value.abs());
-            combine(nt, d, i, &a, &mut self.jac[d * r..d * (r + 1)]);
-            let col = &mut self.curvature[d * r..d * (r + 1)];
-            match perp {
-                Some((v, rho)) => {
-                    combine(nt, d, i, &v, col);
-                    self.rho[r] = rho;
+            let fits = match c.kind {
+                Kind::ConePlane { .. } if norm(local(f, i)) <= APEX * scale => {
+                    (0..3).all(|k| self.locals[l].add(Row::Apex(k)))
                 }
-                None => {
-                    col.fill(0.0);
-                    self.rho[r] = f64::INFINITY;
+                Kind::ConePlane { .. } => self.locals[l].add(Row::Cone),
+                kind => self.locals[l].add(Row::Limit(kind)),
+            };
+            if !fits {
+                return None;
+            }
+        }
+        Some(())
+    }
+
+    /// `||2f + G^T nu + J^T lambda||` over all contacts: an upper bound of the reduced
+    /// problem's stationarity residual `||N^T (2f + J^T lambda)||`, since `N^T G^T = 0`.
+    fn stationarity(&mut self, p: &Problem) -> f64 {
+        let (columns, _) = p.range_rows();
+        for ((x, col), &fc) in self.next.iter_mut().zip(columns).zip(&self.f) {
+            *x = 2.0 * fc + dot6(col, &self.nu);
+        }
+        for l in &self.locals {
+            let x = &mut self.next[3 * l.contact..3 * l.contact + 3];
+            for r in 0..l.rows {
+                for k in 0..3 {
+                    x[k] += l.lambda[r] * l.a[r][k];
                 }
             }
         }
-        Some(worst)
+        norm(&self.next)
     }
 
-    /// `||2h + J^T lambda||`.
-    fn stationarity(&mut self, d: usize) -> f64 {
-        for (s, &h) in self.scratch[..d].iter_mut().zip(&self.h) {
-            *s = 2.0 * h;
+    /// Solves the KKT system linearised at `self.f`: a Newton step (`newton`: forces and
+    /// multipliers updated), or, without curvature and with zero targets, the least-squares
+    /// multipliers (forces kept). `None` if a system is singular.
+    ///
+    /// With `A = sum_i G_i M_i G_i^T` and `u_i` from [`Local::eliminate`] (`M_i = I/2`,
+    /// `u_i = f_i` for contacts without rows): `A nu = -sum_i G_i u_i`,
+    /// `df_i = -M_i G_i^T nu - u_i`; the sum over contacts without rows is
+    /// `A = diag(sigma^2) / 2` plus corrections, and `sum_i G_i f_i` is the kept balance.
+    fn step(&mut self, p: &Problem, newton: bool) -> Option<()> {
+        let (columns, gram) = p.range_rows();
+        let mut a = [[0.0; 6]; 6];
+        let mut rhs = self.balance.map(|b| -b);
+        for j in 0..6 {
+            a[j][j] = if gram[j] > 0.0 { 0.5 * gram[j] } else { 1.0 };
         }
-        for (r, &l) in self.lambda[..self.rows.len()].iter().enumerate() {
-            axpy(l, &self.jac[d * r..d * (r + 1)], &mut self.scratch[..d]);
-        }
-        norm(&self.scratch[..d])
-    }
-
-    /// The multipliers that best satisfy stationarity at the start, `min ||2h + J^T lambda||`:
-    /// the cutting planes' multipliers belong to their polyhedral model, and a poor start costs
-    /// Newton steps. Kept as gathered if the rows are numerically dependent.
-    fn least_squares_multipliers(&mut self, d: usize) {
-        let k = self.rows.len();
-        let schur = &mut self.schur[..k * k];
-        for a in 0..k {
-            let ja = &self.jac[d * a..d * (a + 1)];
-            for b in 0..=a {
-                schur[a + k * b] = dot(ja, &self.jac[d * b..d * (b + 1)]);
-            }
-            self.next[a] = -2.0 * dot(ja, &self.h[..d]);
-        }
-        if cholesky(schur, k) {
-            cholesky_solve(schur, k, &mut self.next[..k]);
-            self.lambda[..k].copy_from_slice(&self.next[..k]);
-        }
-    }
-
-    /// One Newton step: `H dh + J^T lambda' = -2h`, `J dh = -g`, through the Schur complement
-    /// `S = J H^{-1} J^T`. The Hessian is `H = 2I + V D V^T` (`V`: the curvature directions of
-    /// the rows with a positive weight `D = lambda / rho`; a negative multiplier, a transient of
-    /// the iteration, contributes none), so `H^{-1} = (I - V M^{-1} V^T) / 2` with
-    /// `M = 2 D^{-1} + V^T V` (Woodbury): with `L L^T = M`, `W = L^{-1} V^T J^T`,
-    /// `t = L^{-1} V^T h`, it takes `S = (J J^T - W^T W) / 2`, `S lambda' = g - J h + W^T t`, and
-    /// `h' = V L^{-T} (t + W lambda' / 2) - J^T lambda' / 2`. Only Gram products of the `k` rows
-    /// (`O(k^2 d)`) and `k x k` factorisations: no `d x d` matrix, whatever the grasp's size.
-    fn step(&mut self, d: usize) -> bool {
-        let k = self.rows.len();
-        self.curved.clear();
-        for r in 0..k {
-            let weight = self.lambda[r] / self.rho[r];
-            if weight > 0.0 {
-                self.curved.push(r);
+        for l in self.locals.iter_mut() {
+            let fi = local(&self.f, l.contact);
+            l.eliminate(fi, newton)?;
+            let g = contact_columns(columns, l.contact);
+            l.add_schur(g, &mut a);
+            for k in 0..3 {
+                axpy6(fi[k] - l.u[k], &g[k], &mut rhs);
             }
         }
-        let kv = self.curved.len();
-        let m = &mut self.m[..kv * kv];
-        for (a, &ra) in self.curved.iter().enumerate() {
-            let va = column(&self.curvature, d, ra);
-            for (b, &rb) in self.curved.iter().enumerate().take(a + 1) {
-                m[a + kv * b] = dot(va, column(&self.curvature, d, rb));
+        if !cholesky(&mut a) {
+            return None;
+        }
+        cholesky_solve(&a, &mut rhs);
+        self.nu = rhs;
+        // Contacts without rows: f_i = -G_i^T nu / 2; the others get their own update below.
+        for (x, col) in self.next.iter_mut().zip(columns) {
+            *x = -0.5 * dot6(col, &self.nu);
+        }
+        for l in self.locals.iter_mut() {
+            let i = l.contact;
+            let fi = *local(&self.f, i);
+            let gt: [f64; 3] = std::array::from_fn(|k| dot6(&columns[3 * i + k], &self.nu));
+            let x: [f64; 3] = std::array::from_fn(|k| 2.0 * fi[k] + gt[k]);
+            l.multipliers(&x, newton);
+            let mgt = l.apply_m(&gt);
+            for k in 0..3 {
+                self.next[3 * i + k] = fi[k] - mgt[k] - l.u[k];
             }
-            m[a + kv * a] += 2.0 * self.rho[ra] / self.lambda[ra];
-            self.t[a] = dot(va, &self.h[..d]);
-            for r in 0..k {
-                self.w[a + kv * r] = dot(va, column(&self.jac, d, r));
-            }
         }
-        if !cholesky(m, kv) {
-            return false;
+        if newton {
+            self.f.copy_from_slice(&self.next);
         }
-        solve_lower(m, kv, &mut self.t);
-        for r in 0..k {
-            solve_lower(m, kv, &mut self.w[kv * r..kv * (r + 1)]);
-        }
-        let schur = &mut self.schur[..k * k];
-        for a in 0..k {
-            let ja = column(&self.jac, d, a);
-            let wa = &self.w[kv * a..kv * (a + 1)];
-            for b in 0..=a {
-                schur[a + k * b] = 0.5 * (dot(ja, column(&self.jac, d, b)) - dot(wa, &self.w[kv * b..kv * (b + 1)]));
-            }
-            self.next[a] = self.value[a] - dot(ja, &self.h[..d]) + dot(wa, &self.t[..kv]);
-        }
-        if !cholesky(schur, k) {
-            return false;
-        }
-        cholesky_solve(schur, k, &mut self.next[..k]);
-        let c = &mut self.scratch[..kv];
-        c.copy_from_slice(&self.t[..kv]);
-        for r in 0..k {
-            axpy(0.5 * self.next[r], &self.w[kv * r..kv * (r + 1)], c);
-        }
-        solve_lower_transposed(m, kv, c);
-        self.h[..d].fill(0.0);
-        for (&ca, &ra) in c.iter().zip(&self.curved) {
-            axpy(ca, column(&self.curvature, d, ra), &mut self.h[..d]);
-        }
-        for r in 0..k {
-            axpy(-0.5 * self.next[r], column(&self.jac, d, r), &mut self.h[..d]);
-        }
-        self.lambda[..k].copy_from_slice(&self.next[..k]);
-        true
-    }
-
-    /// Multipliers of inequalities non-negative, those of apex contacts in the dual cone, within
-    /// `slack`.
-    fn dual_feasible(&self, p: &Problem, slack: f64) -> bool {
-        self.rows
-            .iter()
-            .zip(&self.lambda)
-            .enumerate()
-            .all(|(r, (&row, &l))| match row {
-                Row::Cone(_) | Row::Limit(..) => l >= -slack,
-                Row::Apex(i, 0) => {
-                    let nu = &self.lambda[r..r + 3];
-                    debug_assert!(self.rows[r + 2] == Row::Apex(i, 2));
-                    let mu = p.limits[i].mu;
-                    mu * (nu[1] * nu[1] + nu[2] * nu[2]).sqrt() <= -nu[0] + slack
-                }
-                Row::Apex(..) => true,
-            })
+        Some(())
     }
 
     /// Accepts a converged point only if it is a KKT point of the whole problem.
     fn verify(&self, p: &Problem, steps: u32, residual: f64, scale: f64) -> Option<Polished> {
-        let k = self.rows.len();
-        if !self.dual_feasible(p, NEGATIVE * scale) {
+        let slack = NEGATIVE * scale;
+        if !self
+            .locals
+            .iter()
+            .all(|l| l.dual_feasible(p.limits[l.contact].mu, slack))
+        {
             return None;
         }
         let scan = p.scan(&self.f);
         if scan.model_violation > crate::active_set::CONE_TERMINATION * scale {
             return None;
         }
-        let complementarity = (0..k)
-            .map(|r| (self.lambda[r] * self.value[r]).abs())
-            .fold(0.0, f64::max);
+        let rows = || {
+            self.locals
+                .iter()
+                .flat_map(|l| (0..l.rows).map(move |r| (l.lambda[r], l.value[r])))
+        };
+        let complementarity = rows().map(|(l, v)| (l * v).abs()).fold(0.0, f64::max);
         Some(Polished {
             steps,
             kkt: residual.max(complementarity),
-            active: self.lambda[..k].iter().filter(|&&l| l > 0.0).count() as u32,
+            active: rows().filter(|&(l, _)| l > 0.0).count() as u32,
             scan,
         })
     }
 }
 
-/// Column `r` of a matrix with `d` rows.
-fn column(m: &[f64], d: usize, r: usize) -> &[f64] {
-    &m[d * r..d * (r + 1)]
+/// The three equilibrium columns of contact `i`.
+fn contact_columns(columns: &[[f64; 6]], i: usize) -> &[[f64; 6]; 3] {
+    columns[3 * i..3 * i + 3].try_into().expect("3 components")
 }
 
-/// `out = N_i^T a`: a force-space row of contact `i` carried into h-space.
-fn combine(nt: &[f64], d: usize, i: usize, a: &[f64; 3], out: &mut [f64]) {
-    out.fill(0.0);
-    for (k, &ak) in a.iter().enumerate() {
-        let c = 3 * i + k;
-        axpy(ak, &nt[d * c..d * (c + 1)], out);
+fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// `y += alpha x` on the equilibrium rows.
+fn axpy6(alpha: f64, x: &[f64; 6], y: &mut [f64; 6]) {
+    for (y, x) in y.iter_mut().zip(x) {
+        *y += alpha * x;
     }
 }

@@ -147,55 +147,36 @@ pub(crate) fn max_symmetric_eigenvalue(a: &mut [f64], n: usize) -> f64 {
     (0..n).map(|i| a[i + n * i]).fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// In-place Cholesky factorisation `A = L L^T` of the symmetric `n x n` matrix `a` (lower
-/// triangle used and overwritten by `L`). `false` if `A` is not numerically positive definite.
-pub(crate) fn cholesky(a: &mut [f64], n: usize) -> bool {
-    for j in 0..n {
-        let mut diag = a[j + n * j];
-        for k in 0..j {
-            diag -= a[j + n * k] * a[j + n * k];
-        }
+/// In-place Cholesky factorisation `A = L L^T` of a symmetric `N x N` matrix (`a[row][col]`,
+/// lower triangle used and overwritten by `L`). `false` if `A` is not numerically positive
+/// definite. Fixed sizes: the loops unroll.
+pub(crate) fn cholesky<const N: usize>(a: &mut [[f64; N]; N]) -> bool {
+    for j in 0..N {
+        let diag = a[j][j] - (0..j).map(|k| a[j][k] * a[j][k]).sum::<f64>();
         if diag.is_nan() || diag <= 0.0 {
             return false;
         }
         let l = diag.sqrt();
-        a[j + n * j] = l;
-        for i in j + 1..n {
-            let mut v = a[i + n * j];
-            for k in 0..j {
-                v -= a[i + n * k] * a[j + n * k];
-            }
-            a[i + n * j] = v / l;
+        a[j][j] = l;
+        for i in j + 1..N {
+            a[i][j] = (a[i][j] - (0..j).map(|k| a[i][k] * a[j][k]).sum::<f64>()) / l;
         }
     }
     true
 }
 
 /// Solves `L L^T x = b` in place with the factor from [`cholesky`].
-pub(crate) fn cholesky_solve(l: &[f64], n: usize, b: &mut [f64]) {
-    solve_lower(l, n, b);
-    solve_lower_transposed(l, n, b);
-}
-
-/// Solves `L x = b` in place (`n` unknowns) for the factor of [`cholesky`], a contiguous
-/// column of `L` at a time.
-pub(crate) fn solve_lower(l: &[f64], n: usize, b: &mut [f64]) {
-    let b = &mut b[..n];
-    for j in 0..n {
-        let col = &l[n * j..n * (j + 1)];
-        let (head, tail) = b.split_at_mut(j + 1);
-        head[j] /= col[j];
-        axpy(-head[j], &col[j + 1..], tail);
+pub(crate) fn cholesky_solve<const N: usize>(l: &[[f64; N]; N], b: &mut [f64; N]) {
+    forward_substitute(l, b);
+    for i in (0..N).rev() {
+        b[i] = (b[i] - (i + 1..N).map(|k| l[k][i] * b[k]).sum::<f64>()) / l[i][i];
     }
 }
 
-/// Solves `L^T x = b` in place, as [`solve_lower`]: one dot product with each column of `L`.
-pub(crate) fn solve_lower_transposed(l: &[f64], n: usize, b: &mut [f64]) {
-    let b = &mut b[..n];
-    for i in (0..n).rev() {
-        let col = &l[n * i..n * (i + 1)];
-        let (head, tail) = b.split_at_mut(i + 1);
-        head[i] = (head[i] - dot(&col[i + 1..], tail)) / col[i];
+/// Solves `L x = b` in place with the factor from [`cholesky`].
+pub(crate) fn forward_substitute<const N: usize>(l: &[[f64; N]; N], b: &mut [f64; N]) {
+    for i in 0..N {
+        b[i] = (b[i] - (0..i).map(|k| l[i][k] * b[k]).sum::<f64>()) / l[i][i];
     }
 }
 
@@ -275,14 +256,14 @@ mod tests {
 
     #[test]
     fn cholesky_solves_and_refuses_indefinite() {
-        let mut a = vec![4.0, 2.0, 2.0, 3.0];
-        assert!(cholesky(&mut a, 2));
+        let mut a = [[4.0, 2.0], [2.0, 3.0]];
+        assert!(cholesky(&mut a));
         let mut b = [2.0, 1.0];
-        cholesky_solve(&a, 2, &mut b);
+        cholesky_solve(&a, &mut b);
         // [[4,2],[2,3]] x = [2,1] -> x = [0.5, 0]
         assert!((b[0] - 0.5).abs() < 1e-15 && b[1].abs() < 1e-15);
-        let mut bad = vec![1.0, 2.0, 2.0, 1.0];
-        assert!(!cholesky(&mut bad, 2));
+        let mut bad = [[1.0, 2.0], [2.0, 1.0]];
+        assert!(!cholesky(&mut bad));
     }
 
     #[test]

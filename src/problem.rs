@@ -221,6 +221,11 @@ impl Problem {
         self.outside <= EQUILIBRIUM_TOLERANCE
     }
 
+    /// The equilibrium rows in the reduction's basis (see [`Reduction::range_rows`]).
+    pub(crate) fn range_rows(&self) -> (&[[f64; 6]], &[f64; 6]) {
+        self.red.range_rows()
+    }
+
     /// `N` (`3n x d`, column-major).
     pub(crate) fn n(&self) -> &[f64] {
         self.red.n()

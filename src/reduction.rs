@@ -27,6 +27,11 @@ pub(crate) struct Reduction {
     nt: Vec<f64>,
     /// `N` (`cols x d`, column-major): each basis vector is contiguous.
     n: Vec<f64>,
+    /// Columns of `V^T D G`, one per force component, zero in the rows outside the range: the
+    /// equilibrium rows in a basis where their Gram matrix is diagonal,
+    range_columns: Vec<[f64; 6]>,
+    /// and that diagonal, `sigma_j^2` (0 outside the range).
+    range_gram: [f64; 6],
     scratch: Vec<f64>,
     tau: [f64; 6],
 }
@@ -43,6 +48,8 @@ impl Reduction {
             pinv: vec![[0.0; 6]; cols],
             nt: vec![0.0; cols * cols],
             n: vec![0.0; cols * cols],
+            range_columns: vec![[0.0; 6]; cols],
+            range_gram: [0.0; 6],
             scratch: vec![0.0; cols * 6],
             tau: [0.0; 6],
         }
@@ -73,6 +80,8 @@ impl Reduction {
         self.rank = self.in_range.iter().filter(|&&b| b).count();
 
         self.pinv.fill([0.0; 6]);
+        self.range_columns.fill([0.0; 6]);
+        self.range_gram = [0.0; 6];
         for (r, j) in (0..6).filter(|&j| self.in_range[j]).enumerate() {
             let col = &self.usig[cols * j..cols * (j + 1)];
             for k in 0..6 {
@@ -83,7 +92,9 @@ impl Reduction {
             }
             for c in 0..cols {
                 self.scratch[c + cols * r] = col[c] / sigma[j];
+                self.range_columns[c][j] = col[c];
             }
+            self.range_gram[j] = sigma[j] * sigma[j];
         }
         orthogonal_complement(&mut self.scratch, cols, self.rank, &mut self.tau, &mut self.nt);
         let d = self.null_dim();
@@ -115,6 +126,12 @@ impl Reduction {
     /// `N`, `cols x d`, column-major.
     pub(crate) fn n(&self) -> &[f64] {
         &self.n[..self.null_dim() * self.cols]
+    }
+
+    /// The equilibrium rows `V^T D G f = -V^T D w` by force component, with their diagonal
+    /// Gram matrix.
+    pub(crate) fn range_rows(&self) -> (&[[f64; 6]], &[f64; 6]) {
+        (&self.range_columns, &self.range_gram)
     }
 
     /// Writes `f_p = -G^+ w` and returns the part of the (row-scaled) wrench outside the range of
