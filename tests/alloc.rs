@@ -1,6 +1,6 @@
 //! The solve path allocates nothing after construction: `set_wrench`, `solve`, `forces`,
 //! `object_forces`, `set_contacts` / `set_grasp_matrix` (same count) and `reset_warm_start`, for
-//! both methods and both pyramids, on the report's grasp and on a 20-contact grasp with 64 faces.
+//! both methods and both pyramids (and the exact method on the exact cone), on the report's grasp and on a 20-contact grasp with 64 faces.
 //!
 //! A counting global allocator (this file is its own test binary) counts the allocations of the
 //! measuring thread only: the harness's other threads allocate concurrently.
@@ -156,6 +156,11 @@ fn all_settings() -> Vec<Settings> {
             });
         }
     }
+    // The exact cone (exact method only): its Newton polish runs in the same buffers.
+    v.push(Settings {
+        friction_model: FrictionModel::ExactCone,
+        ..Settings::default()
+    });
     v
 }
 
