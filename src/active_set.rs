@@ -27,9 +27,14 @@ const TERMINATION: f64 = 1e-13;
 pub(crate) const CONE_TERMINATION: f64 = 1e-12;
 
 /// Below this violation (relative to `||f||`) the cutting planes have found which contacts sit on
-/// their cones, and the Newton polish takes over (once per solve). Measured (instruction counts,
+/// their cones, and the Newton polish takes over. Measured (instruction counts,
 /// random grasps of 3 to 10 contacts): 1e-3 beats 1e-2 (wrong active sets) and 1e-4 (more planes).
 const CONE_HANDOFF: f64 = 1e-3;
+
+/// A failed polish (a start outside Newton's region, or the wrong contacts on their cones) is
+/// tried again once the planes have cut the violation by this factor, at most this many times.
+const POLISH_RETRY: f64 = 1e-1;
+const POLISH_ATTEMPTS: u32 = 5;
 
 /// A constraint whose normal has less than this fraction of its length outside the span of the
 /// active normals counts as linearly dependent on them.
@@ -119,29 +124,34 @@ impl ActiveSet {
             self.refactor(p);
         }
         let mut iterations = 0;
-        self.warm_start(p, f, &mut iterations);
+        self.warm_start(p, f, &mut iterations, max_iterations);
         let cone = p.friction.is_cone();
         let termination = if cone { CONE_TERMINATION } else { TERMINATION };
-        let mut polish = cone;
+        let (mut handoff, mut attempts) = (CONE_HANDOFF, if cone { POLISH_ATTEMPTS } else { 0 });
         loop {
             let scan = p.scan(f);
             let worst = scan.worst;
             if worst.value <= termination * norm(f) {
                 return self.finish(p, f, Status::Optimal, iterations).with_scan(scan);
             }
-            if polish && worst.value <= CONE_HANDOFF * norm(f) {
-                polish = false;
+            if attempts > 0 && worst.value <= handoff * norm(f) {
+                attempts -= 1;
                 let budget = max_iterations.saturating_sub(iterations);
-                if let Some(done) = self.newton.polish(p, &self.active, &self.u, f, budget) {
-                    f.copy_from_slice(&self.newton.f);
-                    let iterations = iterations + done.steps;
-                    return Outcome {
-                        status: Status::Optimal,
-                        iterations,
-                        kkt: done.kkt,
-                        active: done.active,
-                        scan: Some(done.scan),
-                    };
+                match self.newton.polish(p, &self.active, &self.u, f, budget) {
+                    Ok(done) => {
+                        f.copy_from_slice(&self.newton.f);
+                        return Outcome {
+                            status: Status::Optimal,
+                            iterations: iterations + done.steps,
+                            kkt: done.kkt,
+                            active: done.active,
+                            scan: Some(done.scan),
+                        };
+                    }
+                    Err(spent) => {
+                        iterations += spent;
+                        handoff = worst.value / norm(f) * POLISH_RETRY;
+                    }
                 }
             }
             if iterations >= max_iterations {
@@ -246,7 +256,9 @@ impl ActiveSet {
     /// Computes the optimum of the equality-constrained problem on the active set, dropping
     /// constraints with negative multipliers until the start is dual feasible (the method's
     /// invariant). With an unchanged active set this is two triangular solves.
-    fn warm_start(&mut self, p: &Problem, f: &mut [f64], iterations: &mut u32) {
+    /// Each drop is an iteration; when `limit` leaves none for one, the warm start is given up
+    /// for a cold one (`f = f_p`; any rotation of `B` still spans the null space).
+    fn warm_start(&mut self, p: &Problem, f: &mut [f64], iterations: &mut u32, limit: u32) {
         loop {
             let q = self.active.len();
             for (dv, c) in self.dv.iter_mut().zip(&self.active) {
@@ -260,8 +272,13 @@ impl ActiveSet {
                 .filter(|&j| self.dir[j] < 0.0)
                 .min_by(|&a, &b| self.dir[a].total_cmp(&self.dir[b]));
             if let Some(l) = most_negative {
-                self.remove(l);
-                *iterations += 1;
+                if *iterations >= limit {
+                    self.active.clear();
+                    self.u.clear();
+                } else {
+                    self.remove(l);
+                    *iterations += 1;
+                }
                 continue;
             }
             self.u.copy_from_slice(&self.dir[..q]);

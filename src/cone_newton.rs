@@ -265,6 +265,8 @@ pub(crate) struct ConeNewton {
     /// The polished forces, valid after a successful polish.
     pub(crate) f: Vec<f64>,
     next: Vec<f64>,
+    /// Sizes of the stationarity terms, per component.
+    terms: Vec<f64>,
 }
 
 impl ConeNewton {
@@ -275,12 +277,13 @@ impl ConeNewton {
             balance: [0.0; 6],
             f: vec![0.0; cols],
             next: vec![0.0; cols],
+            terms: vec![0.0; cols],
         }
     }
 
     /// Polishes the forces `f` of the active-set method, whose active constraints and
-    /// multipliers are `active`, `u`, in at most `budget` steps. `Some` only for a verified
-    /// optimum, then held in `self.f`.
+    /// multipliers are `active`, `u`, in at most `budget` steps. `Ok` only for a verified
+    /// optimum, then held in `self.f`; else `Err` with the steps spent.
     pub(crate) fn polish(
         &mut self,
         p: &Problem,
@@ -288,8 +291,21 @@ impl ConeNewton {
         u: &[f64],
         f: &[f64],
         budget: u32,
+    ) -> Result<Polished, u32> {
+        let mut steps = 0;
+        self.iterate(p, active, u, f, budget.min(MAX_STEPS), &mut steps)
+            .ok_or(steps)
+    }
+
+    fn iterate(
+        &mut self,
+        p: &Problem,
+        active: &[Constraint],
+        u: &[f64],
+        f: &[f64],
+        max_steps: u32,
+        steps: &mut u32,
     ) -> Option<Polished> {
-        let max_steps = budget.min(MAX_STEPS);
         self.gather(active, u, f)?;
         self.f.copy_from_slice(f);
         let (columns, _) = p.range_rows();
@@ -299,27 +315,32 @@ impl ConeNewton {
                 *b += g * fc;
             }
         }
-        for steps in 0..=max_steps {
+        let mut best = f64::INFINITY;
+        loop {
             let scale = norm(&self.f);
             let mut worst = 0.0f64;
             for l in self.locals.iter_mut() {
                 worst = worst.max(l.linearise(p, local(&self.f, l.contact))?);
             }
-            if steps == 0 {
+            if *steps == 0 {
                 // The planes' multipliers belong to their polyhedral model: start from those
                 // that best satisfy stationarity here, `min ||2f + G^T nu + J^T lambda||`.
                 self.step(p, false)?;
             }
-            let residual = worst.max(self.stationarity(p));
-            if residual <= CONVERGED * scale {
-                return self.verify(p, steps, residual, scale);
+            let (stationarity, size) = self.stationarity(p);
+            if worst <= CONVERGED * scale && stationarity <= CONVERGED * size {
+                return self.verify(p, *steps, worst.max(stationarity), scale);
             }
-            if steps == max_steps {
+            // Quadratic convergence shrinks the residual at every step once it has set in; a
+            // residual that grows after the first step means the start was outside that region.
+            let residual = (worst / scale).max(stationarity / size);
+            if *steps == max_steps || (*steps >= 2 && residual > best) {
                 return None;
             }
+            best = best.min(residual);
             self.step(p, true)?;
+            *steps += 1;
         }
-        None
     }
 
     /// One `Local` per contact with a positive multiplier on a cone plane or limit: its cone row
@@ -351,21 +372,25 @@ impl ConeNewton {
     }
 
     /// `||2f + G^T nu + J^T lambda||` over all contacts: an upper bound of the reduced
-    /// problem's stationarity residual `||N^T (2f + J^T lambda)||`, since `N^T G^T = 0`.
-    fn stationarity(&mut self, p: &Problem) -> f64 {
+    /// problem's stationarity residual `||N^T (2f + J^T lambda)||`, since `N^T G^T = 0`. Also
+    /// returns the size of its terms, `|| |2f| + |G^T nu| + |J^T lambda| ||`: with large
+    /// multipliers the sum cancels, and round-off sets a floor relative to that size.
+    fn stationarity(&mut self, p: &Problem) -> (f64, f64) {
         let (columns, _) = p.range_rows();
-        for ((x, col), &fc) in self.next.iter_mut().zip(columns).zip(&self.f) {
-            *x = 2.0 * fc + dot6(col, &self.nu);
+        for (((x, t), col), &fc) in self.next.iter_mut().zip(&mut self.terms).zip(columns).zip(&self.f) {
+            let gt = dot6(col, &self.nu);
+            (*x, *t) = (2.0 * fc + gt, 2.0 * fc.abs() + gt.abs());
         }
         for l in &self.locals {
-            let x = &mut self.next[3 * l.contact..3 * l.contact + 3];
             for r in 0..l.rows {
                 for k in 0..3 {
-                    x[k] += l.lambda[r] * l.a[r][k];
+                    let ja = l.lambda[r] * l.a[r][k];
+                    self.next[3 * l.contact + k] += ja;
+                    self.terms[3 * l.contact + k] += ja.abs();
                 }
             }
         }
-        norm(&self.next)
+        (norm(&self.next), norm(&self.terms))
     }
 
     /// Solves the KKT system linearised at `self.f`: a Newton step (`newton`: forces and

@@ -31,6 +31,8 @@ pub(crate) struct Examined {
     pub value: f64,
     /// Largest raw violation `max(0, a . f - rhs)`.
     pub violation: f64,
+    /// Violation `max(0, ||ft|| - mu fn)` of the true Coulomb cone.
+    pub cone_violation: f64,
 }
 
 /// The per-contact data the constraints depend on.
@@ -98,19 +100,25 @@ impl Friction {
 
     /// The friction constraint of largest value at `f`: nearest pyramid face, or the cone's
     /// tangent plane along the tangential force (any plane when that force is zero).
-    /// Returns it with its value `a . f - rhs`.
-    fn worst_friction(&self, lim: &Limits, f: &[f64]) -> (Kind, f64) {
+    /// Returns it with its value `a . f - rhs` and the Coulomb cone's violation.
+    fn worst_friction(&self, lim: &Limits, f: &[f64]) -> (Kind, f64, f64) {
         if self.cone {
             let rho = tangential_norm(f);
             let (c, s) = if rho > 0.0 {
-                (f[1] / rho, f[2] / rho)
+                let inv = 1.0 / rho;
+                (f[1] * inv, f[2] * inv)
             } else {
                 (1.0, 0.0)
             };
-            (Kind::ConePlane { c, s }, rho - lim.mu * f[0])
+            let raw = rho - lim.mu * f[0];
+            (Kind::ConePlane { c, s }, raw, raw.max(0.0))
         } else {
             let (k, tangential) = self.worst_face(f);
-            (Kind::Face(k), tangential - self.mu_scale * lim.mu * f[0])
+            (
+                Kind::Face(k),
+                tangential - self.mu_scale * lim.mu * f[0],
+                cone_violation(lim.mu, f),
+            )
         }
     }
 
@@ -157,6 +165,10 @@ impl Friction {
         let tangential = |k: usize| self.cos[k] * f[1] + self.sin[k] * f[2];
         let mut best = (wrap(k), 0.0);
         best.1 = tangential(best.0);
+        // Away from a tie between two faces, the cheap angle names the nearest face for sure.
+        if (x - k as f64).abs() <= 0.5 - ANGLE_ERROR * (m as f64 / (2.0 * PI)) {
+            return (best.0 as u32, best.1);
+        }
         for j in [wrap(k - 1), wrap(k + 1)] {
             let t = tangential(j);
             if t > best.1 {
@@ -169,11 +181,12 @@ impl Friction {
     /// The constraints of one contact at `f`, searched once: the most violated per unit row norm
     /// (normalising keeps contacts with different `mu` comparable) and the largest raw violation.
     pub(crate) fn examine(&self, lim: &Limits, f: &[f64]) -> Examined {
-        let (face, raw) = self.worst_friction(lim, f);
+        let (face, raw, cone_violation) = self.worst_friction(lim, f);
         let mut e = Examined {
             kind: face,
             value: raw * lim.inv_row_norm,
             violation: raw.max(0.0),
+            cone_violation,
         };
         let mut limit = |kind: Kind, v: f64| {
             e.violation = e.violation.max(v);
@@ -223,6 +236,9 @@ pub(crate) fn cone_violation(mu: f64, f: &[f64]) -> f64 {
 fn tangential_norm(f: &[f64]) -> f64 {
     (f[1] * f[1] + f[2] * f[2]).sqrt()
 }
+
+/// A bound on [`approx_atan2`]'s error, with a margin over the measured 1e-5.
+const ANGLE_ERROR: f64 = 2e-5;
 
 /// `atan2(y, x)` to within 1e-5 rad: octant reduction and an odd minimax polynomial for
 /// `atan` on `[0, 1]`. 0 for `(0, 0)`.
@@ -294,6 +310,25 @@ mod tests {
                     .map(|k| p.value(Kind::Face(k), &LIM, &f))
                     .fold(f64::MIN, f64::max);
                 assert!((fast - scan).abs() < 1e-14, "m={m} phi={phi}");
+            }
+        }
+    }
+
+    #[test]
+    fn worst_face_is_exact_next_to_ties_between_faces() {
+        for m in [3u32, 4, 7, 12, 64, 4096] {
+            let p = Friction::new(FrictionModel::OuterPyramid, m);
+            for k in 0..m.min(50) {
+                let tie = 2.0 * PI * (k as f64 + 0.5) / m as f64;
+                for offset in [0.0, 1e-9, -1e-9, 1e-6, -1e-6, 1e-5, -1e-5, 3e-5, -3e-5, 1e-3, -1e-3] {
+                    let phi = tie + offset;
+                    let f = [1.0, 2.0 * phi.cos(), 2.0 * phi.sin()];
+                    let fast = p.value(Kind::Face(p.worst_face(&f).0), &LIM, &f);
+                    let scan = (0..m)
+                        .map(|k| p.value(Kind::Face(k), &LIM, &f))
+                        .fold(f64::MIN, f64::max);
+                    assert!((fast - scan).abs() < 1e-14, "m={m} phi={phi}");
+                }
             }
         }
     }

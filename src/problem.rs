@@ -2,7 +2,7 @@
 
 use crate::contact::{COMPONENTS, Contact, Frame, check_friction, grasp_block, validate_contact};
 use crate::error::{Error, invalid};
-use crate::friction::{Friction, Kind, Limits, cone_violation};
+use crate::friction::{Friction, Kind, Limits};
 use crate::linalg::{axpy, dot, norm};
 use crate::reduction::Reduction;
 use crate::settings::{Settings, check_normal_limits};
@@ -269,7 +269,7 @@ impl Problem {
                 };
             }
             scan.model_violation = scan.model_violation.max(e.violation);
-            scan.cone_violation = scan.cone_violation.max(cone_violation(lim.mu, fi));
+            scan.cone_violation = scan.cone_violation.max(e.cone_violation);
         }
         scan
     }

@@ -315,3 +315,61 @@ fn every_method_stays_within_its_iteration_limit() {
         }
     }
 }
+
+/// Regression (found by the fuzzer): dropping warm-start constraints whose multipliers turned
+/// negative counts as iterations, and must stay within the limit too. With one iteration per
+/// solve the active set grows by one constraint per (unfinished) solve; the third wrench makes
+/// both wrong, and dropping both would take two.
+#[test]
+fn warm_start_drops_stay_within_the_iteration_limit() {
+    let big = 1560729980.46875;
+    let c = |position, normal, tangent, friction| Contact {
+        position,
+        normal,
+        tangent,
+        friction,
+    };
+    let contacts = [
+        c(
+            [-0.32159423828125; 3],
+            [-2.0, -1.99993896484375, big],
+            [big; 3],
+            1560729980.51875,
+        ),
+        c(
+            [big, big, -1439270019.53125],
+            [big; 3],
+            [big, 1560974121.09375, big],
+            1560729980.51875,
+        ),
+        c(
+            [big, 1747192382.8125, -1.215087890625],
+            [-1.9996337890625, 0.0777587890625, 0.070556640625],
+            [0.070556640625, 0.072509765625, 0.070556640625],
+            2.04993896484375,
+        ),
+        c(
+            [-2.0, 1.90875244140625, 1.56072998046875],
+            [big, 76354980.46875, 0.070556640625],
+            [0.070556640625, 1.554931640625, -1970520019.53125],
+            1.1125,
+        ),
+    ];
+    let settings = Settings {
+        friction_model: FrictionModel::ExactCone,
+        max_iterations: 1,
+        ..Settings::default()
+    };
+    let mut s = Solver::new(&contacts, &settings).unwrap();
+    let wrenches = [
+        [1.56072998046875, big, big, 1.56072998046875, big, big],
+        [big, big, big, big, 70556640.625, big],
+        [1.24993896484375, 0.064697265625, -1.976318359375, -2.0, -2.0, -2.0],
+    ];
+    for w in wrenches {
+        s.set_wrench(&w).unwrap();
+        let r = s.solve();
+        assert!(r.iterations <= 1, "{r:?}");
+        assert_eq!(r.status, Status::MaxIterations, "{r:?}");
+    }
+}
