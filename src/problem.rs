@@ -10,6 +10,11 @@ use crate::settings::{Settings, check_normal_limits};
 /// Inputs larger than this in magnitude are refused: squares of forces must not overflow.
 pub const MAX_MAGNITUDE: f64 = 1e100;
 
+/// Problems whose wrench and normal-force minima are all below this in magnitude are solved
+/// scaled up by a power of two (exactly: the problem is positively homogeneous in them), so that
+/// forces stay far from the range where their squares underflow and relative tolerances fail.
+const TINY: f64 = 4.909093465297727e-91; // 2^-300
+
 /// Relative equilibrium tolerance of the acceptance test:
 /// `||G f + w|| <= EQUILIBRIUM_TOLERANCE * (||w|| + ||G||_F ||f||)`.
 pub const EQUILIBRIUM_TOLERANCE: f64 = 1e-9;
@@ -82,7 +87,10 @@ pub(crate) struct Problem {
     pub(crate) limits: Vec<Limits>,
     pub(crate) friction: Friction,
     red: Reduction,
+    /// The wrench, and below the normal-force limits in `limits`, times `scale`.
     w: [f64; 6],
+    /// A power of two, 1 unless the problem is tiny (see [`TINY`]).
+    scale: f64,
     pub(crate) fp: Vec<f64>,
     outside: f64,
 }
@@ -106,7 +114,7 @@ impl Problem {
             fmax: settings.max_normal_force,
         };
         friction.set_mu(&mut lim, 1.0);
-        Problem {
+        let mut p = Problem {
             n,
             g: vec![0.0; 6 * cols],
             g_norm: 0.0,
@@ -114,9 +122,34 @@ impl Problem {
             friction,
             red: Reduction::new(cols),
             w: [0.0; 6],
+            scale: 1.0,
             fp: vec![0.0; cols],
             outside: 0.0,
+        };
+        p.rescale(&[0.0; 6]);
+        p
+    }
+
+    /// Sets the wrench `w` (as given) and chooses the scale from it and the normal-force minima.
+    fn rescale(&mut self, w: &[f64; 6]) {
+        let fmin = self.limits.iter().fold(0.0f64, |m, l| m.max(l.fmin)) / self.scale;
+        let size = w.iter().fold(fmin, |m, x| m.max(x.abs()));
+        let scale = power_of_two_scale(size);
+        if scale != self.scale {
+            let ratio = scale / self.scale;
+            for lim in self.limits.iter_mut() {
+                lim.fmin *= ratio;
+                lim.fmax *= ratio;
+            }
+            self.scale = scale;
         }
+        self.w = w.map(|x| x * scale);
+    }
+
+    /// The factor the problem is solved at: forces, residuals and violations of the methods are
+    /// `scale` times those of the problem as given.
+    pub(crate) fn scale(&self) -> f64 {
+        self.scale
     }
 
     pub(crate) fn num_contacts(&self) -> usize {
@@ -181,9 +214,10 @@ impl Problem {
             check_normal_limits(lo, hi).map_err(|e| prefix(e, i))?;
         }
         for ((lim, &lo), &hi) in self.limits.iter_mut().zip(min).zip(max) {
-            lim.fmin = lo;
-            lim.fmax = hi;
+            lim.fmin = lo * self.scale;
+            lim.fmax = hi * self.scale;
         }
+        self.apply_wrench(&self.w.map(|x| x / self.scale));
         Ok(())
     }
 
@@ -195,9 +229,13 @@ impl Problem {
 
     pub(crate) fn set_wrench(&mut self, w: &[f64; 6]) -> Result<(), Error> {
         check_magnitude(w, "wrench")?;
-        self.w = *w;
-        self.outside = self.red.particular(&self.w, &mut self.fp);
+        self.apply_wrench(w);
         Ok(())
+    }
+
+    fn apply_wrench(&mut self, w: &[f64; 6]) {
+        self.rescale(w);
+        self.outside = self.red.particular(&self.w, &mut self.fp);
     }
 
     pub(crate) fn grasp_matrix(&self) -> &[f64] {
@@ -340,6 +378,16 @@ impl Problem {
     }
 }
 
+/// 1 for sizes from [`TINY`] up (and for 0), else the power of two that brings `size` to
+/// `[1, 2)`, at most `2^1000`.
+fn power_of_two_scale(size: f64) -> f64 {
+    if size == 0.0 || size >= TINY {
+        return 1.0;
+    }
+    let k = (-size.log2().floor()).min(1000.0) as i32;
+    f64::from_bits(((k + 1023) as u64) << 52)
+}
+
 fn prefix(e: Error, i: usize) -> Error {
     match e {
         Error::InvalidArgument(m) => Error::InvalidArgument(format!("contact {i}: {m}")),
@@ -356,6 +404,28 @@ impl Problem {
             Kind::ConePlane { .. } => self.friction.is_cone(),
             Kind::MinNormal => lim.has_min(),
             Kind::MaxNormal => lim.has_max(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tiny_problems_are_scaled_by_exact_powers_of_two_into_one_to_two() {
+        assert_eq!(TINY, 2f64.powi(-300));
+        assert_eq!(power_of_two_scale(0.0), 1.0);
+        assert_eq!(power_of_two_scale(TINY), 1.0);
+        assert_eq!(power_of_two_scale(1e100), 1.0);
+        for size in [TINY / 3.0, 1e-200, 1e-300] {
+            let s = power_of_two_scale(size);
+            assert_eq!(s.to_bits() & ((1u64 << 52) - 1), 0, "{s} is a power of two");
+            assert!((1.0..2.0).contains(&(size * s)), "{size} * {s}");
+        }
+        // Below 2^-1000 (subnormals included) the scale stops at 2^1000.
+        for size in [f64::MIN_POSITIVE, 1e-310, 5e-324] {
+            assert_eq!(power_of_two_scale(size), 2f64.powi(1000));
         }
     }
 }

@@ -176,14 +176,19 @@ impl Solver {
             Status::Optimal | Status::MaxIterations | Status::Diverged => status,
             _ => Status::NotSolved,
         };
+        // Back from the problem's scale (a power of two: exact).
+        let scale = self.problem.scale();
+        if scale != 1.0 {
+            self.forces.iter_mut().for_each(|x| *x /= scale);
+        }
         self.report = SolveReport {
             status,
             iterations: outcome.iterations,
-            force_norm: a.force_norm,
-            equilibrium_residual: a.equilibrium_residual,
-            model_violation: a.model_violation,
-            cone_violation: a.cone_violation,
-            kkt_residual: outcome.kkt.max(a.model_violation),
+            force_norm: a.force_norm / scale,
+            equilibrium_residual: a.equilibrium_residual / scale,
+            model_violation: a.model_violation / scale,
+            cone_violation: a.cone_violation / scale,
+            kkt_residual: outcome.kkt.max(a.model_violation) / scale,
             active_constraints: outcome.active,
         };
         self.report
@@ -209,12 +214,18 @@ impl Solver {
                 self.forces.len()
             ));
         }
-        let a = self.problem.assess(forces);
+        let scale = self.problem.scale();
+        let a = if scale == 1.0 {
+            self.problem.assess(forces)
+        } else {
+            self.problem
+                .assess(&forces.iter().map(|x| x * scale).collect::<Vec<_>>())
+        };
         Ok(Evaluation {
-            force_norm: a.force_norm,
-            equilibrium_residual: a.equilibrium_residual,
-            model_violation: a.model_violation,
-            cone_violation: a.cone_violation,
+            force_norm: a.force_norm / scale,
+            equilibrium_residual: a.equilibrium_residual / scale,
+            model_violation: a.model_violation / scale,
+            cone_violation: a.cone_violation / scale,
         })
     }
 

@@ -61,6 +61,73 @@ fn forces_scale_linearly_with_the_wrench_from_1e_minus_9_to_1e9() {
     }
 }
 
+/// Below ~1e-150 the squares of forces underflow; the solver works at an exact power-of-two
+/// scale there, so its answers keep scaling with the wrench down to subnormal wrenches. The
+/// checks run on the forces scaled back up by a power of two (exact), where they cannot underflow.
+#[test]
+fn tiny_wrenches_down_to_subnormal_scale_linearly_and_pass_the_acceptance_test() {
+    for settings in models() {
+        let (_, base) = solve(&report_contacts(), &settings, &EX2);
+        for exp in [-100, -160, -200, -250, -300, -305, -310] {
+            let s = 10f64.powi(exp);
+            let w = EX2.map(|x| x * s);
+            let mut solver = Solver::new(&report_contacts(), &settings).unwrap();
+            solver.set_wrench(&w).unwrap();
+            let r = solver.solve();
+            assert_eq!(
+                r.status,
+                Status::Optimal,
+                "scale {s} {:?}: {r:?}",
+                settings.friction_model
+            );
+            let up = 2f64.powi(-(s.log2().floor() as i32));
+            let f: Vec<f64> = solver.forces().unwrap().iter().map(|x| x * up).collect();
+            let expected: Vec<f64> = base.iter().map(|x| x * s * up).collect();
+            assert!(
+                max_abs_diff(&f, &expected) <= 1e-9 * 13.1,
+                "scale {s} {:?}",
+                settings.friction_model
+            );
+            let w_up = w.map(|x| x * up);
+            let g_norm = solver.grasp_matrix().iter().map(|x| x * x).sum::<f64>().sqrt();
+            let f_norm = norm(&f);
+            let residual = equilibrium_residual(solver.grasp_matrix(), &f, &w_up);
+            assert!(residual <= 1e-9 * (norm(&w_up) + g_norm * f_norm), "scale {s}: {r:?}");
+            if settings.friction_model == FrictionModel::ExactCone {
+                for i in 0..3 {
+                    let fi = &f[3 * i..3 * i + 3];
+                    assert!(fi[1].hypot(fi[2]) - 0.3 * fi[0] <= 1e-9 * f_norm, "scale {s}: {fi:?}");
+                }
+            }
+            // The report and `evaluate` are in the units of the problem as given.
+            assert!((r.force_norm * up - f_norm).abs() <= 1e-12 * f_norm, "scale {s}: {r:?}");
+            let e = solver.evaluate(solver.forces().unwrap()).unwrap();
+            assert!((e.force_norm * up - f_norm).abs() <= 1e-12 * f_norm, "scale {s}: {e:?}");
+            assert!(e.model_violation * up <= 1e-9 * f_norm, "scale {s}: {e:?}");
+        }
+    }
+}
+
+/// A tiny normal-force minimum with a tiny wrench: the limit holds at its own scale.
+#[test]
+fn tiny_normal_force_minimum_holds() {
+    for settings in models() {
+        let fmin = 1e-250;
+        let settings = Settings {
+            min_normal_force: fmin,
+            ..settings
+        };
+        let mut solver = Solver::new(&report_contacts(), &settings).unwrap();
+        solver.set_wrench(&EX1.map(|x| x * 1e-260)).unwrap();
+        let r = solver.solve();
+        assert_eq!(r.status, Status::Optimal, "{r:?}");
+        let f = solver.forces().unwrap();
+        for i in 0..3 {
+            assert!(f[3 * i] >= fmin * (1.0 - 1e-9), "{f:?}");
+        }
+    }
+}
+
 #[test]
 fn forces_are_invariant_under_object_size_from_1e_minus_3_to_1e3() {
     for settings in models() {

@@ -24,7 +24,7 @@ use std::path::PathBuf;
 mod fixtures;
 // Each bench binary uses its own subset of the shared items.
 #[allow(unused_imports)]
-pub use fixtures::{EX1, EX2, report_grasp_matrix};
+pub use fixtures::{EX1, EX2, SplitMix, report_grasp_matrix};
 
 /// Friction coefficient of the report's examples.
 pub const REPORT_MU: f64 = 0.3;
@@ -129,41 +129,6 @@ impl Model {
 // Random grasps
 // ---------------------------------------------------------------------------------------------
 
-/// splitmix64: deterministic across platforms; a seed names a case.
-#[derive(Clone, Debug)]
-pub struct Rng(u64);
-
-impl Rng {
-    pub fn new(seed: u64) -> Self {
-        Rng(seed)
-    }
-
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in `[lo, hi)`.
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * ((self.next_u64() >> 11) as f64 / (1u64 << 53) as f64)
-    }
-
-    /// Uniform on the unit sphere: a point of the unit ball (rejection from the cube), normalised.
-    pub fn unit3(&mut self) -> [f64; 3] {
-        loop {
-            let v = [0; 3].map(|_| self.range(-1.0, 1.0));
-            let l2 = v[0] * v[0] + v[1] * v[1] + v[2] * v[2];
-            if (1e-4..=1.0).contains(&l2) {
-                let l = l2.sqrt();
-                return v.map(|c| c / l);
-            }
-        }
-    }
-}
-
 /// Seed of the scaling benchmarks' grasps.
 pub const SCALING_SEED: u64 = 20240601;
 
@@ -174,7 +139,7 @@ pub const SCALING_SEED: u64 = 20240601;
 /// is infeasible or trivial.
 pub fn random_grasp(n: usize, seed: u64, faces: &[u32]) -> Grasp {
     for attempt in 0u64..10_000 {
-        let mut rng = Rng::new(seed.wrapping_add(attempt.wrapping_mul(0xD1B5_4A32_D192_ED03)));
+        let mut rng = SplitMix::new(seed.wrapping_add(attempt.wrapping_mul(0xD1B5_4A32_D192_ED03)));
         let axes = [0; 3].map(|_| rng.range(0.5, 1.5));
         let contacts: Vec<Contact> = (0..n)
             .map(|_| {

@@ -127,5 +127,8 @@ pub fn check(solver: &Solver, w: &[f64; 6], mu: &[f64], report: &graspforce::Sol
         Method::Exact => 1.01e-9 * norm(f),
         Method::DualGradient => 1.01 * s.tolerance / solver.dual_gradient_step().0,
     };
-    assert!(violation <= allowed + 1e-15 * norm(f), "friction {violation:e} > {allowed:e}: {report:?}");
+    // Below f64::MIN_POSITIVE this recomputation itself runs in subnormal arithmetic, whose
+    // absolute round-off (and the underflow of `norm`) no relative bound covers.
+    let floor = f64::MIN_POSITIVE;
+    assert!(violation <= allowed + 1e-15 * norm(f) + floor, "friction {violation:e} > {allowed:e}: {report:?}");
 }
