@@ -91,6 +91,8 @@ pub(crate) struct Problem {
     w: [f64; 6],
     /// A power of two, 1 unless the problem is tiny (see [`TINY`]).
     scale: f64,
+    /// The largest normal-force minimum, as given.
+    largest_fmin: f64,
     pub(crate) fp: Vec<f64>,
     outside: f64,
 }
@@ -123,6 +125,7 @@ impl Problem {
             red: Reduction::new(cols),
             w: [0.0; 6],
             scale: 1.0,
+            largest_fmin: settings.min_normal_force,
             fp: vec![0.0; cols],
             outside: 0.0,
         };
@@ -132,8 +135,11 @@ impl Problem {
 
     /// Sets the wrench `w` (as given) and chooses the scale from it and the normal-force minima.
     fn rescale(&mut self, w: &[f64; 6]) {
-        let fmin = self.limits.iter().fold(0.0f64, |m, l| m.max(l.fmin)) / self.scale;
-        let size = w.iter().fold(fmin, |m, x| m.max(x.abs()));
+        let size = w.iter().fold(self.largest_fmin, |m, x| m.max(x.abs()));
+        if size >= TINY && self.scale == 1.0 {
+            self.w = *w;
+            return;
+        }
         let scale = power_of_two_scale(size);
         if scale != self.scale {
             let ratio = scale / self.scale;
@@ -217,6 +223,7 @@ impl Problem {
             lim.fmin = lo * self.scale;
             lim.fmax = hi * self.scale;
         }
+        self.largest_fmin = min.iter().fold(0.0, |m, &x| m.max(x));
         self.apply_wrench(&self.w.map(|x| x / self.scale));
         Ok(())
     }
