@@ -17,7 +17,7 @@
 //! add nothing to that system: a step costs `O(n)`, whatever the grasp's size.
 
 use crate::friction::Kind;
-use crate::linalg::{cholesky, cholesky_solve, forward_substitute, norm};
+use crate::linalg::{ldl, ldl_forward, ldl_solve, norm};
 use crate::problem::{Constraint, Problem, Scan, local};
 
 /// At most this many Newton steps; from a good start it needs three or four.
@@ -64,9 +64,10 @@ struct Local {
     perp: [f64; 3],
     rho: f64,
     /// Of a step: `H^{-1} = (I - kappa p p^T) / 2`, `Y = H^{-1} J^T` (one column per row),
-    /// the Cholesky factor `L` of `T = J Y` (padded to `MAX_ROWS` with the identity, so every
-    /// size runs the same unrolled code), the columns `v_r` of `Y L^{-T}`, which make
-    /// `M = H^{-1} - Y T^{-1} Y^T = H^{-1} - sum_r v_r v_r^T`, and `u = 2 M f_i + Y T^{-1} g`.
+    /// the factor `L D L^T` of `T = J Y` (padded to `MAX_ROWS` with the identity, so every
+    /// size runs the same unrolled code; `1 / D` on its diagonal), the columns `v_r` of
+    /// `Y L^{-T}`, which make `M = H^{-1} - Y T^{-1} Y^T = H^{-1} - sum_r v_r v_r^T / D_r`, and
+    /// `u = 2 M f_i + Y T^{-1} g`.
     kappa: f64,
     y: [[f64; 3]; MAX_ROWS],
     t: [[f64; MAX_ROWS]; MAX_ROWS],
@@ -117,7 +118,8 @@ impl Local {
                     if rho.is_nan() || rho <= 0.0 {
                         return None;
                     }
-                    let (c, s) = (fi[1] / rho, fi[2] / rho);
+                    let inv = 1.0 / rho;
+                    let (c, s) = (fi[1] * inv, fi[2] * inv);
                     let mu = p.limits[self.contact].mu;
                     (self.perp, self.rho) = ([0.0, -s, c], rho);
                     ([-mu, c, s], rho - mu * fi[0])
@@ -159,8 +161,8 @@ impl Local {
     /// `M x`.
     fn apply_m(&self, x: &[f64; 3]) -> [f64; 3] {
         let mut out = self.inverse_hessian(x);
-        for v in &self.v[..self.rows] {
-            let vx = dot3(v, x);
+        for (r, v) in self.v[..self.rows].iter().enumerate() {
+            let vx = dot3(v, x) * self.t[r][r];
             for (o, vc) in out.iter_mut().zip(v) {
                 *o -= vc * vx;
             }
@@ -174,6 +176,19 @@ impl Local {
     fn eliminate(&mut self, fi: &[f64; 3], newton: bool) -> Option<()> {
         self.kappa = self.kappa(newton);
         self.y = self.a.map(|a| self.inverse_hessian(&a));
+        if self.rows == 1 {
+            // The common case, one row: T is a number and L = 1.
+            let t = dot3(&self.a[0], &self.y[0]);
+            if t.is_nan() || t <= 0.0 {
+                return None;
+            }
+            self.t[0][0] = 1.0 / t;
+            self.v[0] = self.y[0];
+            let tg = if newton { self.value[0] } else { 0.0 };
+            let mf = self.apply_m(fi);
+            self.u = std::array::from_fn(|c| 2.0 * mf[c] + self.v[0][c] * tg * self.t[0][0]);
+            return Some(());
+        }
         for r in 0..MAX_ROWS {
             for s in 0..MAX_ROWS {
                 self.t[r][s] = if r >= self.rows && r == s {
@@ -183,24 +198,27 @@ impl Local {
                 };
             }
         }
-        if !cholesky(&mut self.t) {
+        if !ldl(&mut self.t) {
             return None;
         }
         for c in 0..3 {
             let mut z = self.y.map(|y| y[c]);
-            forward_substitute(&self.t, &mut z);
+            ldl_forward(&self.t, &mut z);
             for (v, z) in self.v.iter_mut().zip(z) {
                 v[c] = z;
             }
         }
         let mut tg = if newton { self.value } else { [0.0; MAX_ROWS] };
-        forward_substitute(&self.t, &mut tg);
+        ldl_forward(&self.t, &mut tg);
         let mf = self.apply_m(fi);
-        self.u = std::array::from_fn(|c| 2.0 * mf[c] + (0..self.rows).map(|r| self.v[r][c] * tg[r]).sum::<f64>());
+        self.u = std::array::from_fn(|c| {
+            2.0 * mf[c] + (0..self.rows).map(|r| self.v[r][c] * tg[r] * self.t[r][r]).sum::<f64>()
+        });
         Some(())
     }
 
-    /// `G_i (M - I/2) G_i^T = -kappa/2 (G_i p)(G_i p)^T - sum_r (G_i v_r)(G_i v_r)^T`, added to `a`.
+    /// `G_i (M - I/2) G_i^T = -kappa/2 (G_i p)(G_i p)^T - sum_r (G_i v_r)(G_i v_r)^T / D_r`,
+    /// added to `a`.
     fn add_schur(&self, g: &[[f64; 6]; 3], a: &mut [[f64; 6]; 6]) {
         let mut rank_one = |coef: f64, x: &[f64; 3]| {
             let mut gx = [0.0; 6];
@@ -214,8 +232,8 @@ impl Local {
         if self.kappa > 0.0 {
             rank_one(-0.5 * self.kappa, &self.perp);
         }
-        for v in &self.v[..self.rows] {
-            rank_one(-1.0, v);
+        for (r, v) in self.v[..self.rows].iter().enumerate() {
+            rank_one(-self.t[r][r], v);
         }
     }
 
@@ -223,7 +241,11 @@ impl Local {
     fn multipliers(&mut self, x: &[f64; 3], newton: bool) {
         let g = if newton { self.value } else { [0.0; MAX_ROWS] };
         let mut l: [f64; MAX_ROWS] = std::array::from_fn(|r| g[r] - dot3(&self.y[r], x));
-        cholesky_solve(&self.t, &mut l);
+        if self.rows == 1 {
+            l = [l[0] * self.t[0][0], 0.0, 0.0];
+        } else {
+            ldl_solve(&self.t, &mut l);
+        }
         self.lambda = l;
     }
 
@@ -417,10 +439,10 @@ impl ConeNewton {
                 axpy6(fi[k] - l.u[k], &g[k], &mut rhs);
             }
         }
-        if !cholesky(&mut a) {
+        if !ldl(&mut a) {
             return None;
         }
-        cholesky_solve(&a, &mut rhs);
+        ldl_solve(&a, &mut rhs);
         self.nu = rhs;
         // Contacts without rows: f_i = -G_i^T nu / 2; the others get their own update below.
         for (x, col) in self.next.iter_mut().zip(columns) {

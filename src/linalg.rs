@@ -147,36 +147,43 @@ pub(crate) fn max_symmetric_eigenvalue(a: &mut [f64], n: usize) -> f64 {
     (0..n).map(|i| a[i + n * i]).fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// In-place Cholesky factorisation `A = L L^T` of a symmetric `N x N` matrix (`a[row][col]`,
-/// lower triangle used and overwritten by `L`). `false` if `A` is not numerically positive
-/// definite. Fixed sizes: the loops unroll.
-pub(crate) fn cholesky<const N: usize>(a: &mut [[f64; N]; N]) -> bool {
+/// In-place factorisation `A = L D L^T` of a symmetric `N x N` matrix (`a[row][col]`, lower
+/// triangle used): `L` unit lower triangular below the diagonal, the diagonal holding `1 / D`.
+/// `false` if `A` is not numerically positive definite. Fixed sizes: the loops unroll; no
+/// square roots and one division per column, because these small solves sit on the critical
+/// path of every Newton step, where each long-latency operation counts.
+pub(crate) fn ldl<const N: usize>(a: &mut [[f64; N]; N]) -> bool {
+    let mut d = [0.0; N];
     for j in 0..N {
-        let diag = a[j][j] - (0..j).map(|k| a[j][k] * a[j][k]).sum::<f64>();
-        if diag.is_nan() || diag <= 0.0 {
+        let pivot = a[j][j] - (0..j).map(|k| a[j][k] * a[j][k] * d[k]).sum::<f64>();
+        if pivot.is_nan() || pivot <= 0.0 {
             return false;
         }
-        let l = diag.sqrt();
-        a[j][j] = l;
+        d[j] = pivot;
+        let inv = 1.0 / pivot;
+        a[j][j] = inv;
         for i in j + 1..N {
-            a[i][j] = (a[i][j] - (0..j).map(|k| a[i][k] * a[j][k]).sum::<f64>()) / l;
+            a[i][j] = (a[i][j] - (0..j).map(|k| a[i][k] * a[j][k] * d[k]).sum::<f64>()) * inv;
         }
     }
     true
 }
 
-/// Solves `L L^T x = b` in place with the factor from [`cholesky`].
-pub(crate) fn cholesky_solve<const N: usize>(l: &[[f64; N]; N], b: &mut [f64; N]) {
-    forward_substitute(l, b);
-    for i in (0..N).rev() {
-        b[i] = (b[i] - (i + 1..N).map(|k| l[k][i] * b[k]).sum::<f64>()) / l[i][i];
+/// Solves `L x = b` in place (`L` unit lower triangular from [`ldl`]).
+pub(crate) fn ldl_forward<const N: usize>(l: &[[f64; N]; N], b: &mut [f64; N]) {
+    for i in 0..N {
+        b[i] -= (0..i).map(|k| l[i][k] * b[k]).sum::<f64>();
     }
 }
 
-/// Solves `L x = b` in place with the factor from [`cholesky`].
-pub(crate) fn forward_substitute<const N: usize>(l: &[[f64; N]; N], b: &mut [f64; N]) {
+/// Solves `L D L^T x = b` in place with the factor from [`ldl`].
+pub(crate) fn ldl_solve<const N: usize>(l: &[[f64; N]; N], b: &mut [f64; N]) {
+    ldl_forward(l, b);
     for i in 0..N {
-        b[i] = (b[i] - (0..i).map(|k| l[i][k] * b[k]).sum::<f64>()) / l[i][i];
+        b[i] *= l[i][i];
+    }
+    for i in (0..N).rev() {
+        b[i] -= (i + 1..N).map(|k| l[k][i] * b[k]).sum::<f64>();
     }
 }
 
@@ -255,15 +262,18 @@ mod tests {
     }
 
     #[test]
-    fn cholesky_solves_and_refuses_indefinite() {
-        let mut a = [[4.0, 2.0], [2.0, 3.0]];
-        assert!(cholesky(&mut a));
-        let mut b = [2.0, 1.0];
-        cholesky_solve(&a, &mut b);
-        // [[4,2],[2,3]] x = [2,1] -> x = [0.5, 0]
-        assert!((b[0] - 0.5).abs() < 1e-15 && b[1].abs() < 1e-15);
+    fn ldl_solves_and_refuses_indefinite() {
+        let mut a = [[4.0, 2.0, 0.0], [2.0, 3.0, 1.0], [0.0, 1.0, 5.0]];
+        assert!(ldl(&mut a));
+        let mut b = [2.0, 2.0, 5.0];
+        ldl_solve(&a, &mut b);
+        // [[4,2,0],[2,3,1],[0,1,5]] x = [2,2,5] -> x = [0.5, 0, 1]
+        assert!(
+            (b[0] - 0.5).abs() < 1e-15 && b[1].abs() < 1e-15 && (b[2] - 1.0).abs() < 1e-15,
+            "{b:?}"
+        );
         let mut bad = [[1.0, 2.0], [2.0, 1.0]];
-        assert!(!cholesky(&mut bad));
+        assert!(!ldl(&mut bad));
     }
 
     #[test]
