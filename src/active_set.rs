@@ -131,6 +131,12 @@ impl ActiveSet {
         loop {
             let scan = p.scan(f);
             let worst = scan.worst;
+            if !norm(f).is_finite() {
+                // The arithmetic broke down; the next solve starts from scratch.
+                let outcome = self.finish(p, f, Status::Numerical, iterations);
+                self.reset();
+                return outcome;
+            }
             if worst.value <= termination * norm(f) {
                 return self.finish(p, f, Status::Optimal, iterations).with_scan(scan);
             }
@@ -268,6 +274,13 @@ impl ActiveSet {
             // R^T y = d, then u = R^{-1} y.
             solve_upper_transposed(&self.r, self.cols, &mut self.dv[..q]);
             self.back_substitute(q);
+            if !self.dir[..q].iter().all(|u| u.is_finite()) {
+                // Round-off left the kept factorisation singular (nearly parallel cone planes,
+                // say): start cold.
+                self.active.clear();
+                self.u.clear();
+                continue;
+            }
             let most_negative = (0..q)
                 .filter(|&j| self.dir[j] < 0.0)
                 .min_by(|&a, &b| self.dir[a].total_cmp(&self.dir[b]));

@@ -373,3 +373,83 @@ fn warm_start_drops_stay_within_the_iteration_limit() {
         assert_eq!(r.status, Status::MaxIterations, "{r:?}");
     }
 }
+
+/// Regression (found by the fuzzer): after an infeasible solve whose active set held two nearly
+/// parallel cone planes, the warm start's multipliers came out NaN and the next solve panicked.
+/// A non-finite warm start now gives way to a cold one.
+#[test]
+fn a_singular_warm_start_falls_back_to_a_cold_start() {
+    let c = |position, normal, tangent, friction| Contact {
+        position,
+        normal,
+        tangent,
+        friction,
+    };
+    let z = [0.0; 3];
+    let contacts = [
+        c(
+            [0.697998046875, 0.6903076171875, 0.5504150390625],
+            [1e-308, -2.0, 1.5450439453125],
+            z,
+            2.2650146484375e99,
+        ),
+        c(
+            [1.5347900390625, 1e-308, 1.53125],
+            [1.5450439453125, -0.5255126953125, -0.5255126953125],
+            [-1.98602294921875, -2.0, -2.0],
+            1.9998779296875,
+        ),
+        c(
+            [1.99993896484375, -1.9915771484375, -1986145019.53125],
+            [-2.0, -2.0, -1.078125],
+            z,
+            1.12452392578125,
+        ),
+        c(
+            [-1.07452392578125, -1.07452392578125, 1.08172607421875],
+            [1.230712890625, -2.0, -2.0],
+            z,
+            2.05,
+        ),
+        c(
+            [-2.0; 3],
+            [1.9998779296875, -2.057296525813545e304, -5.894157720920748e-260],
+            z,
+            1986145019.58125,
+        ),
+        c([-2.0; 3], [-1.99725341796875, -2.0, -2.0], z, 1.128125),
+        c(
+            [1.074462890625, -1.07452392578125, -1.07452392578125],
+            [-1.07452392578125; 3],
+            z,
+            1.12452392578125,
+        ),
+        c(
+            [-1.07452392578125, -2.0, 1.5450439453125],
+            [0.02960205078125, -1.47064208984375, 1.5450439453125],
+            [-2.0, 1e-308, 1e-308],
+            0.5755126953125,
+        ),
+    ];
+    let settings = Settings {
+        friction_model: FrictionModel::ExactCone,
+        max_iterations: 1377,
+        ..Settings::default()
+    };
+    let mut s = Solver::new(&contacts, &settings).unwrap();
+    let w = [
+        1e-308,
+        0.58502197265625,
+        0.58819580078125,
+        0.58819580078125,
+        0.58819580078125,
+        0.58819580078125,
+    ];
+    s.set_wrench(&w).unwrap();
+    assert!(matches!(s.solve().status, Status::Infeasible(_)));
+    s.set_wrench(&[-1.07452392578125, -2.0, -2.0, -2.0, -2.0, 1.9998779296875])
+        .unwrap();
+    let r = s.solve();
+    assert!(r.iterations <= settings.max_iterations, "{r:?}");
+    assert!(!matches!(r.status, Status::Optimal) || s.forces().is_ok(), "{r:?}");
+}
