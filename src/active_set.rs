@@ -130,17 +130,17 @@ impl ActiveSet {
         let (mut handoff, mut attempts) = (CONE_HANDOFF, if cone { POLISH_ATTEMPTS } else { 0 });
         loop {
             let scan = p.scan(f);
-            let worst = scan.worst;
-            if !norm(f).is_finite() {
+            let (worst, size) = (scan.worst, norm(f));
+            if worst.value <= termination * size {
+                return self.finish(p, f, Status::Optimal, iterations).with_scan(scan);
+            }
+            if !size.is_finite() {
                 // The arithmetic broke down; the next solve starts from scratch.
                 let outcome = self.finish(p, f, Status::Numerical, iterations);
                 self.reset();
                 return outcome;
             }
-            if worst.value <= termination * norm(f) {
-                return self.finish(p, f, Status::Optimal, iterations).with_scan(scan);
-            }
-            if attempts > 0 && worst.value <= handoff * norm(f) {
+            if attempts > 0 && worst.value <= handoff * size {
                 attempts -= 1;
                 let budget = max_iterations.saturating_sub(iterations);
                 match self.newton.polish(p, &self.active, &self.u, f, budget) {
@@ -156,7 +156,7 @@ impl ActiveSet {
                     }
                     Err(spent) => {
                         iterations += spent;
-                        handoff = worst.value / norm(f) * POLISH_RETRY;
+                        handoff = worst.value / size * POLISH_RETRY;
                     }
                 }
             }
