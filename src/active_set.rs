@@ -358,10 +358,7 @@ impl ActiveSet {
         }
         let (mut complementarity, mut dual, mut positive) = (0.0f64, 0.0f64, 0);
         for (c, &u) in self.active.iter().zip(&self.u) {
-            let g = local_mut(&mut self.g, c.contact);
-            for (g, a) in g.iter_mut().zip(c.a) {
-                *g += u * a;
-            }
+            axpy(u, &c.a, local_mut(&mut self.g, c.contact));
             complementarity = complementarity.max(2.0 * u * c.value(f).abs());
             dual = dual.max(-u);
             positive += u32::from(u > 0.0);

@@ -333,9 +333,7 @@ impl ConeNewton {
         let (columns, _) = p.range_rows();
         self.balance = [0.0; 6];
         for (col, &fc) in columns.iter().zip(f) {
-            for (b, g) in self.balance.iter_mut().zip(col) {
-                *b += g * fc;
-            }
+            axpy6(fc, col, &mut self.balance);
         }
         let mut best = f64::INFINITY;
         loop {

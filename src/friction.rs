@@ -298,18 +298,22 @@ mod tests {
         assert_eq!(approx_atan2(0.0, 0.0), 0.0);
     }
 
+    /// The face `worst_face` picks for a tangential force at angle `phi` has the largest value.
+    fn assert_worst_face_is_exact(p: &Friction, m: u32, phi: f64) {
+        let f = [1.0, 2.0 * phi.cos(), 2.0 * phi.sin()];
+        let fast = p.value(Kind::Face(p.worst_face(&f).0), &LIM, &f);
+        let scan = (0..m)
+            .map(|k| p.value(Kind::Face(k), &LIM, &f))
+            .fold(f64::MIN, f64::max);
+        assert!((fast - scan).abs() < 1e-14, "m={m} phi={phi}");
+    }
+
     #[test]
     fn worst_face_equals_scan_for_many_angles_and_face_counts() {
         for m in [3u32, 4, 7, 12, 64, 4096] {
             let p = Friction::new(FrictionModel::OuterPyramid, m);
             for step in 0..997 {
-                let phi = -PI + 2.0 * PI * step as f64 / 997.0;
-                let f = [1.0, 2.0 * phi.cos(), 2.0 * phi.sin()];
-                let fast = p.value(Kind::Face(p.worst_face(&f).0), &LIM, &f);
-                let scan = (0..m)
-                    .map(|k| p.value(Kind::Face(k), &LIM, &f))
-                    .fold(f64::MIN, f64::max);
-                assert!((fast - scan).abs() < 1e-14, "m={m} phi={phi}");
+                assert_worst_face_is_exact(&p, m, -PI + 2.0 * PI * step as f64 / 997.0);
             }
         }
     }
@@ -321,13 +325,7 @@ mod tests {
             for k in 0..m.min(50) {
                 let tie = 2.0 * PI * (k as f64 + 0.5) / m as f64;
                 for offset in [0.0, 1e-9, -1e-9, 1e-6, -1e-6, 1e-5, -1e-5, 3e-5, -3e-5, 1e-3, -1e-3] {
-                    let phi = tie + offset;
-                    let f = [1.0, 2.0 * phi.cos(), 2.0 * phi.sin()];
-                    let fast = p.value(Kind::Face(p.worst_face(&f).0), &LIM, &f);
-                    let scan = (0..m)
-                        .map(|k| p.value(Kind::Face(k), &LIM, &f))
-                        .fold(f64::MIN, f64::max);
-                    assert!((fast - scan).abs() < 1e-14, "m={m} phi={phi}");
+                    assert_worst_face_is_exact(&p, m, tie + offset);
                 }
             }
         }

@@ -136,10 +136,6 @@ impl Problem {
     /// Sets the wrench `w` (as given) and chooses the scale from it and the normal-force minima.
     fn rescale(&mut self, w: &[f64; 6]) {
         let size = w.iter().fold(self.largest_fmin, |m, x| m.max(x.abs()));
-        if size >= TINY && self.scale == 1.0 {
-            self.w = *w;
-            return;
-        }
         let scale = power_of_two_scale(size);
         if scale != self.scale {
             let ratio = scale / self.scale;
