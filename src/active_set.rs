@@ -12,6 +12,7 @@
 //! needed: the method works on the forces themselves, where the most violated constraint is
 //! found in O(1) per contact.
 
+use crate::cone_dual::ConeDual;
 use crate::cone_newton::ConeNewton;
 use crate::linalg::{axpy, dot, givens, norm, rotate, solve_upper, solve_upper_transposed, two_columns};
 use crate::problem::{Constraint, Problem, Scan, Worst, local, local_mut};
@@ -86,6 +87,8 @@ pub(crate) struct ActiveSet {
     dir: Vec<f64>,
     g: Vec<f64>,
     newton: ConeNewton,
+    /// The exact cone's first attempt, before any cutting plane.
+    dual: ConeDual,
     factored: bool,
 }
 
@@ -103,6 +106,7 @@ impl ActiveSet {
             dir: vec![0.0; cols],
             g: vec![0.0; cols],
             newton: ConeNewton::new(cols),
+            dual: ConeDual::new(cols),
             factored: false,
         }
     }
@@ -112,6 +116,7 @@ impl ActiveSet {
         self.active.clear();
         self.u.clear();
         self.factored = false;
+        self.dual.reset();
     }
 
     /// The geometry changed: keep the active constraints' labels, refactor before the next solve.
@@ -120,12 +125,27 @@ impl ActiveSet {
     }
 
     pub(crate) fn solve(&mut self, p: &Problem, f: &mut [f64], max_iterations: u32) -> Outcome {
+        let cone = p.friction.is_cone();
+        let mut iterations = 0;
+        if cone {
+            match self.dual.solve(p, max_iterations) {
+                Ok(done) => {
+                    f.copy_from_slice(self.dual.forces());
+                    return Outcome {
+                        status: Status::Optimal,
+                        iterations: done.steps,
+                        kkt: done.kkt,
+                        active: done.active,
+                        scan: Some(done.scan),
+                    };
+                }
+                Err(spent) => iterations = spent,
+            }
+        }
         if !self.factored || self.d != p.null_dim() {
             self.refactor(p);
         }
-        let mut iterations = 0;
         self.warm_start(p, f, &mut iterations, max_iterations);
-        let cone = p.friction.is_cone();
         let termination = if cone { CONE_TERMINATION } else { TERMINATION };
         let (mut handoff, mut attempts) = (CONE_HANDOFF, if cone { POLISH_ATTEMPTS } else { 0 });
         loop {

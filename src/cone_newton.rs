@@ -17,8 +17,8 @@
 //! add nothing to that system: a step costs `O(n)`, whatever the grasp's size.
 
 use crate::friction::Kind;
-use crate::linalg::{ldl, ldl_forward, ldl_solve, norm};
-use crate::problem::{Constraint, Problem, Scan, local};
+use crate::linalg::{axpy6, dot3, dot6, ldl, ldl_forward, ldl_solve, norm};
+use crate::problem::{Constraint, Problem, Scan, contact_columns, local};
 
 /// At most this many Newton steps; from a good start it needs three or four.
 const MAX_STEPS: u32 = 8;
@@ -489,25 +489,5 @@ impl ConeNewton {
             active: rows().filter(|&(l, _)| l > 0.0).count() as u32,
             scan,
         })
-    }
-}
-
-/// The three equilibrium columns of contact `i`.
-fn contact_columns(columns: &[[f64; 6]], i: usize) -> &[[f64; 6]; 3] {
-    columns[3 * i..3 * i + 3].try_into().expect("3 components")
-}
-
-fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
-
-fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-/// `y += alpha x` on the equilibrium rows.
-fn axpy6(alpha: f64, x: &[f64; 6], y: &mut [f64; 6]) {
-    for (y, x) in y.iter_mut().zip(x) {
-        *y += alpha * x;
     }
 }

@@ -1,6 +1,7 @@
 //! Contact geometry: local frames and the grasp matrix.
 
 use crate::error::{Error, invalid};
+use crate::linalg::dot3;
 
 /// Force components per hard-finger contact: `[fn, ft1, ft2]`.
 pub const COMPONENTS: usize = 3;
@@ -21,10 +22,6 @@ pub struct Contact {
 
 /// A right-handed orthonormal frame `[n, t1, t2]`.
 pub type Frame = [[f64; 3]; 3];
-
-pub(crate) fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
-}
 
 pub(crate) fn cross(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
     [

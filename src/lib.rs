@@ -26,6 +26,7 @@
 #![allow(clippy::needless_range_loop)]
 
 mod active_set;
+mod cone_dual;
 mod cone_newton;
 mod contact;
 mod dual_gradient;

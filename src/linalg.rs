@@ -16,6 +16,22 @@ pub(crate) fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
     }
 }
 
+pub(crate) fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+/// [`dot`] on the six equilibrium rows (fixed size: unrolled).
+pub(crate) fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// [`axpy`] on the six equilibrium rows.
+pub(crate) fn axpy6(alpha: f64, x: &[f64; 6], y: &mut [f64; 6]) {
+    for (y, x) in y.iter_mut().zip(x) {
+        *y += alpha * x;
+    }
+}
+
 /// A plane rotation `(c, s)` with `[c s; -s c] [a; b] = [r; 0]`.
 pub(crate) fn givens(a: f64, b: f64) -> (f64, f64) {
     if b == 0.0 {
@@ -153,17 +169,22 @@ pub(crate) fn max_symmetric_eigenvalue(a: &mut [f64], n: usize) -> f64 {
 /// square roots and one division per column, because these small solves sit on the critical
 /// path of every Newton step, where each long-latency operation counts.
 pub(crate) fn ldl<const N: usize>(a: &mut [[f64; N]; N]) -> bool {
-    let mut d = [0.0; N];
+    // Right-looking: each pivot's column updates the trailing lower triangle at once, which the
+    // compiler unrolls for the fixed size.
     for j in 0..N {
-        let pivot = a[j][j] - (0..j).map(|k| a[j][k] * a[j][k] * d[k]).sum::<f64>();
+        let pivot = a[j][j];
         if pivot.is_nan() || pivot <= 0.0 {
             return false;
         }
-        d[j] = pivot;
         let inv = 1.0 / pivot;
         a[j][j] = inv;
+        let column: [f64; N] = std::array::from_fn(|i| a[i][j]);
         for i in j + 1..N {
-            a[i][j] = (a[i][j] - (0..j).map(|k| a[i][k] * a[j][k] * d[k]).sum::<f64>()) * inv;
+            let l = column[i] * inv;
+            a[i][j] = l;
+            for k in j + 1..=i {
+                a[i][k] -= l * column[k];
+            }
         }
     }
     true

@@ -60,6 +60,11 @@ pub(crate) fn local_mut(f: &mut [f64], i: usize) -> &mut [f64; 3] {
         .expect("3 components")
 }
 
+/// The three equilibrium columns of contact `i` among [`Problem::range_rows`]' columns.
+pub(crate) fn contact_columns(columns: &[[f64; 6]], i: usize) -> &[[f64; 6]; 3] {
+    columns[3 * i..3 * i + 3].try_into().expect("3 components")
+}
+
 /// One pass over the contacts at some forces.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Scan {

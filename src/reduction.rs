@@ -155,7 +155,7 @@ impl Reduction {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// The report's grasp matrix with exact entries (DESIGN §2), column-major.

@@ -1,0 +1,432 @@
+//! Method "exact" on the exact cone, first attempt: semismooth Newton on the dual of
+//!
+//! `min 1/2 ||f||^2  s.t.  G f = -w,  f_i in K_i`
+//!
+//! (`K_i`: contact `i`'s Coulomb cone cut by its normal-force limits). For multipliers `z` of
+//! the equilibrium rows (taken in the reduction's basis, `B f = t` with `B = V^T D G`, whose Gram
+//! matrix is `diag(sigma^2)`), the Lagrangian's minimiser is a projection per contact,
+//! `f_i(z) = P_{K_i}(B_i^T z)`, in closed form ([`project_onto_cone`]). The dual function
+//! `theta(z) = z . t - 1/2 ||f(z)||^2` is concave and continuously differentiable with gradient
+//! `t - B f(z)`, the equilibrium residual. So the method searches only the (at most 6)
+//! equilibrium multipliers; every iterate's forces lie in their friction sets and satisfy
+//! stationarity by construction, and the iteration only drives the equilibrium residual to zero.
+//! Its generalised Hessian is `sum_i B_i J_i B_i^T`, `J_i` the projection's Jacobian (identity
+//! inside the cone, zero at the apex, rank two on the surface), assembled in `O(n)` as
+//! `diag(sigma^2)` minus low-rank corrections of the contacts on the boundary. Newton's method
+//! with a line search on `theta` converges from any start, quadratically at the end; from
+//! `f = f_p` (`z = t / sigma^2`) it needs a handful of steps.
+//!
+//! A dual that grows without bound means the wrench cannot be held; this method does not try to
+//! prove it. When it does not converge within its step limit (infeasible wrenches, degenerate
+//! grasps) the cutting-plane active-set method takes over from scratch and settles the case with
+//! its Farkas certificate.
+
+use crate::friction::{Kind, Piece, project_onto_cone};
+use crate::linalg::{axpy6, dot, dot6, ldl, ldl_solve};
+use crate::problem::{Problem, Scan, contact_columns, local_mut};
+
+/// Newton steps at most; from `f_p` the report's Example 1 needs 6, random grasps of 3 to 20
+/// contacts 3 to 12 (mean 5.9).
+const MAX_STEPS: u32 = 20;
+
+/// Rejected trials at most per Newton step, each with four times the damping.
+const BACKTRACKS: u32 = 12;
+
+/// Converged when the equilibrium residual (in units of force, `||(B f - t) / sigma||`) is below
+/// this fraction of `||f||`: below the cutting planes' 1e-12 for the same grasp, and one
+/// quadratic step above round-off.
+const CONVERGED: f64 = 1e-13;
+
+/// The Hessian gets `REGULARISATION diag(sigma^2)` added: it is singular when the contacts off
+/// their cones' boundaries cannot move every equilibrium row (all at the apex, say), and a
+/// Newton step must still be defined there; far below any curvature that matters.
+const REGULARISATION: f64 = 1e-12;
+
+/// Abandoned when `WINDOW` steps have not halved the relative residual: the dual of a wrench no
+/// grasp can hold grows without bound while the residual levels off (measured: a steady value
+/// after 4 to 6 steps), whereas converging solves halve it faster (a window of 3 abandoned 24 of
+/// 296 feasible random grasps still in their global phase, 5 abandons 4).
+const STALLED: f64 = 0.5;
+const WINDOW: usize = 5;
+
+/// Levenberg–Marquardt damping per unit relative residual (see [`ConeDual::step`]): its start,
+/// bounds and factors. Starts measured on 360 random grasps and Example 1: 0.01 (Example 1 in
+/// 6 steps, 292 of 296 feasible grasps converged) beats 0.1 (9 steps, 288) and 1 (8, 292, more
+/// steps on average).
+const LM_START: f64 = 0.01;
+const LM_MIN: f64 = 1e-6;
+const LM_MAX: f64 = 1e12;
+const LM_UP: f64 = 4.0;
+const LM_DOWN: f64 = 3.0;
+
+/// Sufficient gain of `theta`, as a fraction of the model's prediction, for a step to be
+/// accepted.
+const ARMIJO: f64 = 1e-4;
+
+/// What a converged solve reports.
+pub(crate) struct Converged {
+    pub steps: u32,
+    /// KKT residual in the report's scaling, measured at the final forces.
+    pub kkt: f64,
+    pub active: u32,
+    pub scan: Scan,
+}
+
+/// The dual at one `z`.
+#[derive(Clone, Copy, Debug)]
+struct Point {
+    z: [f64; 6],
+    theta: f64,
+    /// Gradient `t - B f(z)`.
+    r: [f64; 6],
+    /// `||r / sigma||`.
+    residual: f64,
+    /// `||f(z)||`.
+    size: f64,
+}
+
+/// State of the method, sized once for `n` contacts.
+#[derive(Clone, Debug)]
+pub(crate) struct ConeDual {
+    /// The last solve's multipliers, and the problem scale they belong to, if it converged.
+    warm: Option<([f64; 6], f64)>,
+    target: [f64; 6],
+    /// Levenberg–Marquardt factor of the current solve.
+    lm: f64,
+    /// Forces and projection pieces at the current point, and at a trial point.
+    f: Vec<f64>,
+    pieces: Vec<Piece>,
+    trial_f: Vec<f64>,
+    trial_pieces: Vec<Piece>,
+}
+
+impl ConeDual {
+    pub(crate) fn new(cols: usize) -> Self {
+        ConeDual {
+            warm: None,
+            target: [0.0; 6],
+            lm: LM_START,
+            f: vec![0.0; cols],
+            pieces: vec![Piece::Inside; cols / 3],
+            trial_f: vec![0.0; cols],
+            trial_pieces: vec![Piece::Inside; cols / 3],
+        }
+    }
+
+    /// Forget the warm start.
+    pub(crate) fn reset(&mut self) {
+        self.warm = None;
+    }
+
+    /// The forces of the last converged solve.
+    pub(crate) fn forces(&self) -> &[f64] {
+        &self.f
+    }
+
+    /// Solves in at most `budget` Newton steps, from the last solve's multipliers when there are
+    /// any. `Ok` only when converged (forces in [`ConeDual::forces`]), else `Err` with the steps
+    /// spent.
+    pub(crate) fn solve(&mut self, p: &Problem, budget: u32) -> Result<Converged, u32> {
+        let (columns, gram) = p.range_rows();
+        self.target = [0.0; 6];
+        for (col, &fc) in columns.iter().zip(&p.fp) {
+            axpy6(fc, col, &mut self.target);
+        }
+        let z = match self.warm.take() {
+            Some((z, scale)) => z.map(|x| x * (p.scale() / scale)),
+            // `B^T z = f_p`: f_p lies in the range of `B^T`, whose rows are orthogonal.
+            None => std::array::from_fn(|j| if gram[j] > 0.0 { self.target[j] / gram[j] } else { 0.0 }),
+        };
+        let mut point = self.evaluate(p, z, false);
+        self.lm = LM_START;
+        let mut steps = 0;
+        // The least relative residual up to each of the last `WINDOW` points, oldest first.
+        let mut history = [f64::INFINITY; WINDOW];
+        while point.residual > CONVERGED * point.size {
+            let relative = point.residual / point.size;
+            if relative > STALLED * history[0] {
+                return Err(steps);
+            }
+            history.rotate_left(1);
+            history[WINDOW - 1] = relative.min(history[WINDOW - 2]);
+            if steps >= budget.min(MAX_STEPS) {
+                return Err(steps);
+            }
+            steps += 1;
+            point = self.step(p, point).ok_or(steps)?;
+        }
+        self.warm = Some((point.z, p.scale()));
+        Ok(self.converged(p, steps))
+    }
+
+    /// One damped Newton step (Levenberg–Marquardt): `(M + damping diag(sigma^2)) dz = r` with
+    /// `damping = lm * relative residual`. Far from the solution a Newton step trusts curvature
+    /// that is only local (a tangential force shrunk 50-fold onto its cone makes the direction
+    /// around the cone nearly free) and overshoots by orders of magnitude; `lm` grows when the
+    /// dual gains less than the model predicts and shrinks when it agrees, and since the damping
+    /// also vanishes with the residual, convergence stays quadratic. `None` if no damping gains.
+    fn step(&mut self, p: &Problem, point: Point) -> Option<Point> {
+        let (_, gram) = p.range_rows();
+        let base = self.hessian(p);
+        let relative = (point.residual / point.size).min(1.0);
+        for _ in 0..=BACKTRACKS {
+            let damping = self.lm * relative;
+            let mut m = base;
+            for j in 0..6 {
+                m[j][j] += damping * gram[j];
+            }
+            if !ldl(&mut m) {
+                self.lm = (self.lm * LM_UP).min(LM_MAX);
+                continue;
+            }
+            let mut dz = point.r;
+            ldl_solve(&m, &mut dz);
+            let slope = dot6(&point.r, &dz);
+            // theta's gain predicted by its quadratic model, r.dz - dz.M.dz / 2.
+            let predicted = 0.5 * (slope + damping * (0..6).map(|j| gram[j] * dz[j] * dz[j]).sum::<f64>());
+            let z = std::array::from_fn(|j| point.z[j] + dz[j]);
+            let trial = self.evaluate(p, z, true);
+            let ratio = (trial.theta - point.theta) / predicted;
+            // Near the solution theta's gains fall below its round-off; halving the residual then
+            // also counts as progress.
+            if ratio >= ARMIJO || trial.residual <= 0.5 * point.residual {
+                if ratio > 0.75 {
+                    self.lm = (self.lm / LM_DOWN).max(LM_MIN);
+                } else if ratio < 0.25 {
+                    self.lm = (self.lm * LM_DOWN).min(LM_MAX);
+                }
+                std::mem::swap(&mut self.f, &mut self.trial_f);
+                std::mem::swap(&mut self.pieces, &mut self.trial_pieces);
+                return Some(trial);
+            }
+            self.lm = (self.lm * LM_UP).min(LM_MAX);
+        }
+        None
+    }
+
+    /// The negated generalised Hessian `sum_i B_i J_i B_i^T` at the current point.
+    fn hessian(&self, p: &Problem) -> [[f64; 6]; 6] {
+        let (columns, gram) = p.range_rows();
+        let damping = 1.0 + REGULARISATION;
+        let mut m = [[0.0; 6]; 6];
+        for j in 0..6 {
+            m[j][j] = if gram[j] > 0.0 { gram[j] * damping } else { 1.0 };
+        }
+        for (i, (lim, piece)) in p.limits.iter().zip(&self.pieces).enumerate() {
+            let inv2 = lim.inv_row_norm * lim.inv_row_norm;
+            lose_curvature(piece, lim.mu, inv2, contact_columns(columns, i), &mut m);
+        }
+        m
+    }
+
+    /// Forces, dual value and gradient at `z`, into the trial buffers or the current ones.
+    fn evaluate(&mut self, p: &Problem, z: [f64; 6], trial: bool) -> Point {
+        let (columns, gram) = p.range_rows();
+        let (f, pieces) = if trial {
+            (&mut self.trial_f, &mut self.trial_pieces)
+        } else {
+            (&mut self.f, &mut self.pieces)
+        };
+        let mut point = Point {
+            z,
+            theta: 0.0,
+            r: self.target,
+            residual: 0.0,
+            size: 0.0,
+        };
+        let mut squares = 0.0;
+        for (i, (lim, piece)) in p.limits.iter().zip(pieces.iter_mut()).enumerate() {
+            let g = contact_columns(columns, i);
+            let v = g.map(|col| dot6(&col, &z));
+            let (fi, pc) = project_onto_cone(lim, &v);
+            for k in 0..3 {
+                axpy6(-fi[k], &g[k], &mut point.r);
+            }
+            squares += fi[0] * fi[0] + fi[1] * fi[1] + fi[2] * fi[2];
+            *local_mut(f, i) = fi;
+            *piece = pc;
+        }
+        point.theta = dot6(&z, &self.target) - 0.5 * squares;
+        point.size = squares.sqrt();
+        point.residual = (0..6)
+            .filter(|&j| gram[j] > 0.0)
+            .map(|j| point.r[j] * point.r[j] / gram[j])
+            .sum::<f64>()
+            .sqrt();
+        point
+    }
+
+    /// The KKT residual of the final forces, measured, not assumed: stationarity
+    /// `2 ||N^T (f + sum_j lambda_j a_j)||` with each contact's multipliers from its piece, their
+    /// complementarity and sign.
+    fn converged(&mut self, p: &Problem, steps: u32) -> Converged {
+        let g = &mut self.trial_f;
+        g.copy_from_slice(&self.f);
+        let (mut complementarity, mut dual, mut active) = (0.0f64, 0.0f64, 0);
+        for (i, piece) in self.pieces.iter().enumerate() {
+            let mut row = |kind: Kind, lambda: f64| {
+                let (a, _) = p.row(i, kind);
+                let gi = local_mut(g, i);
+                for k in 0..3 {
+                    gi[k] += lambda * a[k];
+                }
+                complementarity = complementarity.max((lambda * p.value(i, kind, &self.f)).abs());
+                dual = dual.max(-lambda);
+                active += u32::from(lambda > 0.0);
+            };
+            match *piece {
+                Piece::Inside => {}
+                Piece::Limit { kind, lambda } => row(kind, lambda),
+                Piece::Surface { u, lambda, .. } => row(Kind::ConePlane { c: u[0], s: u[1] }, lambda),
+                Piece::Rim {
+                    u, lambda, kind, limit, ..
+                } => {
+                    row(Kind::ConePlane { c: u[0], s: u[1] }, lambda);
+                    row(kind, limit);
+                }
+                Piece::Apex { v } => {
+                    // Multipliers of `f_i = 0`: `v` itself, which must lie in the polar cone.
+                    let gi = local_mut(g, i);
+                    for k in 0..3 {
+                        gi[k] += v[k];
+                    }
+                    let mu = p.limits[i].mu;
+                    dual = dual.max(mu * (v[1] * v[1] + v[2] * v[2]).sqrt() + v[0]);
+                    active += u32::from(v != [0.0; 3]);
+                }
+            }
+        }
+        let stationarity = p
+            .n()
+            .chunks_exact(g.len())
+            .map(|col| dot(col, g).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let scan = p.scan(&self.f);
+        Converged {
+            steps,
+            kkt: 2.0 * stationarity.max(complementarity).max(dual),
+            active,
+            scan,
+        }
+    }
+}
+
+/// Subtracts `B_i (I - J_i) B_i^T` from `m`: what contact `i` on its set's boundary takes from
+/// the interior's `B_i B_i^T` (the sum of those over all contacts being `diag(sigma^2)`). `inv2`
+/// is `1 / (1 + mu^2)`.
+fn lose_curvature(piece: &Piece, mu: f64, inv2: f64, g: &[[f64; 6]; 3], m: &mut [[f64; 6]; 6]) {
+    let mut drop = |coef: f64, d: [f64; 3]| {
+        let mut x = [0.0; 6];
+        for (dk, gk) in d.iter().zip(g) {
+            axpy6(*dk, gk, &mut x);
+        }
+        for (row, &xa) in m.iter_mut().zip(&x) {
+            axpy6(-coef * xa, &x, row);
+        }
+    };
+    match *piece {
+        Piece::Inside => {}
+        // `fn` fixed, `ft` free.
+        Piece::Limit { .. } => drop(1.0, [1.0, 0.0, 0.0]),
+        // The surface's normal `(-mu, u) / sqrt(1 + mu^2)` is lost, and the tangential direction
+        // around the cone moves by `ratio` only.
+        Piece::Surface { u, ratio, .. } => {
+            drop(inv2, [-mu, u[0], u[1]]);
+            drop(1.0 - ratio, [0.0, -u[1], u[0]]);
+        }
+        // Only the motion around the rim is left, scaled by `ratio`.
+        Piece::Rim { u, ratio, .. } => {
+            drop(1.0, [1.0, 0.0, 0.0]);
+            drop(1.0, [0.0, u[0], u[1]]);
+            drop(1.0 - ratio, [0.0, -u[1], u[0]]);
+        }
+        Piece::Apex { .. } => {
+            for k in 0..3 {
+                let mut d = [0.0; 3];
+                d[k] = 1.0;
+                drop(1.0, d);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reduction::tests::report_g;
+    use crate::settings::{FrictionModel, Settings};
+
+    fn report_problem(min: f64, max: f64) -> Problem {
+        let settings = Settings {
+            friction_model: FrictionModel::ExactCone,
+            ..Settings::default()
+        };
+        let mut p = Problem::new(3, &settings);
+        p.set_grasp_matrix(&report_g(), &[0.3; 3]).unwrap();
+        p.set_normal_limits(&[min; 3], &[max; 3]).unwrap();
+        p.set_wrench(&[0.1, 0.2, -1.0, 0.05, -0.02, 0.03]).unwrap();
+        p
+    }
+
+    #[test]
+    fn hessian_is_the_derivative_of_the_gradient() {
+        for (min, max) in [(0.0, f64::INFINITY), (0.4, 0.9), (0.0, 0.5)] {
+            let p = report_problem(min, max);
+            let mut d = ConeDual::new(9);
+            let _ = d.solve(&p, 0);
+            for scale in [1.0, 3.0, 10.0, -2.0] {
+                let z0: [f64; 6] = std::array::from_fn(|j| scale * (d.target[j] + 0.1 * j as f64));
+                d.evaluate(&p, z0, false);
+                let m = d.hessian(&p);
+                let h = 1e-6;
+                for k in 0..6 {
+                    let mut zp = z0;
+                    zp[k] += h;
+                    let mut zm = z0;
+                    zm[k] -= h;
+                    let (rp, rm) = (d.evaluate(&p, zp, true).r, d.evaluate(&p, zm, true).r);
+                    for j in 0..6 {
+                        let fd = -(rp[j] - rm[j]) / (2.0 * h);
+                        assert!(
+                            (fd - m[j][k]).abs() < 1e-6 * (1.0 + m[j][k].abs()),
+                            "{min} {max} {scale} ({j},{k}): fd {fd} vs {}",
+                            m[j][k]
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// The fast path does solve the report's Example 1 (the cutting planes would hide a
+    /// regression here), and hands a wrench no grasp holds back within its step limit.
+    #[test]
+    fn example_1_converges_and_an_impossible_wrench_is_handed_over() {
+        let mut p = report_problem(0.0, f64::INFINITY);
+        p.set_wrench(&[0.0, 0.0, -1.0, 0.0, 0.0, 0.0]).unwrap();
+        let mut d = ConeDual::new(9);
+        let done = d.solve(&p, 100).expect("converges");
+        assert!(done.steps <= 8, "{} steps", done.steps);
+        assert!(done.kkt < 1e-12, "kkt {}", done.kkt);
+        // Contacts 1 and 3 on their cones, contact 2 strictly inside: two active constraints.
+        let slack: Vec<f64> = d
+            .forces()
+            .chunks(3)
+            .map(|f| 0.3 * f[0] - (f[1] * f[1] + f[2] * f[2]).sqrt())
+            .collect();
+        assert!(
+            slack[0].abs() < 1e-12 && slack[2].abs() < 1e-12 && slack[1] > 0.01,
+            "{slack:?}"
+        );
+        assert_eq!(done.active, 2);
+        let a = p.assess_with(d.forces(), Some(&done.scan));
+        assert!(a.equilibrium_residual < 1e-13 && a.model_violation < 1e-15, "{a:?}");
+        // The independent conic optimum of `tests/paper.rs`.
+        assert!((a.force_norm - 2.5381675613).abs() < 1e-9, "{}", a.force_norm);
+        // Normal forces of at most 0.1 leave at most 0.03 of friction per contact for a weight
+        // of 1.
+        p.set_normal_limits(&[0.0; 3], &[0.1; 3]).unwrap();
+        assert!(d.solve(&p, 100).is_err());
+    }
+}
