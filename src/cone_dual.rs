@@ -22,7 +22,7 @@
 //! its Farkas certificate.
 
 use crate::friction::{Kind, Piece, project_onto_cone};
-use crate::linalg::{axpy6, dot, dot6, ldl, ldl_solve};
+use crate::linalg::{axpy6, dot, dot3, dot6, ldl, ldl_solve};
 use crate::problem::{Problem, Scan, contact_columns, local_mut};
 
 /// Newton steps at most; from `f_p` the report's Example 1 needs 6, random grasps of 3 to 20
@@ -91,6 +91,8 @@ pub(crate) struct ConeDual {
     /// The last solve's multipliers, and the problem scale they belong to, if it converged.
     warm: Option<([f64; 6], f64)>,
     target: [f64; 6],
+    /// `1 / sigma^2` on the range rows, 0 outside.
+    inv_gram: [f64; 6],
     /// Levenberg–Marquardt factor of the current solve.
     lm: f64,
     /// Forces and projection pieces at the current point, and at a trial point.
@@ -105,6 +107,7 @@ impl ConeDual {
         ConeDual {
             warm: None,
             target: [0.0; 6],
+            inv_gram: [0.0; 6],
             lm: LM_START,
             f: vec![0.0; cols],
             pieces: vec![Piece::Inside; cols / 3],
@@ -132,10 +135,11 @@ impl ConeDual {
         for (col, &fc) in columns.iter().zip(&p.fp) {
             axpy6(fc, col, &mut self.target);
         }
+        self.inv_gram = gram.map(|g| if g > 0.0 { 1.0 / g } else { 0.0 });
         let z = match self.warm.take() {
             Some((z, scale)) => z.map(|x| x * (p.scale() / scale)),
             // `B^T z = f_p`: f_p lies in the range of `B^T`, whose rows are orthogonal.
-            None => std::array::from_fn(|j| if gram[j] > 0.0 { self.target[j] / gram[j] } else { 0.0 }),
+            None => std::array::from_fn(|j| self.target[j] * self.inv_gram[j]),
         };
         let mut point = self.evaluate(p, z, false);
         self.lm = LM_START;
@@ -221,7 +225,7 @@ impl ConeDual {
 
     /// Forces, dual value and gradient at `z`, into the trial buffers or the current ones.
     fn evaluate(&mut self, p: &Problem, z: [f64; 6], trial: bool) -> Point {
-        let (columns, gram) = p.range_rows();
+        let (columns, _) = p.range_rows();
         let (f, pieces) = if trial {
             (&mut self.trial_f, &mut self.trial_pieces)
         } else {
@@ -235,22 +239,21 @@ impl ConeDual {
             size: 0.0,
         };
         let mut squares = 0.0;
-        for (i, (lim, piece)) in p.limits.iter().zip(pieces.iter_mut()).enumerate() {
-            let g = contact_columns(columns, i);
-            let v = g.map(|col| dot6(&col, &z));
-            let (fi, pc) = project_onto_cone(lim, &v);
+        let contacts = columns.as_chunks::<3>().0.iter().zip(f.as_chunks_mut::<3>().0);
+        for (((g, fi), piece), lim) in contacts.zip(pieces.iter_mut()).zip(&p.limits) {
+            let v = [dot6(&g[0], &z), dot6(&g[1], &z), dot6(&g[2], &z)];
+            let (x, pc) = project_onto_cone(lim, &v);
             for k in 0..3 {
-                axpy6(-fi[k], &g[k], &mut point.r);
+                axpy6(-x[k], &g[k], &mut point.r);
             }
-            squares += fi[0] * fi[0] + fi[1] * fi[1] + fi[2] * fi[2];
-            *local_mut(f, i) = fi;
+            squares += dot3(&x, &x);
+            *fi = x;
             *piece = pc;
         }
         point.theta = dot6(&z, &self.target) - 0.5 * squares;
         point.size = squares.sqrt();
         point.residual = (0..6)
-            .filter(|&j| gram[j] > 0.0)
-            .map(|j| point.r[j] * point.r[j] / gram[j])
+            .map(|j| point.r[j] * point.r[j] * self.inv_gram[j])
             .sum::<f64>()
             .sqrt();
         point
