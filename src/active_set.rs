@@ -14,8 +14,10 @@
 
 use crate::cone_dual::ConeDual;
 use crate::cone_newton::ConeNewton;
-use crate::linalg::{axpy, dot, givens, norm, rotate, solve_upper, solve_upper_transposed, two_columns};
-use crate::problem::{Constraint, Problem, Scan, Worst, local, local_mut};
+use crate::linalg::{
+    axpy, dot3, givens, norm, reciprocal_diagonal, rotate, solve_upper, solve_upper_transposed, two_columns,
+};
+use crate::problem::{Constraint, Problem, Scan, Worst, local};
 use crate::report::Status;
 
 /// The method stops when no constraint is violated by more than this fraction of `||f||` (per
@@ -82,6 +84,8 @@ pub(crate) struct ActiveSet {
     u: Vec<f64>,
     /// `Q^T c` of the constraint being added, then scratch for triangular solves.
     dv: Vec<f64>,
+    /// Reciprocals of `R`'s diagonal.
+    inv: Vec<f64>,
     /// Primal step in force space, `N z`.
     zf: Vec<f64>,
     dir: Vec<f64>,
@@ -102,6 +106,7 @@ impl ActiveSet {
             active: Vec::with_capacity(cols),
             u: Vec::with_capacity(cols),
             dv: vec![0.0; cols],
+            inv: vec![0.0; cols],
             zf: vec![0.0; cols],
             dir: vec![0.0; cols],
             g: vec![0.0; cols],
@@ -241,8 +246,14 @@ impl ActiveSet {
 
     /// Solves `R x = dv[..q]` into `dir`.
     fn back_substitute(&mut self, q: usize) {
+        reciprocal_diagonal(&self.r, self.cols, &mut self.inv[..q]);
+        self.solve_r(q);
+    }
+
+    /// [`ActiveSet::back_substitute`] with the reciprocals of `R`'s diagonal already in `inv`.
+    fn solve_r(&mut self, q: usize) {
         self.dir[..q].copy_from_slice(&self.dv[..q]);
-        solve_upper(&self.r, self.cols, &mut self.dir[..q]);
+        solve_upper(&self.r, self.cols, &self.inv[..q], &mut self.dir[..q]);
     }
 
     /// `f = f_p + sum_k y_k B[:, k]` over the first `q` columns, `y = dv[..q]`.
@@ -292,8 +303,9 @@ impl ActiveSet {
                 *dv = c.value(&p.fp);
             }
             // R^T y = d, then u = R^{-1} y.
-            solve_upper_transposed(&self.r, self.cols, &mut self.dv[..q]);
-            self.back_substitute(q);
+            reciprocal_diagonal(&self.r, self.cols, &mut self.inv[..q]);
+            solve_upper_transposed(&self.r, self.cols, &self.inv[..q], &mut self.dv[..q]);
+            self.solve_r(q);
             if !self.dir[..q].iter().all(|u| u.is_finite()) {
                 // Round-off left the kept factorisation singular (nearly parallel cone planes,
                 // say): start cold.
@@ -373,29 +385,36 @@ impl ActiveSet {
 
     fn finish(&mut self, p: &Problem, f: &[f64], status: Status, iterations: u32) -> Outcome {
         // Stationarity h - sum u_j c_j = N^T (f - f_p + sum u_j a_j), in the report's scaling x2.
-        for ((g, &fc), &pc) in self.g.iter_mut().zip(f).zip(&p.fp) {
-            *g = fc - pc;
+        // Contact by contact (three components at a time): the vectors are short, and loops of
+        // fixed-size pieces compile to straight-line code.
+        let g = self.g.as_chunks_mut::<3>().0;
+        for ((gi, fi), pi) in g.iter_mut().zip(f.as_chunks::<3>().0).zip(p.fp.as_chunks::<3>().0) {
+            *gi = [fi[0] - pi[0], fi[1] - pi[1], fi[2] - pi[2]];
         }
         let (mut complementarity, mut dual, mut positive) = (0.0f64, 0.0f64, 0);
         for (c, &u) in self.active.iter().zip(&self.u) {
-            axpy(u, &c.a, local_mut(&mut self.g, c.contact));
+            let gi = &mut g[c.contact];
+            for k in 0..3 {
+                gi[k] += u * c.a[k];
+            }
             complementarity = complementarity.max(2.0 * u * c.value(f).abs());
             dual = dual.max(-u);
             positive += u32::from(u > 0.0);
         }
-        // Measured through B^T = Q^T N^T: the same 2-norm, one contiguous dot product per column.
-        let stationarity = 2.0
-            * self
-                .b
-                .chunks_exact(self.cols)
-                .take(self.d)
-                .map(|col| dot(col, &self.g).powi(2))
-                .sum::<f64>()
-                .sqrt();
+        // Measured through B^T = Q^T N^T: the same 2-norm.
+        let squares: f64 = self
+            .b
+            .chunks_exact(self.cols)
+            .take(self.d)
+            .map(|col| {
+                let s: f64 = col.as_chunks::<3>().0.iter().zip(&*g).map(|(b, g)| dot3(b, g)).sum();
+                s * s
+            })
+            .sum();
         Outcome {
             status,
             iterations,
-            kkt: stationarity.max(complementarity).max(2.0 * dual),
+            kkt: (2.0 * squares.sqrt()).max(complementarity).max(2.0 * dual),
             active: positive,
             scan: None,
         }

@@ -208,23 +208,34 @@ pub(crate) fn ldl_solve<const N: usize>(l: &[[f64; N]; N], b: &mut [f64; N]) {
     }
 }
 
+/// Writes `1 / U_jj` for the first `inv.len()` diagonal entries of `u` (column-major, leading
+/// dimension `ld`). The divisions are independent of each other, so they overlap in the
+/// pipeline; the triangular solves below then multiply, keeping long-latency divisions off their
+/// chain of dependent steps.
+pub(crate) fn reciprocal_diagonal(u: &[f64], ld: usize, inv: &mut [f64]) {
+    for (j, inv) in inv.iter_mut().enumerate() {
+        *inv = 1.0 / u[ld * j + j];
+    }
+}
+
 /// Solves `U x = b` in place (`x` holds `b`, `q = x.len()` unknowns) for the upper triangle `U`
-/// of `u` (column-major, leading dimension `ld`), a contiguous column at a time.
-pub(crate) fn solve_upper(u: &[f64], ld: usize, x: &mut [f64]) {
+/// of `u` (column-major, leading dimension `ld`), a contiguous column at a time; `inv` holds
+/// [`reciprocal_diagonal`].
+pub(crate) fn solve_upper(u: &[f64], ld: usize, inv: &[f64], x: &mut [f64]) {
     for j in (0..x.len()).rev() {
-        let col = &u[ld * j..ld * j + j + 1];
+        let col = &u[ld * j..ld * j + j];
         let (head, tail) = x.split_at_mut(j);
-        tail[0] /= col[j];
-        axpy(-tail[0], &col[..j], head);
+        tail[0] *= inv[j];
+        axpy(-tail[0], col, head);
     }
 }
 
 /// Solves `U^T x = b` in place, as [`solve_upper`]: one dot product with each column of `U`.
-pub(crate) fn solve_upper_transposed(u: &[f64], ld: usize, x: &mut [f64]) {
+pub(crate) fn solve_upper_transposed(u: &[f64], ld: usize, inv: &[f64], x: &mut [f64]) {
     for i in 0..x.len() {
-        let col = &u[ld * i..ld * i + i + 1];
+        let col = &u[ld * i..ld * i + i];
         let (head, tail) = x.split_at_mut(i);
-        tail[0] = (tail[0] - dot(&col[..i], head)) / col[i];
+        tail[0] = (tail[0] - dot(col, head)) * inv[i];
     }
 }
 
