@@ -137,16 +137,21 @@ impl ConeDual {
         }
         self.inv_gram = gram.map(|g| if g > 0.0 { 1.0 / g } else { 0.0 });
         let z = match self.warm.take() {
-            Some((z, scale)) => z.map(|x| x * (p.scale() / scale)),
+            // A change of scale means the wrench changed by orders of magnitude: nothing to keep.
+            Some((z, scale)) if scale == p.scale() => z,
             // `B^T z = f_p`: f_p lies in the range of `B^T`, whose rows are orthogonal.
-            None => std::array::from_fn(|j| self.target[j] * self.inv_gram[j]),
+            _ => std::array::from_fn(|j| self.target[j] * self.inv_gram[j]),
         };
         let mut point = self.evaluate(p, z, false);
         self.lm = LM_START;
         let mut steps = 0;
         // The least relative residual up to each of the last `WINDOW` points, oldest first.
         let mut history = [f64::INFINITY; WINDOW];
-        while point.residual > CONVERGED * point.size {
+        while !(point.residual <= CONVERGED * point.size) {
+            if !(point.size.is_finite() && point.residual.is_finite()) {
+                // Overflow (an extreme grasp): the cutting planes take over.
+                return Err(steps);
+            }
             let relative = point.residual / point.size;
             if relative > STALLED * history[0] {
                 return Err(steps);

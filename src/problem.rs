@@ -372,7 +372,10 @@ impl Problem {
     /// The acceptance test every reported success must pass (`model_tolerance` in force units).
     pub(crate) fn accepts(&self, a: &Assessment, model_tolerance: f64) -> bool {
         let eq_scale = norm(&self.w) + self.g_norm * a.force_norm;
-        a.equilibrium_residual <= EQUILIBRIUM_TOLERANCE * eq_scale && a.model_violation <= model_tolerance
+        // Infinite forces would pass both relative tests.
+        a.force_norm.is_finite()
+            && a.equilibrium_residual <= EQUILIBRIUM_TOLERANCE * eq_scale
+            && a.model_violation <= model_tolerance
     }
 
     /// Object-frame force of each contact: the force rows of `G` times the local force.
@@ -419,6 +422,19 @@ impl Problem {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn infinite_forces_never_pass_the_acceptance_test() {
+        let p = Problem::new(1, &Settings::default());
+        let a = Assessment {
+            force_norm: f64::INFINITY,
+            equilibrium_residual: f64::INFINITY,
+            ..Assessment::default()
+        };
+        // Both relative tests alone would pass: inf <= 1e-9 * inf.
+        assert!(!p.accepts(&a, f64::INFINITY));
+        assert!(p.accepts(&Assessment::default(), 0.0));
+    }
 
     #[test]
     fn tiny_problems_are_scaled_by_exact_powers_of_two_into_one_to_two() {

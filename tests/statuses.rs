@@ -453,3 +453,58 @@ fn a_singular_warm_start_falls_back_to_a_cold_start() {
     assert!(r.iterations <= settings.max_iterations, "{r:?}");
     assert!(!matches!(r.status, Status::Optimal) || s.forces().is_ok(), "{r:?}");
 }
+
+/// Regression (found by the fuzzer): a warm start carried across a change of the problem's scale
+/// (a 1e-308 wrench after one of size 1, solved at scale 2^1000) was multiplied by the scale
+/// ratio, the exact cone's dual overflowed, and infinite forces passed the relative acceptance
+/// test as `Optimal` (forces out of equilibrium after unscaling). Now the scale change starts
+/// cold, an overflowing dual hands over to the cutting planes, and non-finite forces never pass.
+#[test]
+fn a_warm_start_across_a_change_of_scale_stays_in_equilibrium() {
+    let c = |position, normal, friction| Contact {
+        position,
+        normal,
+        tangent: [0.0; 3],
+        friction,
+    };
+    let (a, b) = (-0.8392333984375, 0.8892333984375);
+    let mut contacts = vec![
+        c([-1.953125, -2.0, -2.0], [-2.0, a, a], b),
+        c([a, 1.96966552734375, a], [a; 3], b),
+        c([a; 3], [a; 3], b),
+        c([a, a, -0.83892822265625], [a; 3], b),
+        c([a; 3], [a, -0.1112060546875, 1e-308], 1.58125),
+        c(
+            [-0.3046875, -1.99951171875, 1.53125],
+            [0.00567626953125, -2.0, 1.25201416015625],
+            2.04993896484375,
+        ),
+        c(
+            [0.96868896484375, -1.03472900390625, -2.0],
+            [1.56072998046875, 1560729980.46875, 1560729980.46875],
+            b,
+        ),
+    ];
+    contacts[6].tangent = [1560729980.46875, 1560729980.46875, -839233398.4375];
+    let settings = Settings {
+        friction_model: FrictionModel::ExactCone,
+        max_iterations: 1809,
+        max_normal_force: 16.0809326171875,
+        ..Settings::default()
+    };
+    let mut s = Solver::new(&contacts, &settings).unwrap();
+    let tiny = 1e-308;
+    for w in [[a; 6], [a, 1.5357666015625, tiny, tiny, tiny, tiny], [tiny; 6]] {
+        s.set_wrench(&w).unwrap();
+        let r = s.solve();
+        assert_eq!(r.status, Status::Optimal, "{r:?}");
+        assert!(r.force_norm.is_finite(), "{r:?}");
+        // Equilibrium recomputed here from the returned forces.
+        let (g, f) = (s.grasp_matrix(), s.forces().unwrap());
+        let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let residual: Vec<f64> = (0..6)
+            .map(|k| (0..f.len()).map(|j| g[k + 6 * j] * f[j]).sum::<f64>() + w[k])
+            .collect();
+        assert!(norm(&residual) <= 1e-9 * (norm(&w) + norm(g) * norm(f)), "{r:?}");
+    }
+}
