@@ -147,10 +147,13 @@ impl ConeDual {
         let mut steps = 0;
         // The least relative residual up to each of the last `WINDOW` points, oldest first.
         let mut history = [f64::INFINITY; WINDOW];
-        while !(point.residual <= CONVERGED * point.size) {
+        loop {
             if !(point.size.is_finite() && point.residual.is_finite()) {
                 // Overflow (an extreme grasp): the cutting planes take over.
                 return Err(steps);
+            }
+            if point.residual <= CONVERGED * point.size {
+                break;
             }
             let relative = point.residual / point.size;
             if relative > STALLED * history[0] {
