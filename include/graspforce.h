@@ -242,7 +242,8 @@ typedef struct GfReport {
     uint32_t status;
     /**
      * Gradient steps (dual gradient) or active-set changes (exact; 0 when the warm start's
-     * active set was already optimal).
+     * active set was already optimal); on the exact cone, dual Newton steps plus, if that
+     * method handed over, cutting planes and polish steps.
      */
     uint32_t iterations;
     /**

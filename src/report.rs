@@ -39,7 +39,8 @@ pub struct SolveReport {
     /// Outcome.
     pub status: Status,
     /// Gradient steps (dual gradient) or active-set changes (exact; 0 when a warm start's active
-    /// set was already optimal).
+    /// set was already optimal); on the exact cone, dual Newton steps plus, if that method handed
+    /// over, cutting planes and polish steps.
     pub iterations: u32,
     /// `||f||`.
     pub force_norm: f64,

@@ -119,7 +119,8 @@ pub struct GfReport {
     /// A `GfStatus` value.
     pub status: u32,
     /// Gradient steps (dual gradient) or active-set changes (exact; 0 when the warm start's
-    /// active set was already optimal).
+    /// active set was already optimal); on the exact cone, dual Newton steps plus, if that
+    /// method handed over, cutting planes and polish steps.
     pub iterations: u32,
     /// `||f||`.
     pub force_norm: f64,
