@@ -176,7 +176,10 @@ impl ConeDual {
     /// that is only local (a tangential force shrunk 50-fold onto its cone makes the direction
     /// around the cone nearly free) and overshoots by orders of magnitude; `lm` grows when the
     /// dual gains less than the model predicts and shrinks when it agrees, and since the damping
-    /// also vanishes with the residual, convergence stays quadratic. `None` if no damping gains.
+    /// also vanishes with the residual, convergence stays quadratic. A rejected trial whose
+    /// contacts changed pieces (the model's own assumption broken, typically a contact crossing
+    /// into its cone) is first retried once at the maximiser of the parabola through the dual's
+    /// values along the same direction. `None` if no damping gains.
     fn step(&mut self, p: &Problem, point: Point) -> Option<Point> {
         let (_, gram) = p.range_rows();
         let base = self.hessian(p);
@@ -194,26 +197,51 @@ impl ConeDual {
             let mut dz = point.r;
             ldl_solve(&m, &mut dz);
             let slope = dot6(&point.r, &dz);
-            // theta's gain predicted by its quadratic model, r.dz - dz.M.dz / 2.
-            let predicted = 0.5 * (slope + damping * (0..6).map(|j| gram[j] * dz[j] * dz[j]).sum::<f64>());
-            let z = std::array::from_fn(|j| point.z[j] + dz[j]);
-            let trial = self.evaluate(p, z, true);
-            let ratio = (trial.theta - point.theta) / predicted;
-            // Near the solution theta's gains fall below its round-off; halving the residual then
-            // also counts as progress.
-            if ratio >= ARMIJO || trial.residual <= 0.5 * point.residual {
-                if ratio > 0.75 {
-                    self.lm = (self.lm / LM_DOWN).max(LM_MIN);
-                } else if ratio < 0.25 {
-                    self.lm = (self.lm * LM_DOWN).min(LM_MAX);
+            let curvature = slope - damping * (0..6).map(|j| gram[j] * dz[j] * dz[j]).sum::<f64>();
+            let mut alpha = 1.0;
+            for retry in [false, true] {
+                // theta's gain predicted by its quadratic model, a r.dz - a^2 dz.M.dz / 2.
+                let predicted = alpha * slope - 0.5 * alpha * alpha * curvature;
+                let trial = self.evaluate(p, std::array::from_fn(|j| point.z[j] + alpha * dz[j]), true);
+                let ratio = (trial.theta - point.theta) / predicted;
+                // Near the solution theta's gains fall below its round-off; halving the residual
+                // then also counts as progress.
+                if ratio >= ARMIJO || trial.residual <= 0.5 * point.residual {
+                    self.lm = if ratio > 0.75 && !retry {
+                        (self.lm / LM_DOWN).max(LM_MIN)
+                    } else if ratio < 0.25 || retry {
+                        (self.lm * LM_DOWN).min(LM_MAX)
+                    } else {
+                        self.lm
+                    };
+                    std::mem::swap(&mut self.f, &mut self.trial_f);
+                    std::mem::swap(&mut self.pieces, &mut self.trial_pieces);
+                    return Some(trial);
                 }
-                std::mem::swap(&mut self.f, &mut self.trial_f);
-                std::mem::swap(&mut self.pieces, &mut self.trial_pieces);
-                return Some(trial);
+                if retry || self.trial_keeps_pieces() {
+                    break;
+                }
+                let lost = point.theta + slope * alpha - trial.theta;
+                let best = 0.5 * slope * alpha * alpha / lost;
+                alpha = if best.is_finite() {
+                    best.clamp(0.05 * alpha, 0.5 * alpha)
+                } else {
+                    0.5 * alpha
+                };
             }
             self.lm = (self.lm * LM_UP).min(LM_MAX);
         }
         None
+    }
+
+    /// Whether every contact of the trial point is on the same piece of its set as at the
+    /// current point.
+    fn trial_keeps_pieces(&self) -> bool {
+        let kind = std::mem::discriminant::<Piece>;
+        self.pieces
+            .iter()
+            .zip(&self.trial_pieces)
+            .all(|(a, b)| kind(a) == kind(b))
     }
 
     /// The negated generalised Hessian `sum_i B_i J_i B_i^T` at the current point.
@@ -435,6 +463,15 @@ mod tests {
         assert!(a.equilibrium_residual < 1e-13 && a.model_violation < 1e-15, "{a:?}");
         // The independent conic optimum of `tests/paper.rs`.
         assert!((a.force_norm - 2.5381675613).abs() < 1e-9, "{}", a.force_norm);
+        // Example 2: contact 2 settles inside its cone after crossing into it, which the
+        // undamped model overshoots (without the retry along the same direction this stalled
+        // and handed over after 8 steps).
+        p.set_wrench(&[1.0, -2.0, 5.0, -4.0, 1.0, 2.0]).unwrap();
+        d.reset();
+        let done = d.solve(&p, 100).expect("converges");
+        assert!(done.steps <= 10, "{} steps", done.steps);
+        let a = p.assess_with(d.forces(), Some(&done.scan));
+        assert!((a.force_norm - 13.0350990860).abs() < 1e-9, "{}", a.force_norm);
         // Normal forces of at most 0.1 leave at most 0.03 of friction per contact for a weight
         // of 1.
         p.set_normal_limits(&[0.0; 3], &[0.1; 3]).unwrap();
