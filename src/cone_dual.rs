@@ -12,9 +12,9 @@
 //! stationarity by construction, and the iteration only drives the equilibrium residual to zero.
 //! Its generalised Hessian is `sum_i B_i J_i B_i^T`, `J_i` the projection's Jacobian (identity
 //! inside the cone, zero at the apex, rank two on the surface), assembled in `O(n)` as
-//! `diag(sigma^2)` minus low-rank corrections of the contacts on the boundary. Newton's method
-//! with a line search on `theta` converges from any start, quadratically at the end; from
-//! `f = f_p` (`z = t / sigma^2`) it needs a handful of steps.
+//! `diag(sigma^2)` minus low-rank corrections of the contacts on the boundary. Damped
+//! (Levenberg–Marquardt) Newton steps accepted on `theta`'s gain converge quadratically at the
+//! end; from `f = f_p` (`z = t / sigma^2`) they need a handful of steps.
 //!
 //! A dual that grows without bound means the wrench cannot be held; this method does not try to
 //! prove it. When it does not converge within its step limit (infeasible wrenches, degenerate
@@ -25,11 +25,12 @@ use crate::friction::{Kind, Piece, project_onto_cone};
 use crate::linalg::{axpy6, dot, dot3, dot6, ldl, ldl_solve};
 use crate::problem::{Problem, Scan, contact_columns, local_mut};
 
-/// Newton steps at most; from `f_p` the report's Example 1 needs 6, random grasps of 3 to 20
-/// contacts 3 to 12 (mean 5.9).
+/// Newton steps at most; from `f_p` the report's Examples 1 and 2 need 6 and 8, random grasps of
+/// 3 to 20 contacts 3 to 12 (mean 5.9).
 const MAX_STEPS: u32 = 20;
 
-/// Rejected trials at most per Newton step, each with four times the damping.
+/// Increases of the damping at most per Newton step (each by `LM_UP`, after one or two rejected
+/// trials).
 const BACKTRACKS: u32 = 12;
 
 /// Converged when the equilibrium residual (in units of force, `||(B f - t) / sigma||`) is below
@@ -52,7 +53,7 @@ const WINDOW: usize = 5;
 /// Levenberg–Marquardt damping per unit relative residual (see [`ConeDual::step`]): its start,
 /// bounds and factors. Starts measured on 360 random grasps and Example 1: 0.01 (Example 1 in
 /// 6 steps, 292 of 296 feasible grasps converged) beats 0.1 (9 steps, 288) and 1 (8, 292, more
-/// steps on average).
+/// steps on average); 0 (no damping) leaves Example 1 to the cutting planes.
 const LM_START: f64 = 0.01;
 const LM_MIN: f64 = 1e-6;
 const LM_MAX: f64 = 1e12;
