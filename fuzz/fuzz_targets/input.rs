@@ -119,7 +119,15 @@ pub fn check(solver: &Solver, w: &[f64; 6], mu: &[f64], report: &graspforce::Sol
         .map(|r| ((0..cols).map(|c| g[r + 6 * c] * f[c]).sum::<f64>() + w[r]).powi(2))
         .sum::<f64>()
         .sqrt();
-    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    // Scaled by the largest entry: forces near 1e-275 (a tiny wrench on a huge grasp) would
+    // underflow in their squares and make every relative bound zero.
+    let norm = |v: &[f64]| {
+        let big = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if big == 0.0 || !big.is_finite() {
+            return big;
+        }
+        big * v.iter().map(|x| (x / big) * (x / big)).sum::<f64>().sqrt()
+    };
     let scale = norm(w) + norm(g) * norm(f);
     assert!(residual <= 1.01e-9 * scale, "equilibrium {residual:e} vs {scale:e}: {report:?}");
     let violation = model_violation(s, mu, s.min_normal_force, s.max_normal_force, f);
