@@ -15,9 +15,9 @@
 use crate::cone_dual::ConeDual;
 use crate::cone_newton::ConeNewton;
 use crate::linalg::{
-    axpy, dot3, givens, norm, reciprocal_diagonal, rotate, solve_upper, solve_upper_transposed, two_columns,
+    axpy, dot, givens, norm, reciprocal_diagonal, rotate, solve_upper, solve_upper_transposed, two_columns,
 };
-use crate::problem::{Constraint, Problem, Scan, Worst, local};
+use crate::problem::{Constraint, Problem, Scan, Worst, local, local_mut};
 use crate::report::Status;
 
 /// The method stops when no constraint is violated by more than this fraction of `||f||` (per
@@ -385,36 +385,29 @@ impl ActiveSet {
 
     fn finish(&mut self, p: &Problem, f: &[f64], status: Status, iterations: u32) -> Outcome {
         // Stationarity h - sum u_j c_j = N^T (f - f_p + sum u_j a_j), in the report's scaling x2.
-        // Contact by contact (three components at a time): the vectors are short, and loops of
-        // fixed-size pieces compile to straight-line code.
-        let g = self.g.as_chunks_mut::<3>().0;
-        for ((gi, fi), pi) in g.iter_mut().zip(f.as_chunks::<3>().0).zip(p.fp.as_chunks::<3>().0) {
-            *gi = [fi[0] - pi[0], fi[1] - pi[1], fi[2] - pi[2]];
+        for ((g, &fc), &pc) in self.g.iter_mut().zip(f).zip(&p.fp) {
+            *g = fc - pc;
         }
         let (mut complementarity, mut dual, mut positive) = (0.0f64, 0.0f64, 0);
         for (c, &u) in self.active.iter().zip(&self.u) {
-            let gi = &mut g[c.contact];
-            for k in 0..3 {
-                gi[k] += u * c.a[k];
-            }
+            axpy(u, &c.a, local_mut(&mut self.g, c.contact));
             complementarity = complementarity.max(2.0 * u * c.value(f).abs());
             dual = dual.max(-u);
             positive += u32::from(u > 0.0);
         }
-        // Measured through B^T = Q^T N^T: the same 2-norm.
-        let squares: f64 = self
-            .b
-            .chunks_exact(self.cols)
-            .take(self.d)
-            .map(|col| {
-                let s: f64 = col.as_chunks::<3>().0.iter().zip(&*g).map(|(b, g)| dot3(b, g)).sum();
-                s * s
-            })
-            .sum();
+        // Measured through B^T = Q^T N^T: the same 2-norm, one contiguous dot product per column.
+        let stationarity = 2.0
+            * self
+                .b
+                .chunks_exact(self.cols)
+                .take(self.d)
+                .map(|col| dot(col, &self.g).powi(2))
+                .sum::<f64>()
+                .sqrt();
         Outcome {
             status,
             iterations,
-            kkt: (2.0 * squares.sqrt()).max(complementarity).max(2.0 * dual),
+            kkt: stationarity.max(complementarity).max(2.0 * dual),
             active: positive,
             scan: None,
         }
