@@ -64,6 +64,30 @@ impl Outcome {
     }
 }
 
+/// What the exact cone's Newton methods (the dual method, the cutting planes' polish) report
+/// when they reach a verified optimum.
+pub(crate) struct Converged {
+    pub steps: u32,
+    /// KKT residual in the report's scaling, measured at the final forces.
+    pub kkt: f64,
+    pub active: u32,
+    /// The scan of the final forces that verified them.
+    pub scan: Scan,
+}
+
+impl Converged {
+    /// The outcome, after `earlier` iterations of other methods.
+    fn outcome(self, earlier: u32) -> Outcome {
+        Outcome {
+            status: Status::Optimal,
+            iterations: earlier + self.steps,
+            kkt: self.kkt,
+            active: self.active,
+            scan: Some(self.scan),
+        }
+    }
+}
+
 enum Step {
     Added,
     Infeasible,
@@ -136,13 +160,7 @@ impl ActiveSet {
             match self.dual.solve(p, max_iterations) {
                 Ok(done) => {
                     f.copy_from_slice(self.dual.forces());
-                    return Outcome {
-                        status: Status::Optimal,
-                        iterations: done.steps,
-                        kkt: done.kkt,
-                        active: done.active,
-                        scan: Some(done.scan),
-                    };
+                    return done.outcome(0);
                 }
                 Err(spent) => iterations = spent,
             }
@@ -171,13 +189,7 @@ impl ActiveSet {
                 match self.newton.polish(p, &self.active, &self.u, f, budget) {
                     Ok(done) => {
                         f.copy_from_slice(&self.newton.f);
-                        return Outcome {
-                            status: Status::Optimal,
-                            iterations: iterations + done.steps,
-                            kkt: done.kkt,
-                            active: done.active,
-                            scan: Some(done.scan),
-                        };
+                        return done.outcome(iterations);
                     }
                     Err(spent) => {
                         iterations += spent;

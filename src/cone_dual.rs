@@ -21,9 +21,10 @@
 //! grasps) the cutting-plane active-set method takes over from scratch and settles the case with
 //! its Farkas certificate.
 
+use crate::active_set::Converged;
 use crate::friction::{Kind, Piece, project_onto_cone};
 use crate::linalg::{axpy6, dot, dot3, dot6, ldl, ldl_solve};
-use crate::problem::{Problem, Scan, contact_columns, local_mut};
+use crate::problem::{Problem, contact_columns, local_mut};
 
 /// Newton steps at most; from `f_p` the report's Examples 1 and 2 need 6 and 8, random grasps of
 /// 3 to 20 contacts 3 to 12 (mean 5.9).
@@ -63,15 +64,6 @@ const LM_DOWN: f64 = 3.0;
 /// Sufficient gain of `theta`, as a fraction of the model's prediction, for a step to be
 /// accepted.
 const ARMIJO: f64 = 1e-4;
-
-/// What a converged solve reports.
-pub(crate) struct Converged {
-    pub steps: u32,
-    /// KKT residual in the report's scaling, measured at the final forces.
-    pub kkt: f64,
-    pub active: u32,
-    pub scan: Scan,
-}
 
 /// The dual at one `z`.
 #[derive(Clone, Copy, Debug)]

@@ -16,9 +16,10 @@
 //! in the reduction's basis, `V^T D G`, whose Gram matrix is diagonal, so contacts without rows
 //! add nothing to that system: a step costs `O(n)`, whatever the grasp's size.
 
+use crate::active_set::Converged;
 use crate::friction::Kind;
 use crate::linalg::{axpy6, dot3, dot6, ldl, ldl_forward, ldl_solve, norm};
-use crate::problem::{Constraint, Problem, Scan, contact_columns, local};
+use crate::problem::{Constraint, Problem, contact_columns, local};
 
 /// At most this many Newton steps; from a good start it needs three or four.
 const MAX_STEPS: u32 = 8;
@@ -267,15 +268,6 @@ impl Local {
     }
 }
 
-/// What a successful polish reports.
-pub(crate) struct Polished {
-    pub steps: u32,
-    pub kkt: f64,
-    pub active: u32,
-    /// The scan of the polished forces that verified them.
-    pub scan: Scan,
-}
-
 /// Buffers of the polish, sized once for `n` contacts.
 #[derive(Clone, Debug)]
 pub(crate) struct ConeNewton {
@@ -313,7 +305,7 @@ impl ConeNewton {
         u: &[f64],
         f: &[f64],
         budget: u32,
-    ) -> Result<Polished, u32> {
+    ) -> Result<Converged, u32> {
         let mut steps = 0;
         self.iterate(p, active, u, f, budget.min(MAX_STEPS), &mut steps)
             .ok_or(steps)
@@ -327,7 +319,7 @@ impl ConeNewton {
         f: &[f64],
         max_steps: u32,
         steps: &mut u32,
-    ) -> Option<Polished> {
+    ) -> Option<Converged> {
         self.gather(active, u, f)?;
         self.f.copy_from_slice(f);
         let (columns, _) = p.range_rows();
@@ -464,7 +456,7 @@ impl ConeNewton {
     }
 
     /// Accepts a converged point only if it is a KKT point of the whole problem.
-    fn verify(&self, p: &Problem, steps: u32, residual: f64, scale: f64) -> Option<Polished> {
+    fn verify(&self, p: &Problem, steps: u32, residual: f64, scale: f64) -> Option<Converged> {
         let slack = NEGATIVE * scale;
         if !self
             .locals
@@ -483,7 +475,7 @@ impl ConeNewton {
                 .flat_map(|l| (0..l.rows).map(move |r| (l.lambda[r], l.value[r])))
         };
         let complementarity = rows().map(|(l, v)| (l * v).abs()).fold(0.0, f64::max);
-        Some(Polished {
+        Some(Converged {
             steps,
             kkt: residual.max(complementarity),
             active: rows().filter(|&(l, _)| l > 0.0).count() as u32,
