@@ -306,26 +306,17 @@ impl ConeDual {
                 dual = dual.max(-lambda);
                 active += u32::from(lambda > 0.0);
             };
-            match *piece {
-                Piece::Inside => {}
-                Piece::Limit { kind, lambda } => row(kind, lambda),
-                Piece::Surface { u, lambda, .. } => row(Kind::ConePlane { c: u[0], s: u[1] }, lambda),
-                Piece::Rim {
-                    u, lambda, kind, limit, ..
-                } => {
-                    row(Kind::ConePlane { c: u[0], s: u[1] }, lambda);
-                    row(kind, limit);
+            let (rows, count) = piece.rows();
+            rows[..count].iter().for_each(|&(kind, lambda)| row(kind, lambda));
+            if let Piece::Apex { v } = *piece {
+                // Multipliers of `f_i = 0`: `v` itself, which must lie in the polar cone.
+                let gi = local_mut(g, i);
+                for k in 0..3 {
+                    gi[k] += v[k];
                 }
-                Piece::Apex { v } => {
-                    // Multipliers of `f_i = 0`: `v` itself, which must lie in the polar cone.
-                    let gi = local_mut(g, i);
-                    for k in 0..3 {
-                        gi[k] += v[k];
-                    }
-                    let mu = p.limits[i].mu;
-                    dual = dual.max(mu * (v[1] * v[1] + v[2] * v[2]).sqrt() + v[0]);
-                    active += u32::from(v != [0.0; 3]);
-                }
+                let mu = p.limits[i].mu;
+                dual = dual.max(mu * (v[1] * v[1] + v[2] * v[2]).sqrt() + v[0]);
+                active += u32::from(v != [0.0; 3]);
             }
         }
         let stationarity = p

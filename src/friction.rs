@@ -251,6 +251,23 @@ pub(crate) enum Piece {
     Apex { v: [f64; 3] },
 }
 
+impl Piece {
+    /// The active rows with their multipliers, `v - f = sum lambda a`, and their count (none
+    /// inside the set and at the apex, whose multipliers are `v` itself).
+    pub(crate) fn rows(&self) -> ([(Kind, f64); 2], usize) {
+        let cone = |u: [f64; 2]| Kind::ConePlane { c: u[0], s: u[1] };
+        let none = (Kind::MinNormal, 0.0);
+        match *self {
+            Piece::Inside | Piece::Apex { .. } => ([none; 2], 0),
+            Piece::Limit { kind, lambda } => ([(kind, lambda), none], 1),
+            Piece::Surface { u, lambda, .. } => ([(cone(u), lambda), none], 1),
+            Piece::Rim {
+                u, lambda, kind, limit, ..
+            } => ([(cone(u), lambda), (kind, limit)], 2),
+        }
+    }
+}
+
 /// The Euclidean projection of `v` onto a contact's friction set for the exact cone: the
 /// Coulomb cone `||ft|| <= mu fn` cut by the normal-force limits `fmin <= fn <= fmax`, a solid of
 /// revolution about the normal. So it is the projection of `(vn, ||vt||)` onto a trapezoid in a
@@ -533,24 +550,15 @@ mod projection_tests {
                     let (a, _) = cone.row(kind, &lim);
                     (0..3).for_each(|k| rest[k] -= lambda * a[k]);
                 };
-                match piece {
-                    Piece::Inside => {}
-                    Piece::Limit { kind, lambda } => take(kind, lambda),
-                    Piece::Surface { u, lambda, .. } => take(Kind::ConePlane { c: u[0], s: u[1] }, lambda),
-                    Piece::Rim {
-                        u, lambda, kind, limit, ..
-                    } => {
-                        take(Kind::ConePlane { c: u[0], s: u[1] }, lambda);
-                        take(kind, limit);
-                    }
-                    Piece::Apex { v: polar } => {
-                        assert_eq!(polar, v);
-                        assert!(
-                            mu * (v[1] * v[1] + v[2] * v[2]).sqrt() <= -v[0] + 1e-14,
-                            "{v:?} not polar"
-                        );
-                        rest = [0.0; 3];
-                    }
+                let (rows, count) = piece.rows();
+                rows[..count].iter().for_each(|&(kind, lambda)| take(kind, lambda));
+                if let Piece::Apex { v: polar } = piece {
+                    assert_eq!(polar, v);
+                    assert!(
+                        mu * (v[1] * v[1] + v[2] * v[2]).sqrt() <= -v[0] + 1e-14,
+                        "{v:?} not polar"
+                    );
+                    rest = [0.0; 3];
                 }
                 assert!(
                     rest.iter().all(|r| r.abs() < 1e-13),
