@@ -240,10 +240,13 @@ impl ConeDual {
     /// The negated generalised Hessian `sum_i B_i J_i B_i^T` at the current point.
     fn hessian(&self, p: &Problem) -> [[f64; 6]; 6] {
         let (columns, gram) = p.range_rows();
-        let damping = 1.0 + REGULARISATION;
         let mut m = [[0.0; 6]; 6];
         for j in 0..6 {
-            m[j][j] = if gram[j] > 0.0 { gram[j] * damping } else { 1.0 };
+            m[j][j] = if gram[j] > 0.0 {
+                gram[j] * (1.0 + REGULARISATION)
+            } else {
+                1.0
+            };
         }
         for (i, (lim, piece)) in p.limits.iter().zip(&self.pieces).enumerate() {
             let inv2 = lim.inv_row_norm * lim.inv_row_norm;
