@@ -19,6 +19,7 @@ use crate::linalg::{
 };
 use crate::problem::{Constraint, Problem, Scan, Worst, local, local_mut};
 use crate::report::Status;
+use crate::warm_map::{Factors, WarmMap};
 
 /// The method stops when no constraint is violated by more than this fraction of `||f||` (per
 /// unit row norm): round-off level for pyramids.
@@ -117,7 +118,11 @@ pub(crate) struct ActiveSet {
     newton: ConeNewton,
     /// The exact cone's first attempt, before any cutting plane.
     dual: ConeDual,
+    /// The warm start for an active set that stays put.
+    map: WarmMap,
     factored: bool,
+    /// The problem scale of the factorisation and of the active rows.
+    scale: f64,
 }
 
 impl ActiveSet {
@@ -136,7 +141,9 @@ impl ActiveSet {
             g: vec![0.0; cols],
             newton: ConeNewton::new(cols),
             dual: ConeDual::new(cols),
+            map: WarmMap::new(cols),
             factored: false,
+            scale: 1.0,
         }
     }
 
@@ -165,7 +172,8 @@ impl ActiveSet {
                 Err(spent) => iterations = spent,
             }
         }
-        if !self.factored || self.d != p.null_dim() {
+        // The limits' right-hand sides of the active rows are kept at the scale they were added at.
+        if !self.factored || self.d != p.null_dim() || self.scale != p.scale() {
             self.refactor(p);
         }
         self.warm_start(p, f, &mut iterations, max_iterations);
@@ -276,11 +284,14 @@ impl ActiveSet {
         }
     }
 
-    /// Rebuilds `B`, `R` from the labels of the active set (after a geometry change), dropping
-    /// constraints that no longer exist or became dependent.
+    /// Rebuilds `B`, `R` and the active rows from the labels of the active set (after a change
+    /// of the geometry, the limits or the scale), dropping constraints that no longer exist or
+    /// became dependent.
     fn refactor(&mut self, p: &Problem) {
         let (cols, d) = (self.cols, p.null_dim());
         self.d = d;
+        self.scale = p.scale();
+        self.map.invalidate();
         self.b[..cols * d].copy_from_slice(p.n());
         let mut keep = 0;
         for j in 0..self.active.len() {
@@ -308,6 +319,14 @@ impl ActiveSet {
     /// Each drop is an iteration; when `limit` leaves none for one, the warm start is given up
     /// for a cold one (`f = f_p`; any rotation of `B` still spans the null space).
     fn warm_start(&mut self, p: &Problem, f: &mut [f64], iterations: &mut u32, limit: u32) {
+        let fact = Factors {
+            cols: self.cols,
+            r: &self.r,
+            b: &self.b,
+        };
+        if !self.active.is_empty() && self.map.start(p, fact, &self.active, &mut self.u, f) {
+            return;
+        }
         loop {
             let q = self.active.len();
             for (dv, c) in self.dv.iter_mut().zip(&self.active) {

@@ -39,6 +39,7 @@ mod reduction;
 mod report;
 mod settings;
 mod solver;
+mod warm_map;
 
 pub use contact::{COMPONENTS, Contact, Frame, contact_frame};
 pub use dual_gradient::AUTO_STEP;

@@ -263,6 +263,16 @@ impl Problem {
     }
 
     /// Whether the wrench lies in the range of `G` (within the equilibrium tolerance).
+    /// The wrench times [`Problem::scale`].
+    pub(crate) fn wrench(&self) -> &[f64; 6] {
+        &self.w
+    }
+
+    /// `P` with `f_p = P w` ([`Problem::wrench`]), one row per force component.
+    pub(crate) fn pseudo_inverse(&self) -> &[[f64; 6]] {
+        self.red.pseudo_inverse()
+    }
+
     pub(crate) fn wrench_in_range(&self) -> bool {
         self.outside <= EQUILIBRIUM_TOLERANCE
     }

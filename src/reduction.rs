@@ -119,6 +119,10 @@ impl Reduction {
     }
 
     /// `N^T`, `d x cols`, column-major with leading dimension `d`.
+    pub(crate) fn pseudo_inverse(&self) -> &[[f64; 6]] {
+        &self.pinv
+    }
+
     pub(crate) fn nt(&self) -> &[f64] {
         &self.nt[..self.null_dim() * self.cols]
     }

@@ -508,3 +508,78 @@ fn a_warm_start_across_a_change_of_scale_stays_in_equilibrium() {
         assert!(norm(&residual) <= 1e-9 * (norm(&w) + norm(g) * norm(f)), "{r:?}");
     }
 }
+
+/// The warm start's affine map (kept while the active set stays put) is rebuilt whenever
+/// what it was built from changes: along Example 3's rotation, warm solves give the cold
+/// solves' verdicts and forces before and after the normal-force limits change (a binding
+/// minimum makes the limits' right-hand sides part of the map; a maximum below what the rotation
+/// needs makes some steps infeasible), after the contacts move, and across a change of the
+/// problem's scale (wrenches of 1e-200 and 3e-200, one after the other, with minima of 0.5e-200:
+/// the scaled minima differ by a power of two between steps).
+#[test]
+fn warm_starts_follow_changes_of_limits_geometry_and_scale() {
+    let settings = Settings::default();
+    let mut warm = report_solver(&settings);
+    let mut cold = report_solver(&settings);
+    let moved: Vec<Contact> = report_contacts()
+        .iter()
+        .enumerate()
+        .map(|(i, c)| Contact {
+            position: [c.position[0], c.position[1], 0.2 * i as f64],
+            ..*c
+        })
+        .collect();
+    // The number of optimal steps, each checked against the cold solve.
+    let compare = |warm: &mut Solver, cold: &mut Solver, size: f64, stage: &str| {
+        let mut optimal = 0;
+        for k in 0..100 {
+            let a = 2.0 * std::f64::consts::PI * k as f64 / 100.0;
+            // Alternating magnitudes: tiny wrenches change the problem's scale at every step.
+            let size = if k % 2 == 0 { size } else { 3.0 * size };
+            let w = [size * a.cos(), size * a.sin(), 0.0, 0.0, 0.0, 0.0];
+            warm.set_wrench(&w).unwrap();
+            cold.set_wrench(&w).unwrap();
+            cold.reset_warm_start();
+            let (rw, rc) = (warm.solve(), cold.solve());
+            assert_eq!(
+                std::mem::discriminant(&rw.status),
+                std::mem::discriminant(&rc.status),
+                "{stage} {k}: warm {rw:?} cold {rc:?}"
+            );
+            if rc.status == Status::Optimal {
+                optimal += 1;
+                let diff = max_abs_diff(warm.forces().unwrap(), cold.forces().unwrap());
+                assert!(diff <= 1e-12 * rc.force_norm, "{stage} {k}: warm differs by {diff:e}");
+            }
+        }
+        optimal
+    };
+    let unlimited = [f64::INFINITY; 3];
+    // (stage, minima, maxima, new contacts, wrench size, least number of optimal steps)
+    type Stage<'a> = (&'a str, [f64; 3], [f64; 3], Option<&'a [Contact]>, f64, u32);
+    let stages: [Stage; 6] = [
+        ("report grasp", [0.0; 3], unlimited, None, 1.0, 100),
+        ("minimum normal forces", [0.5, 0.0, 0.5], unlimited, None, 1.0, 100),
+        (
+            "maximum normal force",
+            [0.0; 3],
+            [f64::INFINITY, 1.4, f64::INFINITY],
+            None,
+            1.0,
+            40,
+        ),
+        ("moved contacts", [0.5, 0.0, 0.5], unlimited, Some(&moved), 1.0, 100),
+        ("tiny wrenches", [0.5e-200, 0.0, 0.5e-200], unlimited, None, 1e-200, 100),
+        ("back to unit wrenches", [0.0; 3], unlimited, None, 1.0, 100),
+    ];
+    for (stage, min, max, contacts, size, least) in stages {
+        for s in [&mut warm, &mut cold] {
+            s.set_normal_force_limits(&min, &max).unwrap();
+            if let Some(c) = contacts {
+                s.set_contacts(c).unwrap();
+            }
+        }
+        let optimal = compare(&mut warm, &mut cold, size, stage);
+        assert!(optimal >= least, "{stage}: {optimal} optimal steps");
+    }
+}
