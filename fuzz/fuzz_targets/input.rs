@@ -1,6 +1,6 @@
 //! Turns fuzzer bytes into grasp problems that are mostly sensible, sometimes hostile (NaN, inf,
 //! 1e308, zero vectors, degenerate counts), and checks every success independently of the
-//! library's own report.
+//! library's own report, and warm-started optima against cold ones.
 
 use graspforce::{Contact, FrictionModel, Method, Settings, Solver, Status};
 
@@ -139,4 +139,30 @@ pub fn check(solver: &Solver, w: &[f64; 6], mu: &[f64], report: &graspforce::Sol
     // absolute round-off (and the underflow of `norm`) no relative bound covers.
     let floor = f64::MIN_POSITIVE;
     assert!(violation <= allowed + 1e-15 * norm(f) + floor, "friction {violation:e} > {allowed:e}: {report:?}");
+}
+
+/// A warm-started exact solve and a cold one of the same problem reach the same optimum: the
+/// objective `||f||` is strictly convex, so two successes that both report a KKT residual at
+/// round-off level must agree on it. Checks what the acceptance test cannot: forces in
+/// equilibrium and inside the friction model that are not the least ones while the report says
+/// they are (a warm start kept stale data once). Nearly singular grasps, whose reports honestly
+/// give KKT residuals far above round-off, are left out. `cold` is a second solver of the same
+/// grasp, its wrench set.
+pub fn check_against_cold(warm: &Solver, warm_report: &graspforce::SolveReport, cold: &mut Solver) {
+    let tight = |r: &graspforce::SolveReport| r.status == Status::Optimal && r.kkt_residual <= 1e-9 * r.force_norm;
+    if warm.settings().method != Method::Exact || !tight(warm_report) {
+        return;
+    }
+    cold.reset_warm_start();
+    let cold_report = cold.solve();
+    if !tight(&cold_report) {
+        return;
+    }
+    let (a, b) = (warm_report.force_norm, cold_report.force_norm);
+    // Both pass the acceptance test (violations up to 1e-9 ||f||), which moves the optimum by
+    // as much times the multipliers: a loose relative bound that a wrong optimum still fails.
+    assert!(
+        (a - b).abs() <= 1e-6 * a.max(b) + f64::MIN_POSITIVE,
+        "warm optimum {a:e} vs cold {b:e}: {warm_report:?} vs {cold_report:?}"
+    );
 }
