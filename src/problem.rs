@@ -262,7 +262,6 @@ impl Problem {
         self.red.nt()
     }
 
-    /// Whether the wrench lies in the range of `G` (within the equilibrium tolerance).
     /// The wrench times [`Problem::scale`].
     pub(crate) fn wrench(&self) -> &[f64; 6] {
         &self.w
@@ -273,6 +272,7 @@ impl Problem {
         self.red.pseudo_inverse()
     }
 
+    /// Whether the wrench lies in the range of `G` (within the equilibrium tolerance).
     pub(crate) fn wrench_in_range(&self) -> bool {
         self.outside <= EQUILIBRIUM_TOLERANCE
     }

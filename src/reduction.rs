@@ -118,11 +118,12 @@ impl Reduction {
         self.cols - self.rank
     }
 
-    /// `N^T`, `d x cols`, column-major with leading dimension `d`.
+    /// `-(D G)^+ D`, one row per force component: `f_p[c] = pinv[c] . w`.
     pub(crate) fn pseudo_inverse(&self) -> &[[f64; 6]] {
         &self.pinv
     }
 
+    /// `N^T`, `d x cols`, column-major with leading dimension `d`.
     pub(crate) fn nt(&self) -> &[f64] {
         &self.nt[..self.null_dim() * self.cols]
     }

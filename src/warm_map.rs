@@ -14,14 +14,17 @@ use crate::friction::Kind;
 use crate::linalg::{axpy6, dot6};
 use crate::problem::{Constraint, Problem};
 
+/// The map of one active set, in buffers sized once for `cols` force components.
 #[derive(Clone, Debug)]
 pub(crate) struct WarmMap {
     /// Whether the map holds the optimum of the active constraints in `labels` (contact, kind;
     /// in order), for the current factorisation.
     built: bool,
     labels: Vec<(usize, Kind)>,
+    /// `K`, one row per force component, and `k0`.
     k: Vec<[f64; 6]>,
     k0: Vec<f64>,
+    /// `L`, one row per active constraint (`Y` while the map is built), and `l0`.
     l: Vec<[f64; 6]>,
     l0: Vec<f64>,
 }
@@ -54,7 +57,8 @@ impl WarmMap {
     }
 
     /// Writes the optimum on `active` into `f` and its multipliers into `u` when they are dual
-    /// feasible (all finite and non-negative); `false`, and nothing written, otherwise.
+    /// feasible (all finite and non-negative); `false` otherwise, with `f` untouched and `u`
+    /// left as scratch (the caller's general warm start then recomputes both).
     pub(crate) fn start(
         &mut self,
         p: &Problem,
