@@ -160,10 +160,13 @@ impl ActiveSet {
         self.factored = false;
     }
 
-    pub(crate) fn solve(&mut self, p: &Problem, f: &mut [f64], max_iterations: u32) -> Outcome {
+    /// Solves from the warm start; `f_p` is computed only if the start needs it (an active set
+    /// that stays put starts from its map of the wrench instead).
+    pub(crate) fn solve(&mut self, p: &mut Problem, f: &mut [f64], max_iterations: u32) -> Outcome {
         let cone = p.friction.is_cone();
         let mut iterations = 0;
         if cone {
+            p.update_particular();
             match self.dual.solve(p, max_iterations) {
                 Ok(done) => {
                     f.copy_from_slice(self.dual.forces());
@@ -176,18 +179,22 @@ impl ActiveSet {
         if !self.factored || self.d != p.null_dim() || self.scale != p.scale() {
             self.refactor(p);
         }
-        self.warm_start(p, f, &mut iterations, max_iterations);
+        if !self.start_from_map(p, f) {
+            p.update_particular();
+            self.warm_start(p, f, &mut iterations, max_iterations);
+        }
+        let p = &*p;
         let termination = if cone { CONE_TERMINATION } else { TERMINATION };
         let (mut handoff, mut attempts) = (CONE_HANDOFF, if cone { POLISH_ATTEMPTS } else { 0 });
         loop {
             let scan = p.scan(f);
             let (worst, size) = (scan.worst, norm(f));
             if worst.value <= termination * size {
-                return self.finish(p, f, Status::Optimal, iterations).with_scan(scan);
+                return self.finish(f, Status::Optimal, iterations).with_scan(scan);
             }
             if !size.is_finite() {
                 // The arithmetic broke down; the next solve starts from scratch.
-                let outcome = self.finish(p, f, Status::Numerical, iterations);
+                let outcome = self.finish(f, Status::Numerical, iterations);
                 self.reset();
                 return outcome;
             }
@@ -206,15 +213,15 @@ impl ActiveSet {
                 }
             }
             if iterations >= max_iterations {
-                return self.finish(p, f, Status::MaxIterations, iterations).with_scan(scan);
+                return self.finish(f, Status::MaxIterations, iterations).with_scan(scan);
             }
             match self.add(p, f, worst, &mut iterations, max_iterations) {
                 Step::Added => {}
                 Step::Infeasible => {
                     let why = "no forces of the friction model balance the wrench (Farkas certificate)";
-                    return self.finish(p, f, Status::Infeasible(why), iterations);
+                    return self.finish(f, Status::Infeasible(why), iterations);
                 }
-                Step::Limit => return self.finish(p, f, Status::MaxIterations, iterations),
+                Step::Limit => return self.finish(f, Status::MaxIterations, iterations),
             }
         }
     }
@@ -278,7 +285,7 @@ impl ActiveSet {
 
     /// `f = f_p + sum_k y_k B[:, k]` over the first `q` columns, `y = dv[..q]`.
     fn forces_from_basis(&self, p: &Problem, q: usize, f: &mut [f64]) {
-        f.copy_from_slice(&p.fp);
+        f.copy_from_slice(p.fp());
         for k in 0..q {
             axpy(self.dv[k], &self.b[self.cols * k..self.cols * (k + 1)], f);
         }
@@ -313,25 +320,27 @@ impl ActiveSet {
         self.factored = true;
     }
 
+    /// The warm start from the map of an active set that stays put, when it is dual feasible.
+    fn start_from_map(&mut self, p: &Problem, f: &mut [f64]) -> bool {
+        let fact = Factors {
+            cols: self.cols,
+            r: &self.r,
+            b: &self.b,
+        };
+        !self.active.is_empty() && self.map.start(p, fact, &self.active, &mut self.u, f)
+    }
+
     /// Computes the optimum of the equality-constrained problem on the active set, dropping
     /// constraints with negative multipliers until the start is dual feasible (the method's
     /// invariant). With an unchanged active set this is two triangular solves.
     /// Each drop is an iteration; when `limit` leaves none for one, the warm start is given up
     /// for a cold one (`f = f_p`; any rotation of `B` still spans the null space).
     fn warm_start(&mut self, p: &Problem, f: &mut [f64], iterations: &mut u32, limit: u32) {
-        let fact = Factors {
-            cols: self.cols,
-            r: &self.r,
-            b: &self.b,
-        };
-        if !self.active.is_empty() && self.map.start(p, fact, &self.active, &mut self.u, f) {
-            return;
-        }
         loop {
             let q = self.active.len();
             for (dv, c) in self.dv.iter_mut().zip(&self.active) {
                 // d_j = a . fp_i - rhs, the report's b_j.
-                *dv = c.value(&p.fp);
+                *dv = c.value(p.fp());
             }
             // R^T y = d, then u = R^{-1} y.
             reciprocal_diagonal(&self.r, self.cols, &mut self.inv[..q]);
@@ -414,11 +423,10 @@ impl ActiveSet {
         }
     }
 
-    fn finish(&mut self, p: &Problem, f: &[f64], status: Status, iterations: u32) -> Outcome {
-        // Stationarity h - sum u_j c_j = N^T (f - f_p + sum u_j a_j), in the report's scaling x2.
-        for ((g, &fc), &pc) in self.g.iter_mut().zip(f).zip(&p.fp) {
-            *g = fc - pc;
-        }
+    fn finish(&mut self, f: &[f64], status: Status, iterations: u32) -> Outcome {
+        // Stationarity h - sum u_j c_j = N^T (f - f_p + sum u_j a_j), in the report's scaling x2,
+        // where N^T f_p = 0 (f_p lies in the row space of G; a start from the map has no f_p).
+        self.g.copy_from_slice(f);
         let (mut complementarity, mut dual, mut positive) = (0.0f64, 0.0f64, 0);
         for (c, &u) in self.active.iter().zip(&self.u) {
             axpy(u, &c.a, local_mut(&mut self.g, c.contact));

@@ -125,7 +125,7 @@ impl ConeDual {
     pub(crate) fn solve(&mut self, p: &Problem, budget: u32) -> Result<Converged, u32> {
         let (columns, gram) = p.range_rows();
         self.target = [0.0; 6];
-        for (col, &fc) in columns.iter().zip(&p.fp) {
+        for (col, &fc) in columns.iter().zip(p.fp()) {
             axpy6(fc, col, &mut self.target);
         }
         self.inv_gram = gram.map(|g| if g > 0.0 { 1.0 / g } else { 0.0 });
@@ -392,6 +392,7 @@ mod tests {
         p.set_grasp_matrix(&report_g(), &[0.3; 3]).unwrap();
         p.set_normal_limits(&[min; 3], &[max; 3]).unwrap();
         p.set_wrench(&[0.1, 0.2, -1.0, 0.05, -0.02, 0.03]).unwrap();
+        p.update_particular();
         p
     }
 
@@ -431,6 +432,7 @@ mod tests {
     fn example_1_converges_and_an_impossible_wrench_is_handed_over() {
         let mut p = report_problem(0.0, f64::INFINITY);
         p.set_wrench(&[0.0, 0.0, -1.0, 0.0, 0.0, 0.0]).unwrap();
+        p.update_particular();
         let mut d = ConeDual::new(9);
         let done = d.solve(&p, 100).expect("converges");
         assert!(done.steps <= 8, "{} steps", done.steps);
@@ -454,6 +456,7 @@ mod tests {
         // undamped model overshoots (without the retry along the same direction this stalled
         // and handed over after 8 steps).
         p.set_wrench(&[1.0, -2.0, 5.0, -4.0, 1.0, 2.0]).unwrap();
+        p.update_particular();
         d.reset();
         let done = d.solve(&p, 100).expect("converges");
         assert!(done.steps <= 10, "{} steps", done.steps);
@@ -462,6 +465,7 @@ mod tests {
         // Normal forces of at most 0.1 leave at most 0.03 of friction per contact for a weight
         // of 1.
         p.set_normal_limits(&[0.0; 3], &[0.1; 3]).unwrap();
+        p.update_particular();
         assert!(d.solve(&p, 100).is_err());
     }
 }

@@ -133,7 +133,14 @@ impl DualGradient {
         delta2.sqrt()
     }
 
-    pub(crate) fn solve(&mut self, p: &Problem, f: &mut [f64], settings: &Settings, exact: &mut ActiveSet) -> Outcome {
+    pub(crate) fn solve(
+        &mut self,
+        p: &mut Problem,
+        f: &mut [f64],
+        settings: &Settings,
+        exact: &mut ActiveSet,
+    ) -> Outcome {
+        p.update_particular();
         let alpha = self.step(settings);
         let unstable = alpha * self.norm_r2 >= 4.0 * (1.0 - 1e-12);
         let mut window_delta = f64::INFINITY;
@@ -182,7 +189,7 @@ impl DualGradient {
         self.g.fill(0.0);
         for i in 0..p.num_contacts() {
             for c in 3 * i..3 * i + 3 {
-                self.g[c] = 2.0 * (f[c] - p.fp[c]);
+                self.g[c] = 2.0 * (f[c] - p.fp()[c]);
             }
             for (j, kind) in self.rows(p, i) {
                 let l = self.lambda[j];

@@ -98,7 +98,10 @@ pub(crate) struct Problem {
     scale: f64,
     /// The largest normal-force minimum, as given.
     largest_fmin: f64,
-    pub(crate) fp: Vec<f64>,
+    /// `f_p` of the current wrench once [`Problem::update_particular`] ran after its last change:
+    /// a warm start that keeps its active set does without it.
+    fp: Vec<f64>,
+    fp_stale: bool,
     outside: f64,
 }
 
@@ -132,6 +135,7 @@ impl Problem {
             scale: 1.0,
             largest_fmin: settings.min_normal_force,
             fp: vec![0.0; cols],
+            fp_stale: true,
             outside: 0.0,
         };
         p.rescale(&[0.0; 6]);
@@ -232,7 +236,8 @@ impl Problem {
     fn reduce(&mut self) {
         self.g_norm = norm(&self.g);
         self.red.compute(&self.g);
-        self.outside = self.red.particular(&self.w, &mut self.fp);
+        self.outside = self.red.outside(&self.w);
+        self.fp_stale = true;
     }
 
     pub(crate) fn set_wrench(&mut self, w: &[f64; 6]) -> Result<(), Error> {
@@ -243,7 +248,22 @@ impl Problem {
 
     fn apply_wrench(&mut self, w: &[f64; 6]) {
         self.rescale(w);
-        self.outside = self.red.particular(&self.w, &mut self.fp);
+        self.outside = self.red.outside(&self.w);
+        self.fp_stale = true;
+    }
+
+    /// Computes `f_p` for the current wrench, if not done since it changed.
+    pub(crate) fn update_particular(&mut self) {
+        if self.fp_stale {
+            self.red.particular(&self.w, &mut self.fp);
+            self.fp_stale = false;
+        }
+    }
+
+    /// `f_p`; [`Problem::update_particular`] must have run since the wrench or the grasp changed.
+    pub(crate) fn fp(&self) -> &[f64] {
+        debug_assert!(!self.fp_stale, "f_p read before it was updated");
+        &self.fp
     }
 
     pub(crate) fn grasp_matrix(&self) -> &[f64] {
@@ -289,7 +309,7 @@ impl Problem {
 
     /// `f = f_p + N h`.
     pub(crate) fn force_from_h(&self, h: &[f64], f: &mut [f64]) {
-        f.copy_from_slice(&self.fp);
+        f.copy_from_slice(self.fp());
         for (col, &hk) in self.n().chunks_exact(f.len()).zip(h) {
             axpy(hk, col, f);
         }

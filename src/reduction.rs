@@ -139,13 +139,16 @@ impl Reduction {
         (&self.range_columns, &self.range_gram)
     }
 
-    /// Writes `f_p = -G^+ w` and returns the part of the (row-scaled) wrench outside the range of
-    /// the grasp matrix, relative to the wrench: 0 when the grasp can balance it (always at full
-    /// rank).
-    pub(crate) fn particular(&self, w: &[f64; 6], fp: &mut [f64]) -> f64 {
+    /// Writes `f_p = -G^+ w`.
+    pub(crate) fn particular(&self, w: &[f64; 6], fp: &mut [f64]) {
         for (fc, row) in fp.iter_mut().zip(&self.pinv) {
             *fc = row.iter().zip(w).map(|(p, w)| p * w).sum();
         }
+    }
+
+    /// The part of the (row-scaled) wrench outside the range of the grasp matrix, relative to
+    /// the wrench: 0 when the grasp can balance it (always at full rank).
+    pub(crate) fn outside(&self, w: &[f64; 6]) -> f64 {
         if self.rank == 6 {
             return 0.0;
         }
@@ -207,7 +210,8 @@ pub(crate) mod tests {
         red.compute(&g);
         let w = [1.0, -2.0, 5.0, -4.0, 1.0, 2.0];
         let mut fp = vec![0.0; 9];
-        assert!(red.particular(&w, &mut fp) < 1e-15);
+        assert!(red.outside(&w) < 1e-15);
+        red.particular(&w, &mut fp);
         let gf = gemv(&g, &fp);
         for k in 0..6 {
             assert!((gf[k] + w[k]).abs() < 1e-13);
@@ -236,8 +240,7 @@ pub(crate) mod tests {
         red.compute(&g);
         assert_eq!(red.rank(), 5);
         assert_eq!(red.null_dim(), 1);
-        let mut fp = vec![0.0; 6];
-        assert!(red.particular(&[0.0, 0.0, -1.0, 0.0, 0.0, 0.0], &mut fp) < 1e-15);
-        assert!((red.particular(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0], &mut fp) - 1.0).abs() < 1e-12);
+        assert!(red.outside(&[0.0, 0.0, -1.0, 0.0, 0.0, 0.0]) < 1e-15);
+        assert!((red.outside(&[0.0, 0.0, 0.0, 1.0, 0.0, 0.0]) - 1.0).abs() < 1e-12);
     }
 }

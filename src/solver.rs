@@ -30,6 +30,8 @@ pub struct Solver {
     exact: ActiveSet,
     gradient: DualGradient,
     forces: Vec<f64>,
+    /// `f_p` in the units of the inputs, for [`Solver::particular_forces`].
+    particular: Vec<f64>,
     report: SolveReport,
     /// Status of the forces held: `Optimal`, `MaxIterations` or `Diverged`; else `NotSolved`.
     held: Status,
@@ -48,6 +50,7 @@ impl Solver {
             exact: ActiveSet::new(cols),
             gradient: DualGradient::new(n, settings.pyramid_faces as usize),
             forces: vec![0.0; cols],
+            particular: vec![0.0; cols],
             report: SolveReport::default(),
             held: Status::NotSolved,
         })
@@ -148,7 +151,8 @@ impl Solver {
     /// Solves for the current wrench, warm-started from the previous solve.
     pub fn solve(&mut self) -> SolveReport {
         let outcome = if !self.problem.wrench_in_range() {
-            self.forces.copy_from_slice(&self.problem.fp);
+            self.problem.update_particular();
+            self.forces.copy_from_slice(self.problem.fp());
             Outcome {
                 status: Status::Infeasible("the wrench is outside the range of the grasp matrix"),
                 iterations: 0,
@@ -160,10 +164,10 @@ impl Solver {
             match self.settings.method {
                 Method::Exact => self
                     .exact
-                    .solve(&self.problem, &mut self.forces, self.settings.max_iterations),
+                    .solve(&mut self.problem, &mut self.forces, self.settings.max_iterations),
                 Method::DualGradient => {
                     self.gradient
-                        .solve(&self.problem, &mut self.forces, &self.settings, &mut self.exact)
+                        .solve(&mut self.problem, &mut self.forces, &self.settings, &mut self.exact)
                 }
             }
         };
@@ -271,9 +275,16 @@ impl Solver {
         self.problem.rank()
     }
 
-    /// The particular solution `f_p = -G^+ w` of the current wrench.
-    pub fn particular_forces(&self) -> &[f64] {
-        &self.problem.fp
+    /// The particular solution `f_p = -G^+ w` of the current wrench (computed here if no solve
+    /// has needed it since the wrench was set).
+    pub fn particular_forces(&mut self) -> &[f64] {
+        self.problem.update_particular();
+        // Back from the problem's scale (a power of two: exact).
+        let scale = self.problem.scale();
+        for (out, &x) in self.particular.iter_mut().zip(self.problem.fp()) {
+            *out = x / scale;
+        }
+        &self.particular
     }
 
     /// `N^T`: the orthonormal null-space basis of `G` as a `d x 3n` column-major matrix

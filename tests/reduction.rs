@@ -52,3 +52,28 @@ fn particular_solution_and_null_space_agree_with_nalgebra() {
     }
     assert!(cases > 30);
 }
+
+/// `f_p` is given in the units of the inputs even when the problem is solved scaled up (a
+/// wrench below 2^-300): it is linear in the wrench, before and after a solve that needed it,
+/// and after one that did not (a warm start from an unchanged active set).
+#[test]
+fn particular_forces_are_linear_in_the_wrench_down_to_tiny_wrenches() {
+    let mut s = report_solver(&Settings::default());
+    s.set_wrench(&EX2).unwrap();
+    let unit = s.particular_forces().to_vec();
+    for size in [1e-200, 1e-305, 3.0] {
+        s.set_wrench(&EX2.map(|x| x * size)).unwrap();
+        assert_eq!(s.solve().status, graspforce::Status::Optimal);
+        for _ in 0..2 {
+            let fp = s.particular_forces().to_vec();
+            let want: Vec<f64> = unit.iter().map(|x| x * size).collect();
+            assert!(
+                max_abs_diff(&fp, &want) <= 1e-14 * size,
+                "size {size}: {fp:?} vs {want:?}"
+            );
+            // The same wrench again: the second solve starts from the active set's map.
+            s.set_wrench(&EX2.map(|x| x * size)).unwrap();
+            assert_eq!(s.solve().status, graspforce::Status::Optimal);
+        }
+    }
+}

@@ -69,7 +69,9 @@ fn tiny_wrenches_down_to_subnormal_scale_linearly_and_pass_the_acceptance_test()
     for settings in models() {
         let (_, base) = solve(&report_contacts(), &settings, &EX2);
         for exp in [-100, -160, -200, -250, -300, -305, -310] {
-            let s = 10f64.powi(exp);
+            // Parsed, not `10f64.powi(exp)`: 10^310 overflows, and its reciprocal would be 0.
+            let s: f64 = format!("1e{exp}").parse().unwrap();
+            assert!(s > 0.0);
             let w = EX2.map(|x| x * s);
             let mut solver = Solver::new(&report_contacts(), &settings).unwrap();
             solver.set_wrench(&w).unwrap();
@@ -80,15 +82,18 @@ fn tiny_wrenches_down_to_subnormal_scale_linearly_and_pass_the_acceptance_test()
                 "scale {s} {:?}: {r:?}",
                 settings.friction_model
             );
-            let up = 2f64.powi(-(s.log2().floor() as i32));
-            let f: Vec<f64> = solver.forces().unwrap().iter().map(|x| x * up).collect();
-            let expected: Vec<f64> = base.iter().map(|x| x * s * up).collect();
+            // Up by 2^k, k = -floor(log2 s), in two exact factors: 2^k alone overflows past 1e-308.
+            let k = -(s.log2().floor() as i32);
+            let (up_a, up_b) = (2f64.powi(k / 2), 2f64.powi(k - k / 2));
+            let up = |x: f64| x * up_a * up_b;
+            let f: Vec<f64> = solver.forces().unwrap().iter().map(|&x| up(x)).collect();
+            let expected: Vec<f64> = base.iter().map(|&x| up(x * s)).collect();
             assert!(
                 max_abs_diff(&f, &expected) <= 1e-9 * 13.1,
                 "scale {s} {:?}",
                 settings.friction_model
             );
-            let w_up = w.map(|x| x * up);
+            let w_up = w.map(up);
             let g_norm = solver.grasp_matrix().iter().map(|x| x * x).sum::<f64>().sqrt();
             let f_norm = norm(&f);
             let residual = equilibrium_residual(solver.grasp_matrix(), &f, &w_up);
@@ -100,10 +105,10 @@ fn tiny_wrenches_down_to_subnormal_scale_linearly_and_pass_the_acceptance_test()
                 }
             }
             // The report and `evaluate` are in the units of the problem as given.
-            assert!((r.force_norm * up - f_norm).abs() <= 1e-12 * f_norm, "scale {s}: {r:?}");
+            assert!((up(r.force_norm) - f_norm).abs() <= 1e-12 * f_norm, "scale {s}: {r:?}");
             let e = solver.evaluate(solver.forces().unwrap()).unwrap();
-            assert!((e.force_norm * up - f_norm).abs() <= 1e-12 * f_norm, "scale {s}: {e:?}");
-            assert!(e.model_violation * up <= 1e-9 * f_norm, "scale {s}: {e:?}");
+            assert!((up(e.force_norm) - f_norm).abs() <= 1e-12 * f_norm, "scale {s}: {e:?}");
+            assert!(up(e.model_violation) <= 1e-9 * f_norm, "scale {s}: {e:?}");
         }
     }
 }
