@@ -22,6 +22,6 @@ fuzz_target!(|data: &[u8]| {
         let report = solver.solve();
         check(&solver, &w, &mu, &report);
         cold.set_wrench(&w).expect("the same wrench");
-        check_against_cold(&solver, &report, &mut cold);
+        check_against_cold(&solver, &report, &mut cold, &w);
     }
 });

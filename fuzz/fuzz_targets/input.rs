@@ -104,6 +104,16 @@ fn model_violation(settings: &Settings, mu: &[f64], fmin: f64, fmax: f64, f: &[f
     worst
 }
 
+/// `||v||`, scaled by the largest entry: forces near 1e-275 (a tiny wrench on a huge grasp) would
+/// underflow in their squares and make every relative bound zero.
+fn norm(v: &[f64]) -> f64 {
+    let big = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if big == 0.0 || !big.is_finite() {
+        return big;
+    }
+    big * v.iter().map(|x| (x / big) * (x / big)).sum::<f64>().sqrt()
+}
+
 /// Checks a solve's outcome: within its iteration limit, and every success balanced and inside
 /// the friction model (recomputed here, not read from the report).
 pub fn check(solver: &Solver, w: &[f64; 6], mu: &[f64], report: &graspforce::SolveReport) {
@@ -119,15 +129,6 @@ pub fn check(solver: &Solver, w: &[f64; 6], mu: &[f64], report: &graspforce::Sol
         .map(|r| ((0..cols).map(|c| g[r + 6 * c] * f[c]).sum::<f64>() + w[r]).powi(2))
         .sum::<f64>()
         .sqrt();
-    // Scaled by the largest entry: forces near 1e-275 (a tiny wrench on a huge grasp) would
-    // underflow in their squares and make every relative bound zero.
-    let norm = |v: &[f64]| {
-        let big = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-        if big == 0.0 || !big.is_finite() {
-            return big;
-        }
-        big * v.iter().map(|x| (x / big) * (x / big)).sum::<f64>().sqrt()
-    };
     let scale = norm(w) + norm(g) * norm(f);
     assert!(residual <= 1.01e-9 * scale, "equilibrium {residual:e} vs {scale:e}: {report:?}");
     let violation = model_violation(s, mu, s.min_normal_force, s.max_normal_force, f);
@@ -142,14 +143,21 @@ pub fn check(solver: &Solver, w: &[f64; 6], mu: &[f64], report: &graspforce::Sol
 }
 
 /// A warm-started exact solve and a cold one of the same problem reach the same optimum: the
-/// objective `||f||` is strictly convex, so two successes that both report a KKT residual at
-/// round-off level must agree on it. Checks what the acceptance test cannot: forces in
-/// equilibrium and inside the friction model that are not the least ones while the report says
-/// they are (a warm start kept stale data once). Nearly singular grasps, whose reports honestly
-/// give KKT residuals far above round-off, are left out. `cold` is a second solver of the same
-/// grasp, its wrench set.
-pub fn check_against_cold(warm: &Solver, warm_report: &graspforce::SolveReport, cold: &mut Solver) {
-    let tight = |r: &graspforce::SolveReport| r.status == Status::Optimal && r.kkt_residual <= 1e-9 * r.force_norm;
+/// objective `||f||` is strictly convex, so two successes that both report KKT and equilibrium
+/// residuals at round-off level must agree on it. Checks what the acceptance test cannot:
+/// forces in equilibrium and inside the friction model that are not the least ones while the
+/// report says they are (a warm start kept stale data once). Nearly singular grasps are left
+/// out: their reports honestly give residuals far above round-off (found: contacts 1e5 or 3e11
+/// away, forces 1e4 times the wrench, equilibrium residuals of 5e-11 relative, within the
+/// acceptance tolerance, whose slack moved the optimum by 5e-6). `cold` is a second solver of
+/// the same grasp, its wrench `w` set.
+pub fn check_against_cold(warm: &Solver, warm_report: &graspforce::SolveReport, cold: &mut Solver, w: &[f64; 6]) {
+    let g_norm = norm(warm.grasp_matrix());
+    let tight = |r: &graspforce::SolveReport| {
+        r.status == Status::Optimal
+            && r.kkt_residual <= 1e-9 * r.force_norm
+            && r.equilibrium_residual <= 1e-12 * (norm(w) + g_norm * r.force_norm)
+    };
     if warm.settings().method != Method::Exact || !tight(warm_report) {
         return;
     }
