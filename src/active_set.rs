@@ -332,7 +332,8 @@ impl ActiveSet {
 
     /// Computes the optimum of the equality-constrained problem on the active set, dropping
     /// constraints with negative multipliers until the start is dual feasible (the method's
-    /// invariant). With an unchanged active set this is two triangular solves.
+    /// invariant). Runs when the active set's map gave no dual-feasible start (a new active set,
+    /// or one that must drop constraints); without drops this is two triangular solves.
     /// Each drop is an iteration; when `limit` leaves none for one, the warm start is given up
     /// for a cold one (`f = f_p`; any rotation of `B` still spans the null space).
     fn warm_start(&mut self, p: &Problem, f: &mut [f64], iterations: &mut u32, limit: u32) {
