@@ -15,7 +15,7 @@
 use crate::cone_dual::ConeDual;
 use crate::cone_newton::ConeNewton;
 use crate::linalg::{
-    axpy, dot, givens, norm, reciprocal_diagonal, rotate, solve_upper, solve_upper_transposed, two_columns,
+    axpy, column, dot, givens, norm, reciprocal_diagonal, rotate, solve_upper, solve_upper_transposed, two_columns,
 };
 use crate::problem::{Constraint, Problem, Scan, Worst, local, local_mut};
 use crate::report::Status;
@@ -188,7 +188,7 @@ impl ActiveSet {
         let (mut handoff, mut attempts) = (CONE_HANDOFF, if cone { POLISH_ATTEMPTS } else { 0 });
         loop {
             let scan = p.scan(f);
-            let (worst, size) = (scan.worst, norm(f));
+            let (worst, size) = (scan.worst, scan.force_norm);
             if worst.value <= termination * size {
                 return self.finish(f, Status::Optimal, iterations).with_scan(scan);
             }
@@ -230,8 +230,8 @@ impl ActiveSet {
     /// the normal's length and its part outside the span of the `q` active normals.
     fn load_dv(&mut self, c: &Constraint, q: usize) -> (f64, f64) {
         let a = c.a;
-        for (dv, col) in self.dv[..self.d].iter_mut().zip(self.b.chunks_exact(self.cols)) {
-            let col = local(col, c.contact);
+        for (j, dv) in self.dv[..self.d].iter_mut().enumerate() {
+            let col = local(column(&self.b, self.cols, j), c.contact);
             *dv = -(a[0] * col[0] + a[1] * col[1] + a[2] * col[2]);
         }
         (norm(&self.dv[..self.d]), norm(&self.dv[q..self.d]))
@@ -287,7 +287,7 @@ impl ActiveSet {
     fn forces_from_basis(&self, p: &Problem, q: usize, f: &mut [f64]) {
         f.copy_from_slice(p.fp());
         for k in 0..q {
-            axpy(self.dv[k], &self.b[self.cols * k..self.cols * (k + 1)], f);
+            axpy(self.dv[k], column(&self.b, self.cols, k), f);
         }
     }
 
@@ -407,7 +407,7 @@ impl ActiveSet {
                 // f += t N z, z = Q_2 dv_2.
                 self.zf.fill(0.0);
                 for k in q..self.d {
-                    axpy(self.dv[k], &self.b[cols * k..cols * (k + 1)], &mut self.zf);
+                    axpy(self.dv[k], column(&self.b, cols, k), &mut self.zf);
                 }
                 axpy(t, &self.zf, f);
             }
@@ -437,11 +437,8 @@ impl ActiveSet {
         }
         // Measured through B^T = Q^T N^T: the same 2-norm, one contiguous dot product per column.
         let stationarity = 2.0
-            * self
-                .b
-                .chunks_exact(self.cols)
-                .take(self.d)
-                .map(|col| dot(col, &self.g).powi(2))
+            * (0..self.d)
+                .map(|j| dot(column(&self.b, self.cols, j), &self.g).powi(2))
                 .sum::<f64>()
                 .sqrt();
         Outcome {

@@ -9,6 +9,12 @@ pub(crate) fn norm(a: &[f64]) -> f64 {
     dot(a, a).sqrt()
 }
 
+/// Column `j` of a column-major matrix with `rows` rows. Indexed rather than taken from
+/// `chunks_exact`, whose integer division (tens of cycles) sat on the per-solve path.
+pub(crate) fn column(m: &[f64], rows: usize, j: usize) -> &[f64] {
+    &m[rows * j..rows * (j + 1)]
+}
+
 /// `y += alpha * x`.
 pub(crate) fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
     for (yi, xi) in y.iter_mut().zip(x) {

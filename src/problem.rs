@@ -3,7 +3,7 @@
 use crate::contact::{COMPONENTS, Contact, Frame, check_friction, grasp_block, validate_contact};
 use crate::error::{Error, invalid};
 use crate::friction::{Friction, Kind, Limits};
-use crate::linalg::{axpy, dot, norm};
+use crate::linalg::{axpy, column, dot, norm};
 use crate::reduction::Reduction;
 use crate::settings::{Settings, check_normal_limits};
 
@@ -73,6 +73,8 @@ pub(crate) struct Scan {
     pub model_violation: f64,
     /// Largest violation of the true Coulomb cone.
     pub cone_violation: f64,
+    /// `||f||`, from the same pass.
+    pub force_norm: f64,
 }
 
 /// Quality figures of a force vector.
@@ -310,15 +312,15 @@ impl Problem {
     /// `f = f_p + N h`.
     pub(crate) fn force_from_h(&self, h: &[f64], f: &mut [f64]) {
         f.copy_from_slice(self.fp());
-        for (col, &hk) in self.n().chunks_exact(f.len()).zip(h) {
-            axpy(hk, col, f);
+        for (k, &hk) in h.iter().take(self.null_dim()).enumerate() {
+            axpy(hk, column(self.n(), f.len(), k), f);
         }
     }
 
     /// `h = N^T g` for a force-space vector `g`.
     pub(crate) fn project(&self, g: &[f64], h: &mut [f64]) {
-        for (hk, col) in h.iter_mut().zip(self.n().chunks_exact(g.len())) {
-            *hk = dot(col, g);
+        for (k, hk) in h.iter_mut().take(self.null_dim()).enumerate() {
+            *hk = dot(column(self.n(), g.len(), k), g);
         }
     }
 
@@ -333,9 +335,12 @@ impl Problem {
             },
             model_violation: 0.0,
             cone_violation: 0.0,
+            force_norm: 0.0,
         };
+        let mut squares = 0.0;
         for (i, lim) in self.limits.iter().enumerate() {
             let fi = local(f, i);
+            squares += fi[0] * fi[0] + fi[1] * fi[1] + fi[2] * fi[2];
             let e = self.friction.examine(lim, fi);
             if e.value > scan.worst.value {
                 scan.worst = Worst {
@@ -347,6 +352,7 @@ impl Problem {
             scan.model_violation = scan.model_violation.max(e.violation);
             scan.cone_violation = scan.cone_violation.max(e.cone_violation);
         }
+        scan.force_norm = squares.sqrt();
         scan
     }
 
@@ -384,18 +390,15 @@ impl Problem {
                 r[k] += col[k] * fc;
             }
         }
-        let friction = match scanned {
-            Some(scan) => (scan.model_violation, scan.cone_violation),
-            None => {
-                let scan = self.scan(f);
-                (scan.model_violation, scan.cone_violation)
-            }
+        let scan = match scanned {
+            Some(scan) => *scan,
+            None => self.scan(f),
         };
         Assessment {
-            force_norm: norm(f),
+            force_norm: scan.force_norm,
             equilibrium_residual: norm(&r),
-            model_violation: friction.0,
-            cone_violation: friction.1,
+            model_violation: scan.model_violation,
+            cone_violation: scan.cone_violation,
         }
     }
 

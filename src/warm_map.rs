@@ -74,9 +74,10 @@ impl WarmMap {
         let q = active.len();
         for ((uj, lj), l0j) in u.iter_mut().zip(&self.l[..q]).zip(&self.l0) {
             *uj = dot6(lj, w) + l0j;
-        }
-        if !u.iter().all(|&x| x >= 0.0 && x.is_finite()) {
-            return false;
+            // Not dual feasible (NaN fails too).
+            if !(0.0..=f64::MAX).contains(uj) {
+                return false;
+            }
         }
         for ((fc, kc), k0c) in f.iter_mut().zip(&self.k).zip(&self.k0) {
             *fc = dot6(kc, w) + k0c;
