@@ -430,8 +430,11 @@ impl ActiveSet {
         self.g.copy_from_slice(f);
         let (mut complementarity, mut dual, mut positive) = (0.0f64, 0.0f64, 0);
         for (c, &u) in self.active.iter().zip(&self.u) {
-            axpy(u, &c.a, local_mut(&mut self.g, c.contact));
-            complementarity = complementarity.max(2.0 * u * c.value(f).abs());
+            let gi = local_mut(&mut self.g, c.contact);
+            for k in 0..3 {
+                gi[k] += u * c.a[k];
+            }
+            complementarity = complementarity.max((u * c.value(f)).abs());
             dual = dual.max(-u);
             positive += u32::from(u > 0.0);
         }
@@ -444,7 +447,7 @@ impl ActiveSet {
         Outcome {
             status,
             iterations,
-            kkt: stationarity.max(complementarity).max(2.0 * dual),
+            kkt: stationarity.max(2.0 * complementarity).max(2.0 * dual),
             active: positive,
             scan: None,
         }

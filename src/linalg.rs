@@ -28,7 +28,9 @@ pub(crate) fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
 
 /// [`dot`] on the six equilibrium rows (fixed size: unrolled).
 pub(crate) fn dot6(a: &[f64; 6], b: &[f64; 6]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+    let even = a[0] * b[0] + a[2] * b[2] + a[4] * b[4];
+    let odd = a[1] * b[1] + a[3] * b[3] + a[5] * b[5];
+    even + odd
 }
 
 /// [`axpy`] on the six equilibrium rows.
