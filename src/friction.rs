@@ -353,8 +353,12 @@ fn approx_atan2(y: f64, x: f64) -> f64 {
     }
     let a = lo / hi;
     let s = a * a;
-    let mut r =
-        a * (0.99997726 + s * (-0.33262347 + s * (0.19354346 + s * (-0.11643287 + s * (0.05265332 - s * 0.01172120)))));
+    // Estrin's scheme: the same polynomial in a third of Horner's chain of dependent operations.
+    let s2 = s * s;
+    let low = 0.99997726 - 0.33262347 * s;
+    let mid = 0.19354346 - 0.11643287 * s;
+    let high = 0.05265332 - 0.01172120 * s;
+    let mut r = a * (low + s2 * (mid + s2 * high));
     if ay > ax {
         r = PI / 2.0 - r;
     }
