@@ -15,7 +15,7 @@
 use crate::cone_dual::ConeDual;
 use crate::cone_newton::ConeNewton;
 use crate::linalg::{
-    axpy, column, dot, givens, norm, reciprocal_diagonal, rotate, solve_upper, solve_upper_transposed, two_columns,
+    axpy, column, dot, givens, max, norm, reciprocal_diagonal, rotate, solve_upper, solve_upper_transposed, two_columns,
 };
 use crate::problem::{Constraint, Problem, Scan, Worst, local, local_mut};
 use crate::report::Status;
@@ -434,8 +434,8 @@ impl ActiveSet {
             for k in 0..3 {
                 gi[k] += u * c.a[k];
             }
-            complementarity = complementarity.max((u * c.value(f)).abs());
-            dual = dual.max(-u);
+            complementarity = max(complementarity, (u * c.value(f)).abs());
+            dual = max(dual, -u);
             positive += u32::from(u > 0.0);
         }
         // Measured through B^T = Q^T N^T: the same 2-norm, one contiguous dot product per column.

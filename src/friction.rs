@@ -4,6 +4,7 @@
 //! asks for the most violated one at the current forces, which is found in O(1) per contact just
 //! like the nearest face of a pyramid.
 
+use crate::linalg::max;
 use crate::settings::FrictionModel;
 use std::f64::consts::PI;
 
@@ -185,11 +186,11 @@ impl Friction {
         let mut e = Examined {
             kind: face,
             value: raw * lim.inv_row_norm,
-            violation: raw.max(0.0),
+            violation: max(0.0, raw),
             cone_violation,
         };
         let mut limit = |kind: Kind, v: f64| {
-            e.violation = e.violation.max(v);
+            e.violation = max(e.violation, v);
             if v > e.value {
                 (e.kind, e.value) = (kind, v);
             }
@@ -331,7 +332,7 @@ pub(crate) fn project_onto_cone(lim: &Limits, v: &[f64; 3]) -> ([f64; 3], Piece)
 
 /// Violation `max(0, ||ft|| - mu fn)` of the true Coulomb cone.
 pub(crate) fn cone_violation(mu: f64, f: &[f64]) -> f64 {
-    (tangential_norm(f) - mu * f[0]).max(0.0)
+    max(0.0, tangential_norm(f) - mu * f[0])
 }
 
 /// `||(ft1, ft2)||`. Inputs are bounded by `MAX_MAGNITUDE`, so the squares cannot overflow and

@@ -9,6 +9,13 @@ pub(crate) fn norm(a: &[f64]) -> f64 {
     dot(a, a).sqrt()
 }
 
+/// The larger of a running maximum `m` (never NaN) and `x`; a NaN `x` is skipped, as by
+/// `f64::max`, whose handling of a NaN `m` costs four more instructions per call on the per-solve
+/// path.
+pub(crate) fn max(m: f64, x: f64) -> f64 {
+    if x > m { x } else { m }
+}
+
 /// Column `j` of a column-major matrix with `rows` rows. Indexed rather than taken from
 /// `chunks_exact`, whose integer division (tens of cycles) sat on the per-solve path.
 pub(crate) fn column(m: &[f64], rows: usize, j: usize) -> &[f64] {

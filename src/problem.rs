@@ -3,7 +3,7 @@
 use crate::contact::{COMPONENTS, Contact, Frame, check_friction, grasp_block, validate_contact};
 use crate::error::{Error, invalid};
 use crate::friction::{Friction, Kind, Limits};
-use crate::linalg::{axpy, column, dot, norm};
+use crate::linalg::{axpy, column, dot, max, norm};
 use crate::reduction::Reduction;
 use crate::settings::{Settings, check_normal_limits};
 
@@ -146,7 +146,7 @@ impl Problem {
 
     /// Sets the wrench `w` (as given) and chooses the scale from it and the normal-force minima.
     fn rescale(&mut self, w: &[f64; 6]) {
-        let size = w.iter().fold(self.largest_fmin, |m, x| m.max(x.abs()));
+        let size = w.iter().fold(self.largest_fmin, |m, x| max(m, x.abs()));
         let scale = power_of_two_scale(size);
         if scale != self.scale {
             let ratio = scale / self.scale;
@@ -349,8 +349,8 @@ impl Problem {
                     value: e.value,
                 };
             }
-            scan.model_violation = scan.model_violation.max(e.violation);
-            scan.cone_violation = scan.cone_violation.max(e.cone_violation);
+            scan.model_violation = max(scan.model_violation, e.violation);
+            scan.cone_violation = max(scan.cone_violation, e.cone_violation);
         }
         scan.force_norm = squares.sqrt();
         scan
