@@ -424,6 +424,8 @@ impl ActiveSet {
         }
     }
 
+    // Inlined for the same reason as `WarmMap::start`: it ends every solve.
+    #[inline(always)]
     fn finish(&mut self, f: &[f64], status: Status, iterations: u32) -> Outcome {
         // Stationarity h - sum u_j c_j = N^T (f - f_p + sum u_j a_j), in the report's scaling x2,
         // where N^T f_p = 0 (f_p lies in the row space of G; a start from the map has no f_p).
