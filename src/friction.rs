@@ -66,6 +66,11 @@ pub(crate) struct Friction {
     sin: Vec<f64>,
     /// `mu' / mu`: 1 for the outer pyramid, `cos(pi/m)` for the inner one.
     mu_scale: f64,
+    /// Faces per radian, `m / 2 pi`, and the distance from a face's angle (in faces) within
+    /// which the cheap angle names that face for sure (see [`Friction::worst_face`]): constants
+    /// of the model, kept off the per-contact path's chain of dependent operations.
+    per_radian: f64,
+    sure: f64,
 }
 
 impl Friction {
@@ -73,6 +78,7 @@ impl Friction {
         let cone = model == FrictionModel::ExactCone;
         let m = if cone { 0 } else { faces as usize };
         let theta = |k: usize| 2.0 * PI * k as f64 / m as f64;
+        let per_radian = m as f64 / (2.0 * PI);
         Friction {
             cone,
             cos: (0..m).map(|k| theta(k).cos()).collect(),
@@ -81,6 +87,8 @@ impl Friction {
                 FrictionModel::InnerPyramid => (PI / m as f64).cos(),
                 _ => 1.0,
             },
+            per_radian,
+            sure: 0.5 - ANGLE_ERROR * per_radian,
         }
     }
 
@@ -102,7 +110,7 @@ impl Friction {
     /// The friction constraint of largest value at `f`: nearest pyramid face, or the cone's
     /// tangent plane along the tangential force (any plane when that force is zero).
     /// Returns it with its value `a . f - rhs` and the Coulomb cone's violation.
-    fn worst_friction(&self, lim: &Limits, f: &[f64]) -> (Kind, f64, f64) {
+    fn worst_friction(&self, lim: &Limits, f: &[f64; 3]) -> (Kind, f64, f64) {
         if self.cone {
             let rho = tangential_norm(f);
             let (c, s) = if rho > 0.0 {
@@ -147,10 +155,10 @@ impl Friction {
     /// half the face spacing for every `m <= 4096`) names a face to within one, and the exact
     /// values of that face and its two neighbours decide.
     /// Returns the face with its tangential part `cos ft1 + sin ft2`.
-    pub(crate) fn worst_face(&self, f: &[f64]) -> (u32, f64) {
+    pub(crate) fn worst_face(&self, f: &[f64; 3]) -> (u32, f64) {
         let m = self.faces();
         // In [-m/2, m/2]: one wrap-around step brings any neighbour into [0, m).
-        let x = approx_atan2(f[2], f[1]) * (m as f64 / (2.0 * PI));
+        let x = approx_atan2(f[2], f[1]) * self.per_radian;
         // Rounding half away from zero by a truncating cast: `f64::round` is a library call on
         // baseline x86-64, and the neighbour check below absorbs any tie.
         let k = (x + 0.5f64.copysign(x)) as isize;
@@ -167,7 +175,7 @@ impl Friction {
         let mut best = (wrap(k), 0.0);
         best.1 = tangential(best.0);
         // Away from a tie between two faces, the cheap angle names the nearest face for sure.
-        if (x - k as f64).abs() <= 0.5 - ANGLE_ERROR * (m as f64 / (2.0 * PI)) {
+        if (x - k as f64).abs() <= self.sure {
             return (best.0 as u32, best.1);
         }
         for j in [wrap(k - 1), wrap(k + 1)] {
@@ -181,7 +189,7 @@ impl Friction {
 
     /// The constraints of one contact at `f`, searched once: the most violated per unit row norm
     /// (normalising keeps contacts with different `mu` comparable) and the largest raw violation.
-    pub(crate) fn examine(&self, lim: &Limits, f: &[f64]) -> Examined {
+    pub(crate) fn examine(&self, lim: &Limits, f: &[f64; 3]) -> Examined {
         let (face, raw, cone_violation) = self.worst_friction(lim, f);
         let mut e = Examined {
             kind: face,
@@ -331,13 +339,13 @@ pub(crate) fn project_onto_cone(lim: &Limits, v: &[f64; 3]) -> ([f64; 3], Piece)
 }
 
 /// Violation `max(0, ||ft|| - mu fn)` of the true Coulomb cone.
-pub(crate) fn cone_violation(mu: f64, f: &[f64]) -> f64 {
+pub(crate) fn cone_violation(mu: f64, f: &[f64; 3]) -> f64 {
     max(0.0, tangential_norm(f) - mu * f[0])
 }
 
 /// `||(ft1, ft2)||`. Inputs are bounded by `MAX_MAGNITUDE`, so the squares cannot overflow and
 /// `hypot`'s scaling is not needed.
-fn tangential_norm(f: &[f64]) -> f64 {
+fn tangential_norm(f: &[f64; 3]) -> f64 {
     (f[1] * f[1] + f[2] * f[2]).sqrt()
 }
 
