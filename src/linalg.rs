@@ -258,6 +258,20 @@ pub(crate) fn solve_upper_transposed(u: &[f64], ld: usize, inv: &[f64], x: &mut 
 mod tests {
     use super::*;
 
+    /// The per-solve maximum agrees with `f64::max` wherever its running maximum is a number: a
+    /// NaN candidate is skipped, not propagated and not taken.
+    #[test]
+    fn running_maximum_skips_nan_candidates_as_f64_max_does() {
+        let values = [0.5, f64::NAN, 3.0, -1.0, f64::NAN, 2.0];
+        let ours = values.iter().fold(0.0, |m, &x| max(m, x));
+        let std = values.iter().fold(0.0, |m: f64, &x| m.max(x));
+        assert_eq!(ours, 3.0);
+        assert_eq!(ours, std);
+        assert_eq!(max(1.0, f64::NAN), 1.0);
+        assert_eq!(max(-0.5, -0.25), -0.25);
+        assert_eq!(max(f64::NEG_INFINITY, -1e300), -1e300);
+    }
+
     #[test]
     fn jacobi_svd_orthogonalises_and_v_is_orthogonal() {
         let rows = 5;
