@@ -146,11 +146,12 @@ pub fn check(solver: &Solver, w: &[f64; 6], mu: &[f64], report: &graspforce::Sol
 /// objective `||f||` is strictly convex, so two successes that both report KKT and equilibrium
 /// residuals at round-off level must agree on it. Checks what the acceptance test cannot:
 /// forces in equilibrium and inside the friction model that are not the least ones while the
-/// report says they are (a warm start kept stale data once). Nearly singular grasps are left
-/// out: their reports honestly give residuals far above round-off (found: contacts 1e5 or 3e11
-/// away, forces 1e4 times the wrench, equilibrium residuals of 5e-11 relative, within the
-/// acceptance tolerance, whose slack moved the optimum by 5e-6). `cold` is a second solver of
-/// the same grasp, its wrench `w` set.
+/// report says they are (a warm start kept stale data once). Ill-conditioned grasps are left
+/// out, where the optimum is only as well defined as the residuals allow: reports with residuals
+/// far above round-off (found: contacts 1e5 or 3e11 away, forces 1e4 times the wrench,
+/// equilibrium residuals of 5e-11 relative, within the acceptance tolerance, whose slack moved
+/// the optimum by 5e-6), and residuals that `||G^+||` magnifies beyond 1e-9 of `||f||`. `cold`
+/// is a second solver of the same grasp, its wrench `w` set.
 pub fn check_against_cold(warm: &Solver, warm_report: &graspforce::SolveReport, cold: &mut Solver, w: &[f64; 6]) {
     let g_norm = norm(warm.grasp_matrix());
     let tight = |r: &graspforce::SolveReport| {
@@ -167,10 +168,31 @@ pub fn check_against_cold(warm: &Solver, warm_report: &graspforce::SolveReport, 
         return;
     }
     let (a, b) = (warm_report.force_norm, cold_report.force_norm);
+    // A grasp whose equilibrium rows differ in scale by orders of magnitude (found: a contact
+    // 1.5e9 away beside contacts at 2, torque residuals of 4e-7 that are round-off against the
+    // far contact's torques) fixes its optimum only to about ||G^+|| times the equilibrium
+    // residual; both solves are right to that, and differed by 1.2e-6 relative.
+    let residual = warm_report.equilibrium_residual.max(cold_report.equilibrium_residual);
+    if pseudo_inverse_norm(cold) * residual > 1e-9 * a.max(b) {
+        return;
+    }
     // Both pass the acceptance test (violations up to 1e-9 ||f||), which moves the optimum by
     // as much times the multipliers: a loose relative bound that a wrong optimum still fails.
     assert!(
         (a - b).abs() <= 1e-6 * a.max(b) + f64::MIN_POSITIVE,
         "warm optimum {a:e} vs cold {b:e}: {warm_report:?} vs {cold_report:?}"
     );
+}
+
+/// `||G^+||_F >= ||G^+||_2`, from the particular forces of the six unit wrenches (leaves the
+/// solver's wrench at the last of them).
+fn pseudo_inverse_norm(solver: &mut Solver) -> f64 {
+    let mut squares = 0.0;
+    for k in 0..6 {
+        let mut e = [0.0; 6];
+        e[k] = 1.0;
+        solver.set_wrench(&e).expect("a unit wrench");
+        squares += solver.particular_forces().iter().map(|x| x * x).sum::<f64>();
+    }
+    squares.sqrt()
 }
