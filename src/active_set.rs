@@ -15,7 +15,8 @@
 use crate::cone_dual::ConeDual;
 use crate::cone_newton::ConeNewton;
 use crate::linalg::{
-    axpy, column, dot, givens, max, norm, reciprocal_diagonal, rotate, solve_upper, solve_upper_transposed, two_columns,
+    axpy, column, givens, max, norm, reciprocal_diagonal, rotate, solve_upper, solve_upper_transposed, transposed_norm,
+    two_columns,
 };
 use crate::problem::{Constraint, Problem, Scan, Worst, local, local_mut};
 use crate::report::Status;
@@ -432,20 +433,13 @@ impl ActiveSet {
         self.g.copy_from_slice(f);
         let (mut complementarity, mut dual, mut positive) = (0.0f64, 0.0f64, 0);
         for (c, &u) in self.active.iter().zip(&self.u) {
-            let gi = local_mut(&mut self.g, c.contact);
-            for k in 0..3 {
-                gi[k] += u * c.a[k];
-            }
+            axpy(u, &c.a, local_mut(&mut self.g, c.contact));
             complementarity = max(complementarity, (u * c.value(f)).abs());
             dual = max(dual, -u);
             positive += u32::from(u > 0.0);
         }
         // Measured through B^T = Q^T N^T: the same 2-norm, one contiguous dot product per column.
-        let stationarity = 2.0
-            * (0..self.d)
-                .map(|j| dot(column(&self.b, self.cols, j), &self.g).powi(2))
-                .sum::<f64>()
-                .sqrt();
+        let stationarity = 2.0 * transposed_norm(&self.b, self.d, &self.g);
         Outcome {
             status,
             iterations,

@@ -23,7 +23,7 @@
 
 use crate::active_set::Converged;
 use crate::friction::{Kind, Piece, project_onto_cone};
-use crate::linalg::{axpy6, column, dot, dot3, dot6, ldl, ldl_solve};
+use crate::linalg::{axpy6, dot3, dot6, ldl, ldl_solve, transposed_norm};
 use crate::problem::{Problem, contact_columns, local_mut};
 
 /// Newton steps at most; from `f_p` the report's Examples 1 and 2 need 6 and 8, random grasps of
@@ -322,10 +322,7 @@ impl ConeDual {
                 active += u32::from(v != [0.0; 3]);
             }
         }
-        let stationarity = (0..p.null_dim())
-            .map(|k| dot(column(p.n(), g.len(), k), g).powi(2))
-            .sum::<f64>()
-            .sqrt();
+        let stationarity = transposed_norm(p.n(), p.null_dim(), g);
         let scan = p.scan(&self.f);
         Converged {
             steps,

@@ -187,9 +187,10 @@ impl DualGradient {
         let mut complementarity = 0.0f64;
         let mut active = 0;
         self.g.fill(0.0);
+        let fp = p.fp();
         for i in 0..p.num_contacts() {
             for c in 3 * i..3 * i + 3 {
-                self.g[c] = 2.0 * (f[c] - p.fp()[c]);
+                self.g[c] = 2.0 * (f[c] - fp[c]);
             }
             for (j, kind) in self.rows(p, i) {
                 let l = self.lambda[j];

@@ -22,6 +22,14 @@ pub(crate) fn column(m: &[f64], rows: usize, j: usize) -> &[f64] {
     &m[rows * j..rows * (j + 1)]
 }
 
+/// `||M^T x||` for the first `k` columns of a column-major `M` with `x.len()` rows.
+pub(crate) fn transposed_norm(m: &[f64], k: usize, x: &[f64]) -> f64 {
+    (0..k)
+        .map(|j| dot(column(m, x.len(), j), x).powi(2))
+        .sum::<f64>()
+        .sqrt()
+}
+
 /// `y += alpha * x`.
 pub(crate) fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
     for (yi, xi) in y.iter_mut().zip(x) {

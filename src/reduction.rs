@@ -1,7 +1,7 @@
 //! The report's reduction `f = f_p + N h`: particular solution `f_p = -G^+ w` and an orthonormal
 //! null-space basis `N` of the grasp matrix, from a rank-revealing SVD.
 
-use crate::linalg::{jacobi_svd, norm, orthogonal_complement};
+use crate::linalg::{dot6, jacobi_svd, norm, orthogonal_complement};
 
 /// Singular values at or below this fraction of the largest one count as zero. Decided on the
 /// grasp matrix with its torque rows divided by the grasp's length scale, so that the rank does
@@ -142,7 +142,7 @@ impl Reduction {
     /// Writes `f_p = -G^+ w`.
     pub(crate) fn particular(&self, w: &[f64; 6], fp: &mut [f64]) {
         for (fc, row) in fp.iter_mut().zip(&self.pinv) {
-            *fc = row.iter().zip(w).map(|(p, w)| p * w).sum();
+            *fc = dot6(row, w);
         }
     }
 
