@@ -88,7 +88,8 @@ def fmt_time(ns):
     if ns is None:
         return "—"
     for unit, scale in (("s", 1e9), ("ms", 1e6), ("µs", 1e3)):
-        if ns >= scale:
+        # Three significant digits: 999.6 ns prints as 1 µs, not as 1e+03 ns.
+        if ns >= 0.9995 * scale:
             return f"{ns / scale:.3g} {unit}"
     return f"{ns:.3g} ns"
 

@@ -590,7 +590,7 @@ mod tests {
         p.update_particular();
         let mut d = ConeDual::new(9);
         let done = d.solve(&p, 100).expect("converges");
-        // Six steps (and four rejected trials) without the crossing step.
+        // Six steps (and three rejected trials) without the crossing step.
         assert!(done.steps <= 4, "{} steps", done.steps);
         assert!(done.kkt < 1e-12, "kkt {}", done.kkt);
         // Contacts 1 and 3 on their cones, contact 2 strictly inside: two active constraints.
