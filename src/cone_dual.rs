@@ -16,13 +16,13 @@
 //! (Levenberg–Marquardt) Newton steps accepted on `theta`'s gain converge quadratically at the
 //! end; from `f = f_p` (`z = t / sigma^2`) they need a handful of steps.
 //!
-//! A contact on its set's boundary leaves the Hessian its normal direction as free, which holds
-//! only up to its tangent plane: a step that drives the contact across that plane (into its
-//! cone, or across a narrow cone to the far side) is taken with the piecewise model that makes
-//! the contact follow `v` beyond the plane, for the contact the step drives furthest across: a
-//! rank-one change of the same factorisation ([`ConeDual::cross`]). It halved the trials of the
-//! report's Example 1 (10 evaluations in 6 steps to 5 in 4) and saves 10% of the steps over
-//! random grasps.
+//! A contact held on one row (its cone's tangent plane, or a normal-force limit) leaves the
+//! Hessian that row's direction as free, which holds only up to the plane: a step that drives the
+//! contact across it (into its cone, or across a narrow cone to the far side) is taken with the
+//! piecewise model in which the contact's force follows `v` along the row beyond the plane, for
+//! the first plane the step reaches: a rank-one change of the same factorisation
+//! ([`ConeDual::cross`]). It halved the trials of the report's Example 1 (10 evaluations in 6
+//! steps to 5 in 4) and saves 12% of the steps over random grasps (mean 5.97 to 5.28).
 //!
 //! A dual that grows without bound means the wrench cannot be held; this method does not try to
 //! prove it. When it does not converge within its step limit (infeasible wrenches, degenerate
@@ -34,8 +34,9 @@ use crate::friction::{Kind, Limits, Piece, project_onto_cone};
 use crate::linalg::{axpy6, dot3, dot6, ldl, ldl_solve, transposed_norm};
 use crate::problem::{Problem, contact_columns, local_mut};
 
-/// Newton steps at most; from `f_p` the report's Examples 1 and 2 need 4 and 8, random grasps of
-/// 3 to 20 contacts 3 to 7 (90%; median 5, mean 5.3 with the few that the cutting planes finish).
+/// Newton steps at most; from `f_p` the report's Examples 1 and 2 need 4 and 8, 537 feasible
+/// random grasps of 3 to 20 contacts 3 to 7 (90% of them; median 5, mean 5.3), and those that
+/// take more than 20 are the few whose dual method stalls first and whose cutting planes finish.
 const MAX_STEPS: u32 = 20;
 
 /// Increases of the damping at most per Newton step (each by `LM_UP`, after one or two rejected
@@ -54,15 +55,16 @@ const REGULARISATION: f64 = 1e-12;
 
 /// Abandoned when `WINDOW` steps have not halved the relative residual: the dual of a wrench no
 /// grasp can hold grows without bound while the residual levels off (measured: a steady value
-/// after 4 to 6 steps), whereas converging solves halve it faster (a window of 3 abandoned 24 of
-/// 296 feasible random grasps still in their global phase, 5 abandons 4).
+/// after 4 to 6 steps), whereas converging solves halve it faster (measured before the crossing
+/// step: a window of 3 abandoned 24 of 296 feasible random grasps still in their global phase,
+/// 5 abandons 4).
 const STALLED: f64 = 0.5;
 const WINDOW: usize = 5;
 
 /// Levenberg–Marquardt damping per unit relative residual (see [`ConeDual::step`]): its start,
-/// bounds and factors. Starts measured on 360 random grasps and Example 1: 0.01 (Example 1 in
-/// 6 steps, 292 of 296 feasible grasps converged) beats 0.1 (9 steps, 288) and 1 (8, 292, more
-/// steps on average); 0 (no damping) leaves Example 1 to the cutting planes.
+/// bounds and factors. Starts measured with the crossing step on 600 random grasps of 3 to 20
+/// contacts: 0.01 (3704 iterations in all, the infeasible grasps' cutting planes included) beats 0.001 (3718), 0.003 (3710), 0.03 (3789), 0.1 (3892)
+/// and 0.3 (4204); Example 1 takes 4 steps for every start from 0.001 to 0.03.
 const LM_START: f64 = 0.01;
 const LM_MIN: f64 = 1e-6;
 const LM_MAX: f64 = 1e12;
@@ -72,6 +74,12 @@ const LM_DOWN: f64 = 3.0;
 /// Sufficient gain of `theta`, as a fraction of the model's prediction, for a step to be
 /// accepted.
 const ARMIJO: f64 = 1e-4;
+
+/// Largest divisor `1 + scale x . (M + damping D)^{-1} x` for which a crossing's step is the
+/// rank-one update of the first (see [`ConeDual::cross`]): the term the update subtracts is
+/// about that many times the step it leaves, so about six digits of the step are lost at most
+/// (a Newton step needs far fewer); beyond, the changed matrix is factored.
+const CANCELLATION: f64 = 1e6;
 
 /// A step's crossing of one contact's plane (see [`ConeDual::cross`]): the row's multiplier
 /// `lambda` now, its change `change` over the whole step, and the row's `scale`.
@@ -161,6 +169,13 @@ struct Plane {
     lambda: f64,
 }
 
+impl Plane {
+    /// The row's linearised multiplier after the step `dz`.
+    fn after(&self, dz: &[f64; 6]) -> f64 {
+        self.lambda + self.scale * dot6(&self.x, dz)
+    }
+}
+
 impl ConeDual {
     pub(crate) fn new(cols: usize) -> Self {
         ConeDual {
@@ -232,32 +247,25 @@ impl ConeDual {
     }
 
     /// One damped Newton step (Levenberg–Marquardt): `(M + damping diag(sigma^2)) dz = r` with
-    /// `damping = lm * relative residual`. Far from the solution a Newton step trusts curvature
-    /// that is only local (a tangential force shrunk 50-fold onto its cone makes the direction
-    /// around the cone nearly free) and overshoots by orders of magnitude; `lm` grows when the
-    /// dual gains less than the model predicts and shrinks when it agrees, and since the damping
-    /// also vanishes with the residual, convergence stays quadratic. A rejected trial whose
-    /// contacts changed pieces (the model's own assumption broken, typically a contact crossing
-    /// into its cone) is first retried once at the maximiser of the parabola through the dual's
-    /// values along the same direction. `None` if no damping gains.
+    /// `damping = lm * relative residual`, made consistent with the first tangent plane it
+    /// crosses ([`ConeDual::cross`]). Far from the solution a Newton step trusts curvature that
+    /// is only local (a tangential force shrunk 50-fold onto its cone makes the direction around
+    /// the cone nearly free) and overshoots by orders of magnitude; `lm` grows when the dual gains
+    /// less than the model predicts and shrinks when it agrees, and since the damping also
+    /// vanishes with the residual, convergence stays quadratic. A rejected trial whose contacts
+    /// changed pieces (a change the model did not foresee) is first retried once at the
+    /// maximiser of the parabola through the dual's values along the same direction. `None` if
+    /// no damping gains.
     fn step(&mut self, p: &Problem, point: Point) -> Option<Point> {
         let (_, gram) = p.range_rows();
         let base = self.hessian(p);
         let relative = (point.residual / point.size).min(1.0);
         for _ in 0..=BACKTRACKS {
             let damping = self.lm * relative;
-            let mut m = base;
-            for j in 0..6 {
-                m[j][j] += damping * gram[j];
-            }
-            if !ldl(&mut m) {
+            let Some((dz, model)) = self.newton_step(&base, damping, gram, &point.r) else {
                 self.lm = (self.lm * LM_UP).min(LM_MAX);
                 continue;
-            }
-            let mut dz = point.r;
-            ldl_solve(&m, &mut dz);
-            let crossing = self.cross(&m, &mut dz);
-            let model = Model::new(&point.r, &dz, damping, gram, crossing);
+            };
             let mut alpha = 1.0;
             for retry in [false, true] {
                 let predicted = model.gain(alpha);
@@ -293,32 +301,81 @@ impl ConeDual {
         None
     }
 
-    /// Makes the step `dz` of the factor `m` (of `M + damping D`) consistent with where it takes
-    /// the contact that it drives furthest across its plane (its row's linearised multiplier
-    /// most negative relative to its own). The model's normal direction is free only up to that
-    /// plane: beyond it the contact is inside its set (or on the far side of a narrow cone), and
-    /// its force follows `v` along the row. So the residual's model gains `-x min(0, lambda')`,
-    /// and the step solves `(M + damping D + scale x x^T) dz = r - lambda x`, a rank-one change
-    /// of the first solve (whose `lambda'` stays negative: `lambda'` is the first step's divided
-    /// by `1 + scale x . (M + damping D)^{-1} x`). Measured on the report's Example 1: the
-    /// undamped step moved the middle contact's `v` 36 force units inward, across a cone whose
-    /// plane was 1.2 away (the rejected trials that followed were a third of the solve).
-    fn cross(&self, m: &[[f64; 6]; 6], dz: &mut [f64; 6]) -> Option<Crossing> {
-        let mut worst: Option<(Plane, f64)> = None;
+    /// The step `dz` of `(base + damping D) dz = r` (`D = diag(sigma^2)`, `gram`) with its model;
+    /// `None` if that matrix is not numerically positive definite.
+    fn newton_step(
+        &self,
+        base: &[[f64; 6]; 6],
+        damping: f64,
+        gram: &[f64; 6],
+        r: &[f64; 6],
+    ) -> Option<([f64; 6], Model)> {
+        let mut damped = *base;
+        for j in 0..6 {
+            damped[j][j] += damping * gram[j];
+        }
+        let mut m = damped;
+        if !ldl(&mut m) {
+            return None;
+        }
+        let mut dz = *r;
+        ldl_solve(&m, &mut dz);
+        let crossing = self.cross(&damped, &m, r, &mut dz, CANCELLATION);
+        Some((dz, Model::new(r, &dz, damping, gram, crossing)))
+    }
+
+    /// Makes the step `dz` (of `damped = M + damping D` and its factor `m`) consistent with the
+    /// first plane it reaches: of the contacts whose row's linearised multiplier it drives below
+    /// zero, the one whose multiplier reaches zero earliest along the step (least
+    /// `lambda' / lambda`), where the model first stops holding. The model's normal direction
+    /// is free only up to that plane: beyond it the contact is inside its set (or on the far
+    /// side of a narrow cone), and its force follows `v` along the row (the row's curvature given
+    /// back; the rest of the contact's model kept). So the residual's model gains
+    /// `-x min(0, lambda')`, and the step solves `(M + damping D + scale x x^T) dz = r - lambda x`,
+    /// a rank-one change of the first solve, whose `lambda'` stays negative: it is the first
+    /// step's divided by `1 + scale x . (M + damping D)^{-1} x`. Where that divisor exceeds
+    /// `cancellation` the rank-one update would cancel most of the first step's digits, and the
+    /// changed matrix is factored instead. Measured on the report's Example 1: the undamped step
+    /// moved the middle contact's `v` 36 force units inward, across a cone whose plane was 1.2
+    /// away (the rejected trials that followed were a third of the solve). Pieces with two rows
+    /// (a rim) or none (the apex, the inside) are left as they are.
+    fn cross(
+        &self,
+        damped: &[[f64; 6]; 6],
+        m: &[[f64; 6]; 6],
+        r: &[f64; 6],
+        dz: &mut [f64; 6],
+        cancellation: f64,
+    ) -> Option<Crossing> {
+        let mut first: Option<(Plane, f64)> = None;
         for plane in self.planes.iter().flatten() {
-            let after = plane.lambda + plane.scale * dot6(&plane.x, dz);
-            if after < 0.0 && worst.is_none_or(|(w, a)| after / plane.lambda < a / w.lambda) {
-                worst = Some((*plane, after));
+            let after = plane.after(dz);
+            if after < 0.0 && first.is_none_or(|(w, a)| after / plane.lambda < a / w.lambda) {
+                first = Some((*plane, after));
             }
         }
-        let (Plane { x, scale, lambda }, after) = worst?;
+        let (plane, after) = first?;
+        let (x, scale, lambda) = (plane.x, plane.scale, plane.lambda);
         let mut solved = x;
         ldl_solve(m, &mut solved);
-        let crossed = after / (1.0 + scale * dot6(&x, &solved));
-        axpy6(-crossed, &solved, dz);
+        let divisor = 1.0 + scale * dot6(&x, &solved);
+        if divisor <= cancellation {
+            axpy6(-after / divisor, &solved, dz);
+        } else {
+            let mut changed = *damped;
+            for (row, &xa) in changed.iter_mut().zip(&x) {
+                axpy6(scale * xa, &x, row);
+            }
+            if !ldl(&mut changed) {
+                return None;
+            }
+            *dz = *r;
+            axpy6(-lambda, &x, dz);
+            ldl_solve(&changed, dz);
+        }
         Some(Crossing {
             lambda,
-            change: crossed - lambda,
+            change: plane.after(dz) - lambda,
             scale,
         })
     }
@@ -525,60 +582,123 @@ mod tests {
         }
     }
 
-    /// The crossing step solves its piecewise model, `r - (M + damping D) dz - x min(0, lambda')
-    /// = 0` with `lambda' = lambda + scale x . dz < 0` for the crossing contact, and
-    /// [`Model::gain`] is that model's value along the step.
+    /// At points of the report's grasp (no limits, limits 1.5-3, a maximum of 1.5; two wrenches;
+    /// the start scaled 0.5 to 3, and the optimum), for every damping tried: each plane's linearised
+    /// multiplier is the derivative of its piece's multiplier (finite differences); a crossing
+    /// step solves its piecewise model `r - (M + damping D) dz - x min(0, lambda') = 0` with
+    /// `lambda' < 0` on the first plane the plain step reaches; and [`Model::gain`] is that
+    /// model's integral along the step, on both sides of the plane.
     #[test]
     fn crossing_step_solves_its_piecewise_model() {
-        let mut crossings = 0;
-        for (min, max) in [(0.0, f64::INFINITY), (0.4, 0.9), (0.0, 0.5)] {
+        let (mut crossings, mut surfaces, mut limits) = (0, 0, 0);
+        for (min, max) in [(0.0, f64::INFINITY), (1.5, 3.0), (0.0, 1.5)] {
             for w in [[0.0, 0.0, -1.0, 0.0, 0.0, 0.0], [0.1, 0.2, -1.0, 0.05, -0.02, 0.03]] {
                 let mut p = report_problem(min, max);
                 p.set_wrench(&w).unwrap();
                 p.update_particular();
                 let mut d = ConeDual::new(9);
-                let _ = d.solve(&p, 0);
+                // The start (`v = f_p`), scaled, and the optimum, where limits hold contacts.
+                let _ = d.solve(&p, 100);
+                let optimum = d.warm.map_or([0.0; 6], |(z, _)| z);
                 let gram = *p.range_rows().1;
-                for (scale, damping) in [(1.0, 0.0), (1.0, 0.01), (3.0, 0.1), (0.5, 0.01)] {
-                    let z: [f64; 6] = std::array::from_fn(|j| scale * d.target[j] * d.inv_gram[j]);
+                let start: [f64; 6] = std::array::from_fn(|j| d.target[j] * d.inv_gram[j]);
+                for z in [start, start.map(|x| 3.0 * x), start.map(|x| 0.5 * x), optimum] {
                     let point = d.evaluate(&p, z, false);
                     let base = d.hessian(&p);
-                    let mut m = base;
-                    (0..6).for_each(|j| m[j][j] += damping * gram[j]);
-                    let damped = m;
-                    assert!(ldl(&mut m));
-                    let mut dz = point.r;
-                    ldl_solve(&m, &mut dz);
-                    let Some(c) = d.cross(&m, &mut dz) else { continue };
-                    crossings += 1;
-                    // The crossing contact's plane: its multiplier after the step is the model's.
-                    let after = |q: &Plane| q.lambda + q.scale * dot6(&q.x, &dz);
-                    let close = |q: &&Plane| (after(q) - (c.lambda + c.change)).abs() <= 1e-12 * c.lambda;
-                    let plane = d.planes.iter().flatten().find(close).expect("the crossing plane");
-                    let after = after(plane);
-                    assert!(after < 0.0 && plane.lambda == c.lambda, "{after} {c:?}");
-                    let size = point.r.iter().map(|x| x.abs()).fold(0.0, f64::max);
-                    for j in 0..6 {
-                        let model = point.r[j] - dot6(&damped[j], &dz) - plane.x[j] * after;
-                        assert!(model.abs() <= 1e-12 * size, "({j}) {model} of {size}");
-                    }
-                    let model = Model::new(&point.r, &dz, damping, &gram, Some(c));
-                    for alpha in [0.3, 0.7, 1.0] {
-                        let quadratic: f64 = (0..6).map(|j| dz[j] * dot6(&base[j], &dz)).sum();
-                        let beyond = (plane.lambda + alpha * plane.scale * dot6(&plane.x, &dz)).min(0.0);
-                        let expected = alpha * dot6(&point.r, &dz)
-                            - 0.5 * alpha * alpha * quadratic
-                            - 0.5 * beyond * beyond / plane.scale;
-                        let gain = model.gain(alpha);
+                    let (s, l) = planes_are_derivatives(&mut d, &p, &z);
+                    (surfaces, limits) = (surfaces + s, limits + l);
+                    for damping in [0.0, 0.01, 0.1] {
+                        let (dz, model) = d.newton_step(&base, damping, &gram, &point.r).unwrap();
+                        let Some(c) = model.crossing else { continue };
+                        crossings += 1;
+                        let mut plain = base;
+                        (0..6).for_each(|j| plain[j][j] += damping * gram[j]);
+                        let damped = plain;
+                        assert!(ldl(&mut plain));
+                        let mut dz0 = point.r;
+                        ldl_solve(&plain, &mut dz0);
+                        // The changed matrix factored instead of the rank-one update: the same step.
+                        let mut refactored = dz0;
+                        d.cross(&damped, &plain, &point.r, &mut refactored, 0.0).unwrap();
+                        let norm = dz.iter().map(|x| x.abs()).fold(0.0, f64::max);
                         assert!(
-                            (gain - expected).abs() <= 1e-12 * expected.abs().max(1.0),
-                            "{alpha}: {gain} vs {expected}"
+                            (0..6).all(|j| (refactored[j] - dz[j]).abs() <= 1e-9 * norm),
+                            "{refactored:?} {dz:?}"
                         );
+                        // The plane whose multiplier after the step is the model's.
+                        let after = c.lambda + c.change;
+                        let close = |q: &&Plane| (q.after(&dz) - after).abs() <= 1e-12 * after.abs();
+                        let plane = d.planes.iter().flatten().find(close).expect("the crossing plane");
+                        assert!(after < 0.0 && plane.lambda == c.lambda, "{after} {c:?}");
+                        let first = plane.after(&dz0) / plane.lambda;
+                        for q in d.planes.iter().flatten() {
+                            assert!(q.after(&dz0) >= 0.0 || q.after(&dz0) / q.lambda >= first);
+                        }
+                        let size = point.r.iter().map(|x| x.abs()).fold(0.0, f64::max);
+                        for j in 0..6 {
+                            let residual = point.r[j] - dot6(&damped[j], &dz) - plane.x[j] * after;
+                            assert!(residual.abs() <= 1e-12 * size, "({j}) {residual} of {size}");
+                        }
+                        gain_is_the_models_integral(&model, &point.r, &base, plane, &dz);
                     }
                 }
             }
         }
-        assert!(crossings >= 3, "{crossings} crossings");
+        assert!(
+            crossings >= 10 && surfaces >= 20 && limits >= 5,
+            "{crossings} {surfaces} {limits}"
+        );
+    }
+
+    /// Checks each plane of the point `z` against its piece's multiplier at `z + h e` for a
+    /// fixed direction `e`; returns how many surface and limit planes were checked.
+    fn planes_are_derivatives(d: &mut ConeDual, p: &Problem, z: &[f64; 6]) -> (u32, u32) {
+        let e = [0.3, -0.2, 0.5, 0.1, -0.4, 0.25];
+        let h = 1e-7;
+        let planes = d.planes.clone();
+        let pieces = d.pieces.clone();
+        d.evaluate(p, std::array::from_fn(|j| z[j] + h * e[j]), true);
+        let (mut surfaces, mut limits) = (0, 0);
+        for ((plane, now), moved) in planes.iter().zip(&pieces).zip(&d.trial_pieces) {
+            let Some(plane) = plane else { continue };
+            let lambda = match (now, moved) {
+                (Piece::Surface { .. }, Piece::Surface { lambda, .. }) => {
+                    surfaces += 1;
+                    lambda
+                }
+                (Piece::Limit { .. }, Piece::Limit { lambda, .. }) => {
+                    limits += 1;
+                    lambda
+                }
+                _ => continue,
+            };
+            let step = e.map(|x| h * x);
+            let expected = plane.after(&step);
+            assert!(
+                (lambda - expected).abs() <= 1e-6 * (lambda - plane.lambda).abs().max(1e-9),
+                "{lambda} vs {expected} ({plane:?})"
+            );
+        }
+        (surfaces, limits)
+    }
+
+    /// `gain(0) = 0` and `gain'(alpha) = (r - alpha M dz - x min(0, lambda'(alpha))) . dz`, at
+    /// points before and beyond the plane.
+    fn gain_is_the_models_integral(model: &Model, r: &[f64; 6], m: &[[f64; 6]; 6], plane: &Plane, dz: &[f64; 6]) {
+        assert_eq!(model.gain(0.0), 0.0);
+        let reach = plane.lambda / (plane.lambda - plane.after(dz));
+        for alpha in [0.5 * reach, 0.5 * (reach + 1.0), 1.0] {
+            let lambda = (plane.lambda + alpha * (plane.after(dz) - plane.lambda)).min(0.0);
+            let slope: f64 = (0..6)
+                .map(|j| (r[j] - alpha * dot6(&m[j], dz) - plane.x[j] * lambda) * dz[j])
+                .sum();
+            let h = 1e-6;
+            let numeric = (model.gain(alpha + h) - model.gain(alpha - h)) / (2.0 * h);
+            assert!(
+                (numeric - slope).abs() <= 1e-6 * slope.abs().max(model.slope.abs()),
+                "{alpha}: {numeric} vs {slope}"
+            );
+        }
     }
 
     /// The fast path does solve the report's Example 1 (the cutting planes would hide a
