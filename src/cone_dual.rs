@@ -31,7 +31,7 @@
 
 use crate::active_set::Converged;
 use crate::friction::{Kind, Limits, Piece, project_onto_cone};
-use crate::linalg::{axpy6, dot3, dot6, ldl, ldl_solve, transposed_norm};
+use crate::linalg::{add_outer6, axpy6, dot3, dot6, ldl, ldl_solve, transposed_norm};
 use crate::problem::{Problem, contact_columns, local_mut};
 
 /// Newton steps at most; from `f_p` the report's Examples 1 and 2 need 4 and 8, 537 feasible
@@ -63,8 +63,9 @@ const WINDOW: usize = 5;
 
 /// Levenberg–Marquardt damping per unit relative residual (see [`ConeDual::step`]): its start,
 /// bounds and factors. Starts measured with the crossing step on 600 random grasps of 3 to 20
-/// contacts: 0.01 (3704 iterations in all, the infeasible grasps' cutting planes included) beats 0.001 (3718), 0.003 (3710), 0.03 (3789), 0.1 (3892)
-/// and 0.3 (4204); Example 1 takes 4 steps for every start from 0.001 to 0.03.
+/// contacts: 0.01 (3704 iterations in all, the infeasible grasps' cutting planes included)
+/// beats 0.001 (3718), 0.003 (3710), 0.03 (3789), 0.1 (3892) and 0.3 (4204); Example 1 takes
+/// 4 steps for every start from 0.001 to 0.03.
 const LM_START: f64 = 0.01;
 const LM_MIN: f64 = 1e-6;
 const LM_MAX: f64 = 1e12;
@@ -363,9 +364,7 @@ impl ConeDual {
             axpy6(-after / divisor, &solved, dz);
         } else {
             let mut changed = *damped;
-            for (row, &xa) in changed.iter_mut().zip(&x) {
-                axpy6(scale * xa, &x, row);
-            }
+            add_outer6(scale, &x, &mut changed);
             if !ldl(&mut changed) {
                 return None;
             }
@@ -494,9 +493,7 @@ fn lose_curvature(piece: &Piece, lim: &Limits, g: &[[f64; 6]; 3], m: &mut [[f64;
         for (dk, gk) in d.iter().zip(g) {
             axpy6(*dk, gk, &mut x);
         }
-        for (row, &xa) in m.iter_mut().zip(&x) {
-            axpy6(-coef * xa, &x, row);
-        }
+        add_outer6(-coef, &x, m);
         x
     };
     match *piece {

@@ -18,7 +18,7 @@
 
 use crate::active_set::Converged;
 use crate::friction::Kind;
-use crate::linalg::{axpy6, dot3, dot6, ldl, ldl_forward, ldl_solve, norm};
+use crate::linalg::{add_outer6, axpy6, dot3, dot6, ldl, ldl_forward, ldl_solve, norm};
 use crate::problem::{Constraint, Problem, contact_columns, local};
 
 /// At most this many Newton steps; from a good start it needs three or four.
@@ -226,9 +226,7 @@ impl Local {
             for (xk, gk) in x.iter().zip(g) {
                 axpy6(*xk, gk, &mut gx);
             }
-            for (row, &gxj) in a.iter_mut().zip(&gx) {
-                axpy6(coef * gxj, &gx, row);
-            }
+            add_outer6(coef, &gx, a);
         };
         if self.kappa > 0.0 {
             rank_one(-0.5 * self.kappa, &self.perp);

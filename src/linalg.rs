@@ -55,6 +55,15 @@ pub(crate) fn axpy6(alpha: f64, x: &[f64; 6], y: &mut [f64; 6]) {
     }
 }
 
+/// `m += coef x x^T` on the six equilibrium rows (the Newton systems' rank-one terms).
+// Inlined: as a call it cost the exact cone's Example 1 2.5% more instructions (12.1k vs 11.8k).
+#[inline(always)]
+pub(crate) fn add_outer6(coef: f64, x: &[f64; 6], m: &mut [[f64; 6]; 6]) {
+    for (row, &xa) in m.iter_mut().zip(x) {
+        axpy6(coef * xa, x, row);
+    }
+}
+
 /// A plane rotation `(c, s)` with `[c s; -s c] [a; b] = [r; 0]`.
 pub(crate) fn givens(a: f64, b: f64) -> (f64, f64) {
     if b == 0.0 {
