@@ -36,7 +36,7 @@ struct Solution {
 Solution library_solve(graspforce::Solver& solver);
 
 /**
- * Every check of DESIGN section 1 and the test plan on one case, as gtest expectations:
+ * Every check of docs/design.md section 1 and the test plan on one case, as gtest expectations:
  * (a) the library's G equals the model's (1e-12), (b) equilibrium, f - f_p in null(G),
  * ||f||^2 = ||f_p||^2 + ||N^T (f - f_p)||^2, f = f_p when f_p is feasible, (c) the optimum and
  * the verdict equal those of the enumeration of active sets (objective to 1e-9 relative); for the

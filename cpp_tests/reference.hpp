@@ -1,4 +1,4 @@
-// An independent model of the problem in Eigen (DESIGN section 1), written from the documents,
+// An independent model of the problem in Eigen (docs/design.md section 1), written from the documents,
 // not from the Rust code: contact frames, grasp matrix, friction rows, the SVD reduction
 // f = f_p + N h, and the exact optimum by enumeration of active sets (the report's section 3.2).
 #ifndef GRASPFORCE_CPP_TESTS_REFERENCE_HPP

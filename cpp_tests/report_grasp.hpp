@@ -1,4 +1,4 @@
-// The report's grasp (DESIGN section 2) for the C API and wrapper tests.
+// The report's grasp (docs/design.md section 2) for the C API and wrapper tests.
 #ifndef GRASPFORCE_CPP_TESTS_REPORT_GRASP_HPP
 #define GRASPFORCE_CPP_TESTS_REPORT_GRASP_HPP
 
@@ -21,7 +21,7 @@ inline std::array<GfContact, 3> report_contacts() {
 
 constexpr std::array<double, 6> kEx1Wrench = {0.0, 0.0, -1.0, 0.0, 0.0, 0.0};
 constexpr std::array<double, 6> kEx2Wrench = {1.0, -2.0, 5.0, -4.0, 1.0, 2.0};
-/** Exact optimum of Example 1, outer pyramid, m = 12 (DESIGN section 2). */
+/** Exact optimum of Example 1, outer pyramid, m = 12 (docs/design.md section 2). */
 constexpr double kEx1Norm = 2.4872326232;
 /** Infeasible once max_normal_force = 1: three contact forces of magnitude at most
  *  sqrt(1 + (0.3 / cos(pi/12))^2) < 1.05 cannot sum to 100. */

@@ -1,4 +1,4 @@
-// (d) of the test plan: the C API's contract (header docs, DESIGN section 4) called directly.
+// (d) of the test plan: the C API's contract (header docs, docs/design.md section 4) called directly.
 #include "graspforce.h"
 #include "report_grasp.hpp"
 

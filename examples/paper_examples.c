@@ -19,9 +19,9 @@
 #define NUM_FORCES (3 * NUM_CONTACTS)
 #define STEPS 100 /* samples of Example 3's rotation */
 
-/* The report's dual gradient agrees with its printed forces to this (DESIGN section 2). */
+/* The report's dual gradient agrees with its printed forces to this (docs/design.md section 2). */
 #define PRINTED_AGREEMENT 1.5e-3
-/* The exact optima of DESIGN section 2 are given to 10 decimals. */
+/* The exact optima of docs/design.md section 2 are given to 10 decimals. */
 #define OPTIMUM_AGREEMENT 1e-9
 
 struct example {
@@ -30,7 +30,7 @@ struct example {
   double printed_forces[NUM_FORCES];
   double printed_norm;
   unsigned printed_iterations;
-  double optimum; /* exact optimum of the pyramid problem (DESIGN section 2) */
+  double optimum; /* exact optimum of the pyramid problem (docs/design.md section 2) */
 };
 
 static const struct example EXAMPLES[2] = {
@@ -82,7 +82,7 @@ static double max_abs_diff(const double *a, const double *b, int len) {
   return worst;
 }
 
-/* The report's grasp matrix, exact entries (DESIGN section 2), column-major 6 x 9. */
+/* The report's grasp matrix, exact entries (docs/design.md section 2), column-major 6 x 9. */
 static void report_grasp_matrix(double g[6 * NUM_FORCES]) {
   const double s = sqrt(3.0);
   const double rows[6][NUM_FORCES] = {

@@ -13,7 +13,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "python"))
 import graspforce as gf  # noqa: E402
 
 S3 = math.sqrt(3.0)
-# The report's grasp matrix (exact entries, DESIGN section 2), row by row; contact 3's frame is
+# The report's grasp matrix (exact entries, docs/design.md section 2), row by row; contact 3's frame is
 # the report's left-handed one, so the forces compare component by component.
 ROWS = [
     [-S3 / 2, 0.5, 0, 1, 0, 0, -S3 / 2, 0.5, 0],

@@ -166,7 +166,7 @@ impl Reduction {
 pub(crate) mod tests {
     use super::*;
 
-    /// The report's grasp matrix with exact entries (DESIGN §2), column-major.
+    /// The report's grasp matrix with exact entries (docs/design.md §2), column-major.
     pub(crate) fn report_g() -> Vec<f64> {
         let s3 = 3f64.sqrt();
         let rows: [[f64; 9]; 6] = [

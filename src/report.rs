@@ -46,7 +46,7 @@ pub struct SolveReport {
     pub force_norm: f64,
     /// `||G f + w||`.
     pub equilibrium_residual: f64,
-    /// Largest `a . f_i - rhs` over the chosen model's constraints (faces as in DESIGN §1,
+    /// Largest `a . f_i - rhs` over the chosen model's constraints (faces as in docs/design.md §1,
     /// `fmin - fn`, `fn - fmax`), 0 if all hold.
     pub model_violation: f64,
     /// Largest `||ft|| - mu fn` over the contacts, 0 if all forces lie in their Coulomb cones.

@@ -1,4 +1,4 @@
-//! The report's three examples (DESIGN §2): the dual gradient reproduces the printed numbers,
+//! The report's three examples (docs/design.md §2): the dual gradient reproduces the printed numbers,
 //! the exact method finds the true optimum of the same problem.
 
 mod common;

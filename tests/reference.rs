@@ -1,4 +1,4 @@
-//! An independent reference: the `clarabel` conic solver on the force-space problem of DESIGN §1,
+//! An independent reference: the `clarabel` conic solver on the force-space problem of docs/design.md §1,
 //! `min ||f||^2  s.t.  G f = -w,  pyramid faces,  fmin <= fn <= fmax`, against graspforce's exact
 //! method on hundreds of seeded random grasps (2..20 contacts on random convex objects, 3..64
 //! faces, both pyramids, normal-force limits, feasible and infeasible wrenches).
@@ -340,11 +340,11 @@ fn compare(case: &Case, label: &str) -> Compared {
     let w = &case.wrench;
 
     let mut solver = build_solver(case, &g);
-    // The library's grasp matrix is the one DESIGN §1 defines.
+    // The library's grasp matrix is the one docs/design.md §1 defines.
     let g_lib = solver.grasp_matrix();
     assert!(
         max_abs_diff(g_lib, &g) <= 1e-14 * (1.0 + case.scale),
-        "{label}: grasp matrix differs from DESIGN §1"
+        "{label}: grasp matrix differs from docs/design.md §1"
     );
     solver.set_wrench(w).unwrap();
     let report = solver.solve();

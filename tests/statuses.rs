@@ -60,7 +60,7 @@ fn wrench_outside_range_of_grasp_matrix_is_infeasible() {
             matches!(r.status, Status::Infeasible(why) if why.contains("range")),
             "{r:?}"
         );
-        // Nothing is held after an infeasible solve (DESIGN §4).
+        // Nothing is held after an infeasible solve (docs/design.md §4).
         assert_eq!(s.forces(), Err(Error::NotSolved));
         assert_eq!(s.last_iterate(), Err(Error::NotSolved));
     }

@@ -4,7 +4,7 @@
 //!
 //! Problem, in every solver: variables `f` in R^{3n} (local `[fn, ft1, ft2]` per contact),
 //! minimise `||f||^2` (`P = 2I`, `q = 0`) subject to `G f = -w` and the friction model: the outer
-//! pyramid `cos(theta_k) ft1 + sin(theta_k) ft2 - mu fn <= 0` (DESIGN §1) or the Coulomb cone
+//! pyramid `cos(theta_k) ft1 + sin(theta_k) ft2 - mu fn <= 0` (docs/design.md §1) or the Coulomb cone
 //! `||(ft1, ft2)|| <= mu fn`.
 #![allow(dead_code)]
 
@@ -16,7 +16,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 
 // ---------------------------------------------------------------------------------------------
-// The report's grasp (DESIGN §2)
+// The report's grasp (docs/design.md §2)
 // ---------------------------------------------------------------------------------------------
 
 /// The report's fixtures, shared with the tests: one definition of the report's grasp.
@@ -95,7 +95,7 @@ pub fn cold_solve(s: &mut Solver, w: &[f64; 6]) -> SolveReport {
 /// Friction model of a case.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Model {
-    /// The outer pyramid with this many faces (DESIGN §1).
+    /// The outer pyramid with this many faces (docs/design.md §1).
     Pyramid(u32),
     /// The Coulomb cone.
     Cone,

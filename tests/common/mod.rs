@@ -1,4 +1,4 @@
-//! Fixtures shared by the integration tests: the report's grasp (DESIGN §2).
+//! Fixtures shared by the integration tests: the report's grasp (docs/design.md §2).
 #![allow(dead_code)]
 
 use graspforce::{Contact, Settings, Solver};
@@ -238,7 +238,7 @@ pub fn random_contacts(rng: &mut SplitMix, object: &Object, n: usize, mu_range: 
         .collect()
 }
 
-/// The grasp matrix computed by the test from DESIGN §1 (column block `i` is
+/// The grasp matrix computed by the test from docs/design.md §1 (column block `i` is
 /// `[[n t1 t2]; [p x n, p x t1, p x t2]]`), 6 x 3n column-major. The frame comes from the
 /// library's `contact_frame`, which the caller may check separately.
 pub fn grasp_matrix_of(contacts: &[Contact]) -> Vec<f64> {
@@ -270,7 +270,7 @@ pub fn equilibrium_residual(g: &[f64], f: &[f64], w: &[f64; 6]) -> f64 {
     norm(&std::array::from_fn::<f64, 6, _>(|r| gf[r] + w[r]))
 }
 
-/// Coefficient `mu'` of the pyramid faces (DESIGN §1).
+/// Coefficient `mu'` of the pyramid faces (docs/design.md §1).
 pub fn face_mu(model: FrictionModel, mu: f64, faces: u32) -> f64 {
     match model {
         FrictionModel::OuterPyramid => mu,

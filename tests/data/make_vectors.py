@@ -14,7 +14,7 @@ Verdicts come from construction, never from graspforce:
     normal-force limits, if any, bracket those fn;
   * infeasible: the wrench lies outside range(G) (torque about the line through the contacts), or
     needs a net force no contact forces within fmax can make, or pulls an object off a table.
-Expected norms are given only for the report's examples (DESIGN section 2); elsewhere "-".
+Expected norms are given only for the report's examples (docs/design.md section 2); elsewhere "-".
 """
 
 import math
@@ -112,7 +112,7 @@ class Case:
         return "\n".join(out) + "\n"
 
 
-# --- The report's grasp (DESIGN section 2) ---------------------------------------------------
+# --- The report's grasp (docs/design.md section 2) ---------------------------------------------------
 
 REPORT_G = [
     [-S3 / 2, 0.5, 0.0, 1.0, 0.0, 0.0, -S3 / 2, 0.5, 0.0],
@@ -131,10 +131,10 @@ REPORT_CONTACTS = [
 
 EX1 = [0.0, 0.0, -1.0, 0.0, 0.0, 0.0]
 EX2 = [1.0, -2.0, 5.0, -4.0, 1.0, 2.0]
-# Exact optima of the outer pyramid, m = 12 (DESIGN section 2); their 10 decimals set the tolerance.
+# Exact optima of the outer pyramid, m = 12 (docs/design.md section 2); their 10 decimals set the tolerance.
 EX1_NORM = (2.4872326232, 1e-9)
 EX2_NORM = (12.5732000947, 1e-9)
-# The exact Coulomb cone's optima of the same examples (DESIGN section 2).
+# The exact Coulomb cone's optima of the same examples (docs/design.md section 2).
 EX1_CONE_NORM = (2.5381675613, 1e-9)
 EX2_CONE_NORM = (13.035099086, 1e-9)
 # Example 3, rotation step k of 100: the exact optimum at k = 0, Table 1's printed norms
