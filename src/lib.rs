@@ -25,27 +25,22 @@
 // Index loops read like the matrix formulas they implement.
 #![allow(clippy::needless_range_loop)]
 
-mod active_set;
-mod cone_dual;
-mod cone_newton;
-mod contact;
-mod dual_gradient;
 mod error;
 pub mod ffi;
 mod friction;
+mod geometry;
 mod linalg;
+mod methods;
 mod problem;
-mod reduction;
 mod report;
 mod settings;
 mod solver;
-mod warm_map;
 
-pub use contact::{COMPONENTS, Contact, Frame, contact_frame};
-pub use dual_gradient::AUTO_STEP;
 pub use error::Error;
+pub use geometry::contact::{COMPONENTS, Contact, Frame, contact_frame};
+pub use geometry::reduction::RANK_TOLERANCE;
+pub use methods::dual_gradient::AUTO_STEP;
 pub use problem::{EQUILIBRIUM_TOLERANCE, MAX_MAGNITUDE};
-pub use reduction::RANK_TOLERANCE;
 pub use report::{SolveReport, Status};
 pub use settings::{FrictionModel, MAX_PYRAMID_FACES, Method, Settings};
 pub use solver::{EXACT_ACCEPTANCE, Evaluation, MAX_CONTACTS, Solver};

@@ -1,10 +1,10 @@
 //! The reduced problem shared by every method: grasp, friction constraints, wrench, `f_p`, `N`.
 
-use crate::contact::{COMPONENTS, Contact, Frame, check_friction, grasp_block, validate_contact};
 use crate::error::{Error, invalid};
 use crate::friction::{Friction, Kind, Limits};
+use crate::geometry::contact::{COMPONENTS, Contact, Frame, check_friction, grasp_block, validate_contact};
+use crate::geometry::reduction::Reduction;
 use crate::linalg::{axpy, column, dot, max, norm};
-use crate::reduction::Reduction;
 use crate::settings::{Settings, check_normal_limits};
 
 /// Inputs larger than this in magnitude are refused: squares of forces must not overflow.

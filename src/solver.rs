@@ -1,9 +1,9 @@
 //! The public solver: owns the problem, both methods' state and the last solution.
 
-use crate::active_set::{ActiveSet, Outcome};
-use crate::contact::{COMPONENTS, Contact};
-use crate::dual_gradient::DualGradient;
 use crate::error::{Error, invalid};
+use crate::geometry::contact::{COMPONENTS, Contact};
+use crate::methods::active_set::{ActiveSet, Outcome};
+use crate::methods::dual_gradient::DualGradient;
 use crate::problem::Problem;
 use crate::report::{SolveReport, Status};
 use crate::settings::{Method, Settings};

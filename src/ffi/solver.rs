@@ -5,8 +5,8 @@
 
 use super::types::*;
 use super::{NullArgument, fail, thread_message};
-use crate::contact::Contact;
 use crate::error::{Error, invalid};
+use crate::geometry::contact::Contact;
 use crate::settings::Settings;
 use crate::solver::{MAX_CONTACTS, Solver, check_len};
 use std::ffi::c_char;

@@ -1,8 +1,8 @@
 //! C-visible types and their conversions to and from the core's.
 
 use super::Message;
-use crate::contact::Contact;
 use crate::error::{Error, invalid};
+use crate::geometry::contact::Contact;
 use crate::report::{SolveReport, Status};
 use crate::settings::{FrictionModel, Method, Settings};
 use crate::solver::{Evaluation, Solver};

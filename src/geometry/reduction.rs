@@ -234,7 +234,7 @@ pub(crate) mod tests {
         ];
         let pos = [[-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]];
         for i in 0..2 {
-            crate::contact::grasp_block(&pos[i], &frames[i], &mut g[18 * i..18 * (i + 1)]);
+            crate::geometry::contact::grasp_block(&pos[i], &frames[i], &mut g[18 * i..18 * (i + 1)]);
         }
         let mut red = Reduction::new(6);
         red.compute(&g);

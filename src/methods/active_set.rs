@@ -12,15 +12,15 @@
 //! needed: the method works on the forces themselves, where the most violated constraint is
 //! found in O(1) per contact.
 
-use crate::cone_dual::ConeDual;
-use crate::cone_newton::ConeNewton;
 use crate::linalg::{
     axpy, column, givens, max, norm, reciprocal_diagonal, rotate, solve_upper, solve_upper_transposed, transposed_norm,
     two_columns,
 };
+use crate::methods::cone_dual::ConeDual;
+use crate::methods::cone_polish::ConeNewton;
+use crate::methods::warm_map::{Factors, WarmMap};
 use crate::problem::{Constraint, Problem, Scan, Worst, local, local_mut};
 use crate::report::Status;
-use crate::warm_map::{Factors, WarmMap};
 
 /// The method stops when no constraint is violated by more than this fraction of `||f||` (per
 /// unit row norm): round-off level for pyramids.

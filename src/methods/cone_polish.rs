@@ -16,9 +16,9 @@
 //! in the reduction's basis, `V^T D G`, whose Gram matrix is diagonal, so contacts without rows
 //! add nothing to that system: a step costs `O(n)`, whatever the grasp's size.
 
-use crate::active_set::Converged;
 use crate::friction::Kind;
 use crate::linalg::{add_outer6, axpy6, dot3, dot6, ldl, ldl_forward, ldl_solve, norm};
+use crate::methods::active_set::Converged;
 use crate::problem::{Constraint, Problem, contact_columns, local};
 
 /// At most this many Newton steps; from a good start it needs three or four.
@@ -27,7 +27,7 @@ const MAX_STEPS: u32 = 8;
 /// Newton stops when the KKT residual is below this fraction of `||f||`: the cutting planes'
 /// own termination level, so both paths end equally close to the cone. (One more quadratic
 /// step from there would only reach round-off.)
-const CONVERGED: f64 = crate::active_set::CONE_TERMINATION;
+const CONVERGED: f64 = crate::methods::active_set::CONE_TERMINATION;
 
 /// A multiplier above `-NEGATIVE * ||f||` counts as non-negative (round-off).
 const NEGATIVE: f64 = 1e-12;
@@ -464,7 +464,7 @@ impl ConeNewton {
             return None;
         }
         let scan = p.scan(&self.f);
-        if scan.model_violation > crate::active_set::CONE_TERMINATION * scale {
+        if scan.model_violation > crate::methods::active_set::CONE_TERMINATION * scale {
             return None;
         }
         let rows = || {

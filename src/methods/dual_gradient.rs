@@ -6,9 +6,9 @@
 //! `R = A N` is never formed: `R' lambda = N' (A' lambda)` and `R h + b = A f - rhs` are
 //! evaluated in force space, where `A` is block diagonal, so a step costs `O(n m + n d)`.
 
-use crate::active_set::{ActiveSet, Outcome};
 use crate::friction::Kind;
 use crate::linalg::{axpy, max_symmetric_eigenvalue, norm};
+use crate::methods::active_set::{ActiveSet, Outcome};
 use crate::problem::Problem;
 use crate::report::Status;
 use crate::settings::Settings;

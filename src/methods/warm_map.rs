@@ -138,7 +138,7 @@ impl WarmMap {
     }
 }
 
-/// The active set's factorisation, as [`crate::active_set::ActiveSet`] keeps it.
+/// The active set's factorisation, as [`crate::methods::active_set::ActiveSet`] keeps it.
 #[derive(Clone, Copy)]
 pub(crate) struct Factors<'a> {
     pub cols: usize,

@@ -29,9 +29,9 @@
 //! grasps) the cutting-plane active-set method takes over from scratch and settles the case with
 //! its Farkas certificate.
 
-use crate::active_set::Converged;
 use crate::friction::{Kind, Limits, Piece, project_onto_cone};
 use crate::linalg::{add_outer6, axpy6, dot3, dot6, ldl, ldl_solve, transposed_norm};
+use crate::methods::active_set::Converged;
 use crate::problem::{Problem, contact_columns, local_mut};
 
 /// Newton steps at most; from `f_p` the report's Examples 1 and 2 need 4 and 8, 537 feasible
@@ -533,7 +533,7 @@ fn lose_curvature(piece: &Piece, lim: &Limits, g: &[[f64; 6]; 3], m: &mut [[f64;
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::reduction::tests::report_g;
+    use crate::geometry::reduction::tests::report_g;
     use crate::settings::{FrictionModel, Settings};
 
     fn report_problem(min: f64, max: f64) -> Problem {
