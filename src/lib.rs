@@ -3,7 +3,7 @@
 //! Minimum-norm contact forces that hold an object in equilibrium inside the friction cones,
 //! after "Grasping force optimization using dual methods": grasp matrix `G` from the contacts,
 //! `f = -G^+ w + N h`, friction cones as `m`-faced pyramids, `min ||h||^2` subject to
-//! `R h + b <= 0`, solved through the dual, either by the report's projected gradient or by an
+//! `R h + b <= 0`, solved through the dual, either by the paper's projected gradient or by an
 //! exact dual active-set method (the default).
 //!
 //! ```
@@ -25,6 +25,7 @@
 // Index loops read like the matrix formulas they implement.
 #![allow(clippy::needless_range_loop)]
 
+mod domain;
 mod error;
 pub mod ffi;
 mod friction;
@@ -36,11 +37,12 @@ mod report;
 mod settings;
 mod solver;
 
+pub use domain::{MAX_CONTACTS, MAX_MAGNITUDE, MAX_PYRAMID_FACES};
 pub use error::Error;
 pub use geometry::contact::{COMPONENTS, Contact, Frame, contact_frame};
 pub use geometry::reduction::RANK_TOLERANCE;
 pub use methods::dual_gradient::AUTO_STEP;
-pub use problem::{EQUILIBRIUM_TOLERANCE, MAX_MAGNITUDE};
+pub use problem::EQUILIBRIUM_TOLERANCE;
 pub use report::{SolveReport, Status};
-pub use settings::{FrictionModel, MAX_PYRAMID_FACES, Method, Settings};
-pub use solver::{EXACT_ACCEPTANCE, Evaluation, MAX_CONTACTS, Solver};
+pub use settings::{FrictionModel, Method, Settings};
+pub use solver::{EXACT_ACCEPTANCE, Evaluation, Solver};

@@ -1,14 +1,12 @@
 //! The reduced problem shared by every method: grasp, friction constraints, wrench, `f_p`, `N`.
 
+use crate::domain::check_magnitude;
 use crate::error::{Error, invalid};
-use crate::friction::{Friction, Kind, Limits};
+use crate::friction::{Friction, FrictionSet, Kind};
 use crate::geometry::contact::{COMPONENTS, Contact, Frame, check_friction, grasp_block, validate_contact};
 use crate::geometry::reduction::Reduction;
 use crate::linalg::{axpy, column, dot, max, norm};
 use crate::settings::{Settings, check_normal_limits};
-
-/// Inputs larger than this in magnitude are refused: squares of forces must not overflow.
-pub const MAX_MAGNITUDE: f64 = 1e100;
 
 /// Problems whose wrench and normal-force minima are all below this in magnitude are solved
 /// scaled up by a power of two (exactly: the problem is positively homogeneous in them), so that
@@ -91,7 +89,7 @@ pub(crate) struct Problem {
     n: usize,
     g: Vec<f64>,
     g_norm: f64,
-    pub(crate) limits: Vec<Limits>,
+    pub(crate) limits: Vec<FrictionSet>,
     pub(crate) friction: Friction,
     red: Reduction,
     /// The wrench, and below the normal-force limits in `limits`, times `scale`.
@@ -107,19 +105,12 @@ pub(crate) struct Problem {
     outside: f64,
 }
 
-fn check_magnitude(values: &[f64], what: &str) -> Result<(), Error> {
-    match values.iter().find(|x| x.is_nan() || x.abs() > MAX_MAGNITUDE) {
-        Some(x) => invalid(format!("{what} contains {x} (must be finite, |x| <= 1e100)")),
-        None => Ok(()),
-    }
-}
-
 impl Problem {
     /// Buffers for `n` contacts; the grasp is loaded separately.
     pub(crate) fn new(n: usize, settings: &Settings) -> Self {
         let cols = COMPONENTS * n;
         let friction = Friction::new(settings.friction_model, settings.pyramid_faces);
-        let mut lim = Limits {
+        let mut lim = FrictionSet {
             mu: 1.0,
             inv_row_norm: 1.0,
             fmin: settings.min_normal_force,

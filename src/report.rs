@@ -51,7 +51,7 @@ pub struct SolveReport {
     pub model_violation: f64,
     /// Largest `||ft|| - mu fn` over the contacts, 0 if all forces lie in their Coulomb cones.
     pub cone_violation: f64,
-    /// Optimality residual of the reduced problem in the report's scaling: the largest of
+    /// Optimality residual of the reduced problem in the paper's scaling: the largest of
     /// `||2h + R^T lambda||_2` (the 2-norm does not depend on which orthonormal null-space basis
     /// `N` is used), `max |lambda_j (R h + b)_j|`, `max (R h + b)_j^+`, `max (-lambda_j)^+`.
     pub kkt_residual: f64,

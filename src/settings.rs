@@ -1,18 +1,13 @@
 //! Solver settings: one struct, every field with its documented default, and `validate()`.
 
+use crate::domain::{MAX_MAGNITUDE, MAX_PYRAMID_FACES};
 use crate::error::{Error, invalid};
-use crate::problem::MAX_MAGNITUDE;
-
-/// Largest number of pyramid faces accepted. At 4096 faces the outer and inner pyramids differ
-/// from the true cone by 3e-7 relative, so more faces only cost memory (the dual gradient keeps
-/// one multiplier per face and contact).
-pub const MAX_PYRAMID_FACES: u32 = 4096;
 
 /// Which set of contact forces counts as "not slipping".
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FrictionModel {
-    /// The report's pyramid: `m` faces tangent to the Coulomb cone, edges outside it by
-    /// `1/cos(pi/m)`. Reproduces the report's numbers.
+    /// The paper's pyramid: `m` faces tangent to the Coulomb cone, edges outside it by
+    /// `1/cos(pi/m)`. Reproduces the paper's numbers.
     OuterPyramid,
     /// The conservative pyramid: edges on the Coulomb cone (`mu * cos(pi/m)` on the faces), so every
     /// accepted force lies inside the true cone.
@@ -28,16 +23,16 @@ pub enum Method {
     /// Dual active-set method (Goldfarb–Idnani family): finite termination at the exact optimum,
     /// Farkas certificate for infeasible wrenches.
     Exact,
-    /// The report's projected gradient ascent on the dual, stopped when `||lambda' - lambda|| < eps`.
+    /// The paper's projected gradient ascent on the dual, stopped when `||lambda' - lambda|| < eps`.
     DualGradient,
 }
 
 /// Everything that configures a solver. Fixed when the solver is created.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Settings {
-    /// Friction model. Default: [`FrictionModel::OuterPyramid`] (the report's).
+    /// Friction model. Default: [`FrictionModel::OuterPyramid`] (the paper's).
     pub friction_model: FrictionModel,
-    /// Faces `m` of the pyramid, `3..=4096`. Default: 12 (the report's).
+    /// Faces `m` of the pyramid, `3..=4096`. Default: 12 (the paper's).
     pub pyramid_faces: u32,
     /// Solution method. Default: [`Method::Exact`].
     pub method: Method,
@@ -48,10 +43,10 @@ pub struct Settings {
     /// `eps` of the dual gradient's stop test `||lambda' - lambda|| < eps` (absolute, as in the
     /// report). The test implies that no friction-model constraint is violated by more than
     /// `eps / alpha` (force units), which is what a dual-gradient success guarantees.
-    /// Default: 1e-4 (the report's). The exact method ignores it: it stops at round-off level.
+    /// Default: 1e-4 (the paper's). The exact method ignores it: it stops at round-off level.
     pub tolerance: f64,
     /// Iteration limit, at least 1: gradient steps, or active-set changes of the exact method.
-    /// Default: 100000 (the report's Example 3 needs 13255 steps at one sample).
+    /// Default: 100000 (the paper's Example 3 needs 13255 steps at one sample).
     pub max_iterations: u32,
     /// Smallest normal force of every contact, in `[0, 1e100]` (a margin against slip). Default: 0.
     pub min_normal_force: f64,
@@ -76,7 +71,7 @@ impl Default for Settings {
 }
 
 impl Settings {
-    /// The report's settings: outer pyramid, `m = 12`, dual gradient, `alpha = 0.7`, `eps = 1e-4`.
+    /// The paper's settings: outer pyramid, `m = 12`, dual gradient, `alpha = 0.7`, `eps = 1e-4`.
     pub fn report() -> Self {
         Settings {
             method: Method::DualGradient,
@@ -95,7 +90,7 @@ impl Settings {
         }
         if self.friction_model == FrictionModel::ExactCone && self.method == Method::DualGradient {
             return invalid(
-                "the exact cone needs method exact: the report's dual gradient handles linear constraints only",
+                "the exact cone needs method exact: the paper's dual gradient handles linear constraints only",
             );
         }
         if !self.step_size.is_finite() {

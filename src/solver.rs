@@ -1,5 +1,6 @@
 //! The public solver: owns the problem, both methods' state and the last solution.
 
+use crate::domain::check_contact_count;
 use crate::error::{Error, invalid};
 use crate::geometry::contact::{COMPONENTS, Contact};
 use crate::methods::active_set::{ActiveSet, Outcome};
@@ -7,9 +8,6 @@ use crate::methods::dual_gradient::DualGradient;
 use crate::problem::Problem;
 use crate::report::{SolveReport, Status};
 use crate::settings::{Method, Settings};
-
-/// Largest number of contacts a solver accepts (its buffers grow as `(3n)^2`).
-pub const MAX_CONTACTS: usize = 256;
 
 /// Friction-model tolerance of the exact method's acceptance test, relative to `||f||`. The method
 /// itself stops at `1e-13`; this is the guarantee behind every [`Status::Optimal`].
@@ -40,9 +38,7 @@ pub struct Solver {
 impl Solver {
     fn allocate(n: usize, settings: &Settings) -> Result<Self, Error> {
         settings.validate()?;
-        if n == 0 || n > MAX_CONTACTS {
-            return invalid(format!("num_contacts = {n} (must be 1..={MAX_CONTACTS})"));
-        }
+        check_contact_count(n)?;
         let cols = COMPONENTS * n;
         Ok(Solver {
             settings: *settings,
@@ -199,7 +195,7 @@ impl Solver {
     }
 
     /// Largest friction-model violation a successful solve may leave, in force units. Exact:
-    /// [`EXACT_ACCEPTANCE`] `* ||f||`. Dual gradient: `eps / alpha`, which the report's stop test
+    /// [`EXACT_ACCEPTANCE`] `* ||f||`. Dual gradient: `eps / alpha`, which the paper's stop test
     /// implies (a violated row `j` moves its multiplier by `alpha * violation_j <= ||lambda' - lambda||`).
     fn model_tolerance(&self, force_norm: f64) -> f64 {
         match self.settings.method {

@@ -5,10 +5,11 @@
 
 use super::types::*;
 use super::{NullArgument, fail, thread_message};
+use crate::domain::check_contact_count;
 use crate::error::{Error, invalid};
 use crate::geometry::contact::Contact;
 use crate::settings::Settings;
-use crate::solver::{MAX_CONTACTS, Solver, check_len};
+use crate::solver::{Solver, check_len};
 use std::ffi::c_char;
 use std::ptr::null;
 
@@ -24,15 +25,6 @@ fn settings_from(options: *const GfOptions) -> Result<Settings, Error> {
     match unsafe { options.as_ref() } {
         None => Ok(Settings::default()),
         Some(o) => o.to_settings(),
-    }
-}
-
-/// Bounds a contact count before any slice is built from it.
-fn check_count(n: usize) -> Result<(), Error> {
-    if (1..=MAX_CONTACTS).contains(&n) {
-        Ok(())
-    } else {
-        invalid(format!("num_contacts = {n} (must be 1..={MAX_CONTACTS})"))
     }
 }
 
@@ -62,7 +54,7 @@ pub extern "C" fn gf_solver_create(
             return fail(None, &NullArgument("contacts"));
         }
         let settings = try_core!(None, settings_from(options));
-        try_core!(None, check_count(num_contacts));
+        try_core!(None, check_contact_count(num_contacts));
         let cs = try_slice!(None, contacts, num_contacts, "contacts");
         let solver = try_core!(
             None,
@@ -96,7 +88,7 @@ pub extern "C" fn gf_solver_create_from_grasp_matrix(
             return fail(None, &NullArgument(which));
         }
         let settings = try_core!(None, settings_from(options));
-        try_core!(None, check_count(num_contacts));
+        try_core!(None, check_contact_count(num_contacts));
         let g = try_slice!(None, grasp_matrix, 18 * num_contacts, "grasp_matrix");
         let mu = try_slice!(None, friction, num_contacts, "friction");
         let solver = try_core!(None, Solver::from_grasp_matrix(g, mu, &settings));

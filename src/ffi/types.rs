@@ -315,8 +315,8 @@ mod tests {
     // cbindgen only exports literal constants: these must track the core's.
     #[test]
     fn c_constants_equal_core_constants() {
-        assert_eq!(super::GF_MAX_CONTACTS, crate::solver::MAX_CONTACTS);
-        assert_eq!(super::GF_MAX_PYRAMID_FACES, crate::settings::MAX_PYRAMID_FACES);
-        assert_eq!(super::GF_MAX_MAGNITUDE, crate::problem::MAX_MAGNITUDE);
+        assert_eq!(super::GF_MAX_CONTACTS, crate::domain::MAX_CONTACTS);
+        assert_eq!(super::GF_MAX_PYRAMID_FACES, crate::domain::MAX_PYRAMID_FACES);
+        assert_eq!(super::GF_MAX_MAGNITUDE, crate::domain::MAX_MAGNITUDE);
     }
 }

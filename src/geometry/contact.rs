@@ -1,5 +1,6 @@
 //! Contact geometry: local frames and the grasp matrix.
 
+use crate::domain::MAX_MAGNITUDE;
 use crate::error::{Error, invalid};
 use crate::linalg::dot3;
 
@@ -92,7 +93,7 @@ pub(crate) fn validate_contact(c: &Contact) -> Result<Frame, Error> {
 }
 
 pub(crate) fn check_friction(mu: f64) -> Result<(), Error> {
-    if mu > 0.0 && mu <= crate::problem::MAX_MAGNITUDE {
+    if mu > 0.0 && mu <= MAX_MAGNITUDE {
         Ok(())
     } else {
         invalid(format!("friction coefficient {mu} (must be > 0 and <= 1e100)"))
@@ -164,7 +165,7 @@ mod tests {
 
     #[test]
     fn grasp_block_matches_report_contact_two() {
-        // Contact 2 of the report: p = (-1, 0, 0), n = x, t1 = y, t2 = z.
+        // Contact 2 of the paper: p = (-1, 0, 0), n = x, t1 = y, t2 = z.
         let f = contact_frame(&[1.0, 0.0, 0.0], &[0.0, 1.0, 0.0]).unwrap();
         let mut g = [0.0; 18];
         grasp_block(&[-1.0, 0.0, 0.0], &f, &mut g);

@@ -1,4 +1,4 @@
-//! The report's reduction `f = f_p + N h`: particular solution `f_p = -G^+ w` and an orthonormal
+//! The paper's reduction `f = f_p + N h`: particular solution `f_p = -G^+ w` and an orthonormal
 //! null-space basis `N` of the grasp matrix, from a rank-revealing SVD.
 
 use crate::linalg::{dot6, jacobi_svd, norm, orthogonal_complement};
@@ -166,7 +166,7 @@ impl Reduction {
 pub(crate) mod tests {
     use super::*;
 
-    /// The report's grasp matrix with exact entries (docs/design.md §2), column-major.
+    /// The paper's grasp matrix with exact entries (docs/design.md §2), column-major.
     pub(crate) fn report_g() -> Vec<f64> {
         let s3 = 3f64.sqrt();
         let rows: [[f64; 9]; 6] = [

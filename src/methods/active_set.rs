@@ -1,6 +1,6 @@
 //! Method "exact": a dual active-set method of the Goldfarb–Idnani family for
-//! `min 1/2 ||h||^2  s.t.  c_j^T h >= d_j` (the report's `R h + b <= 0` with `c_j = -R_j`,
-//! `d_j = b_j`). It starts where the report starts, `h = 0` (`f = f_p`), adds the most violated
+//! `min 1/2 ||h||^2  s.t.  c_j^T h >= d_j` (the paper's `R h + b <= 0` with `c_j = -R_j`,
+//! `d_j = b_j`). It starts where the paper starts, `h = 0` (`f = f_p`), adds the most violated
 //! constraint one at a time while keeping the multipliers non-negative, and ends finitely at the
 //! exact optimum or with a Farkas certificate of infeasibility.
 //!
@@ -17,7 +17,7 @@ use crate::linalg::{
     two_columns,
 };
 use crate::methods::cone_dual::ConeDual;
-use crate::methods::cone_polish::ConeNewton;
+use crate::methods::cone_polish::ConePolish;
 use crate::methods::warm_map::{Factors, WarmMap};
 use crate::problem::{Constraint, Problem, Scan, Worst, local, local_mut};
 use crate::report::Status;
@@ -50,7 +50,7 @@ const DEPENDENT: f64 = 1e-12;
 pub(crate) struct Outcome {
     pub status: Status,
     pub iterations: u32,
-    /// Stationarity and complementarity part of the KKT residual (report's scaling).
+    /// Stationarity and complementarity part of the KKT residual (the paper's scaling).
     pub kkt: f64,
     pub active: u32,
     /// A scan of the final forces, when the method made one (saves the report a second pass).
@@ -70,7 +70,7 @@ impl Outcome {
 /// when they reach a verified optimum.
 pub(crate) struct Converged {
     pub steps: u32,
-    /// KKT residual in the report's scaling, measured at the final forces.
+    /// KKT residual in the paper's scaling, measured at the final forces.
     pub kkt: f64,
     pub active: u32,
     /// The scan of the final forces that verified them.
@@ -93,7 +93,7 @@ impl Converged {
 enum Step {
     Added,
     Infeasible,
-    Limit,
+    IterationLimit,
 }
 
 /// State of the exact method, kept between solves for warm starts.
@@ -116,7 +116,7 @@ pub(crate) struct ActiveSet {
     zf: Vec<f64>,
     dir: Vec<f64>,
     g: Vec<f64>,
-    newton: ConeNewton,
+    newton: ConePolish,
     /// The exact cone's first attempt, before any cutting plane.
     dual: ConeDual,
     /// The warm start for an active set that stays put.
@@ -140,7 +140,7 @@ impl ActiveSet {
             zf: vec![0.0; cols],
             dir: vec![0.0; cols],
             g: vec![0.0; cols],
-            newton: ConeNewton::new(cols),
+            newton: ConePolish::new(cols),
             dual: ConeDual::new(cols),
             map: WarmMap::new(cols),
             factored: false,
@@ -222,7 +222,7 @@ impl ActiveSet {
                     let why = "no forces of the friction model balance the wrench (Farkas certificate)";
                     return self.finish(f, Status::Infeasible(why), iterations);
                 }
-                Step::Limit => return self.finish(f, Status::MaxIterations, iterations),
+                Step::IterationLimit => return self.finish(f, Status::MaxIterations, iterations),
             }
         }
     }
@@ -341,7 +341,7 @@ impl ActiveSet {
         loop {
             let q = self.active.len();
             for (dv, c) in self.dv.iter_mut().zip(&self.active) {
-                // d_j = a . fp_i - rhs, the report's b_j.
+                // d_j = a . fp_i - rhs, the paper's b_j.
                 *dv = c.value(p.fp());
             }
             // R^T y = d, then u = R^{-1} y.
@@ -420,7 +420,7 @@ impl ActiveSet {
             }
             self.remove(l);
             if *iterations >= limit {
-                return Step::Limit;
+                return Step::IterationLimit;
             }
         }
     }
@@ -428,7 +428,7 @@ impl ActiveSet {
     // Inlined for the same reason as `WarmMap::start`: it ends every solve.
     #[inline(always)]
     fn finish(&mut self, f: &[f64], status: Status, iterations: u32) -> Outcome {
-        // Stationarity h - sum u_j c_j = N^T (f - f_p + sum u_j a_j), in the report's scaling x2,
+        // Stationarity h - sum u_j c_j = N^T (f - f_p + sum u_j a_j), in the paper's scaling x2,
         // where N^T f_p = 0 (f_p lies in the row space of G; a start from the map has no f_p).
         self.g.copy_from_slice(f);
         let (mut complementarity, mut dual, mut positive) = (0.0f64, 0.0f64, 0);

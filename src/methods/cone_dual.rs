@@ -21,7 +21,7 @@
 //! contact across it (into its cone, or across a narrow cone to the far side) is taken with the
 //! piecewise model in which the contact's force follows `v` along the row beyond the plane, for
 //! the first plane the step reaches: a rank-one change of the same factorisation
-//! ([`ConeDual::cross`]). It halved the trials of the report's Example 1 (10 evaluations in 6
+//! ([`ConeDual::cross`]). It halved the trials of the paper's Example 1 (10 evaluations in 6
 //! steps to 5 in 4) and saves 12% of the steps over random grasps (mean 5.97 to 5.28).
 //!
 //! A dual that grows without bound means the wrench cannot be held; this method does not try to
@@ -29,12 +29,12 @@
 //! grasps) the cutting-plane active-set method takes over from scratch and settles the case with
 //! its Farkas certificate.
 
-use crate::friction::{Kind, Limits, Piece, project_onto_cone};
+use crate::friction::{FrictionSet, Kind, Piece, project_onto_cone};
 use crate::linalg::{add_outer6, axpy6, dot3, dot6, ldl, ldl_solve, transposed_norm};
 use crate::methods::active_set::Converged;
 use crate::problem::{Problem, contact_columns, local_mut};
 
-/// Newton steps at most; from `f_p` the report's Examples 1 and 2 need 4 and 8, 537 feasible
+/// Newton steps at most; from `f_p` the paper's Examples 1 and 2 need 4 and 8, 537 feasible
 /// random grasps of 3 to 20 contacts 3 to 7 (90% of them; median 5, mean 5.3), and those that
 /// take more than 20 are the few whose dual method stalls first and whose cutting planes finish.
 const MAX_STEPS: u32 = 20;
@@ -336,7 +336,7 @@ impl ConeDual {
     /// a rank-one change of the first solve, whose `lambda'` stays negative: it is the first
     /// step's divided by `1 + scale x . (M + damping D)^{-1} x`. Where that divisor exceeds
     /// `cancellation` the rank-one update would cancel most of the first step's digits, and the
-    /// changed matrix is factored instead. Measured on the report's Example 1: the undamped step
+    /// changed matrix is factored instead. Measured on the paper's Example 1: the undamped step
     /// moved the middle contact's `v` 36 force units inward, across a cone whose plane was 1.2
     /// away (the rejected trials that followed were a third of the solve). Pieces with two rows
     /// (a rim) or none (the apex, the inside) are left as they are.
@@ -487,7 +487,7 @@ impl ConeDual {
 /// Subtracts `B_i (I - J_i) B_i^T` from `m`: what contact `i` on its set's boundary takes from
 /// the interior's `B_i B_i^T` (the sum of those over all contacts being `diag(sigma^2)`).
 /// Returns the plane of a piece held on one row.
-fn lose_curvature(piece: &Piece, lim: &Limits, g: &[[f64; 6]; 3], m: &mut [[f64; 6]; 6]) -> Option<Plane> {
+fn lose_curvature(piece: &Piece, lim: &FrictionSet, g: &[[f64; 6]; 3], m: &mut [[f64; 6]; 6]) -> Option<Plane> {
     let mut drop = |coef: f64, d: [f64; 3]| {
         let mut x = [0.0; 6];
         for (dk, gk) in d.iter().zip(g) {
@@ -579,7 +579,7 @@ mod tests {
         }
     }
 
-    /// At points of the report's grasp (no limits, limits 1.5-3, a maximum of 1.5; two wrenches;
+    /// At points of the paper's grasp (no limits, limits 1.5-3, a maximum of 1.5; two wrenches;
     /// the start scaled 0.5 to 3, and the optimum), for every damping tried: each plane's linearised
     /// multiplier is the derivative of its piece's multiplier (finite differences); a crossing
     /// step solves its piecewise model `r - (M + damping D) dz - x min(0, lambda') = 0` with
@@ -698,7 +698,7 @@ mod tests {
         }
     }
 
-    /// The fast path does solve the report's Example 1 (the cutting planes would hide a
+    /// The fast path does solve the paper's Example 1 (the cutting planes would hide a
     /// regression here), and hands a wrench no grasp holds back within its step limit.
     #[test]
     fn example_1_converges_and_an_impossible_wrench_is_handed_over() {

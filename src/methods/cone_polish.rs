@@ -53,7 +53,7 @@ enum Row {
 
 /// A contact with rows, and the pieces of a step it contributes.
 #[derive(Clone, Copy, Debug)]
-struct Local {
+struct ContactRows {
     contact: usize,
     rows: usize,
     row: [Row; MAX_ROWS],
@@ -76,9 +76,9 @@ struct Local {
     u: [f64; 3],
 }
 
-impl Local {
+impl ContactRows {
     fn new(contact: usize) -> Self {
-        Local {
+        ContactRows {
             contact,
             rows: 0,
             row: [Row::Cone; MAX_ROWS],
@@ -268,8 +268,8 @@ impl Local {
 
 /// Buffers of the polish, sized once for `n` contacts.
 #[derive(Clone, Debug)]
-pub(crate) struct ConeNewton {
-    locals: Vec<Local>,
+pub(crate) struct ConePolish {
+    locals: Vec<ContactRows>,
     /// Multipliers of the equilibrium rows.
     nu: [f64; 6],
     /// The equilibrium rows' values `V^T D G f` at the start; steps keep them.
@@ -281,9 +281,9 @@ pub(crate) struct ConeNewton {
     terms: Vec<f64>,
 }
 
-impl ConeNewton {
+impl ConePolish {
     pub(crate) fn new(cols: usize) -> Self {
-        ConeNewton {
+        ConePolish {
             locals: Vec::with_capacity(cols / 3),
             nu: [0.0; 6],
             balance: [0.0; 6],
@@ -353,7 +353,7 @@ impl ConeNewton {
         }
     }
 
-    /// One `Local` per contact with a positive multiplier on a cone plane or limit: its cone row
+    /// One `ContactRows` per contact with a positive multiplier on a cone plane or limit: its cone row
     /// (or three apex rows when its force is negligible) and its limits.
     fn gather(&mut self, active: &[Constraint], u: &[f64], f: &[f64]) -> Option<()> {
         self.locals.clear();
@@ -363,7 +363,7 @@ impl ConeNewton {
             let l = match self.locals.iter().position(|l| l.contact == i) {
                 Some(l) => l,
                 None => {
-                    self.locals.push(Local::new(i));
+                    self.locals.push(ContactRows::new(i));
                     self.locals.len() - 1
                 }
             };
@@ -407,7 +407,7 @@ impl ConeNewton {
     /// multipliers updated), or, without curvature and with zero targets, the least-squares
     /// multipliers (forces kept). `None` if a system is singular.
     ///
-    /// With `A = sum_i G_i M_i G_i^T` and `u_i` from [`Local::eliminate`] (`M_i = I/2`,
+    /// With `A = sum_i G_i M_i G_i^T` and `u_i` from [`ContactRows::eliminate`] (`M_i = I/2`,
     /// `u_i = f_i` for contacts without rows): `A nu = -sum_i G_i u_i`,
     /// `df_i = -M_i G_i^T nu - u_i`; the sum over contacts without rows is
     /// `A = diag(sigma^2) / 2` plus corrections, and `sum_i G_i f_i` is the kept balance.

@@ -1,4 +1,4 @@
-//! Method "dual gradient": the report's algorithm, faithfully. Projected gradient ascent on
+//! Method "dual gradient": the paper's algorithm, faithfully. Projected gradient ascent on
 //! `phi(lambda) = -1/4 lambda' R R' lambda + b' lambda`, `lambda >= 0`, from `lambda = 0` or the
 //! previous solution, with a constant step, stopped when `||lambda' - lambda|| < eps`; then
 //! `h = -1/2 R' lambda`.

@@ -5,7 +5,7 @@
 //! `K = P + B_1 R^{-T} A P`, `L = R^{-1} R^{-T} A P` (`P` the pseudo-inverse map `w -> f_p`, `A`
 //! the active rows, `Q R = C_A` and `B_1` the first columns of `B = N Q`), and the offsets from
 //! the rows' right-hand sides. A control loop whose active set stays put between steps (most
-//! steps of the report's Example 3) then gets its start from two small matrix-vector products
+//! steps of the paper's Example 3) then gets its start from two small matrix-vector products
 //! instead of `f_p`, the rows' values and two triangular solves: the same numbers, in one
 //! contiguous pass. The map is built the first time a warm start meets an active set, and it is
 //! rebuilt whenever the active set changes or is refactored (new grasp, limits or problem scale).
