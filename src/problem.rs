@@ -6,6 +6,7 @@ use crate::friction::{Friction, FrictionSet, Kind};
 use crate::geometry::contact::{COMPONENTS, Contact, Frame, check_friction, grasp_block, validate_contact};
 use crate::geometry::reduction::Reduction;
 use crate::linalg::{axpy, column, dot, max, norm};
+use crate::report::Evaluation;
 use crate::settings::{Settings, check_normal_limits};
 
 /// Problems whose wrench and normal-force minima are all below this in magnitude are solved
@@ -75,24 +76,17 @@ pub(crate) struct Scan {
     pub force_norm: f64,
 }
 
-/// Quality figures of a force vector.
-#[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct Assessment {
-    pub force_norm: f64,
-    pub equilibrium_residual: f64,
-    pub model_violation: f64,
-    pub cone_violation: f64,
-}
-
+/// The grasp, its friction sets, the wrench and the reduction, held for every method: they read
+/// it through its methods, and only the solver changes it.
 #[derive(Clone, Debug)]
 pub(crate) struct Problem {
-    n: usize,
+    contacts: usize,
     g: Vec<f64>,
     g_norm: f64,
-    pub(crate) limits: Vec<FrictionSet>,
-    pub(crate) friction: Friction,
+    sets: Vec<FrictionSet>,
+    friction: Friction,
     red: Reduction,
-    /// The wrench, and below the normal-force limits in `limits`, times `scale`.
+    /// The wrench, and below the normal-force limits in `sets`, times `scale`.
     w: [f64; 6],
     /// A power of two, 1 unless the problem is tiny (see [`TINY`]).
     scale: f64,
@@ -118,10 +112,10 @@ impl Problem {
         };
         friction.set_mu(&mut lim, 1.0);
         let mut p = Problem {
-            n,
+            contacts: n,
             g: vec![0.0; 6 * cols],
             g_norm: 0.0,
-            limits: vec![lim; n],
+            sets: vec![lim; n],
             friction,
             red: Reduction::new(cols),
             w: [0.0; 6],
@@ -141,7 +135,7 @@ impl Problem {
         let scale = power_of_two_scale(size);
         if scale != self.scale {
             let ratio = scale / self.scale;
-            for lim in self.limits.iter_mut() {
+            for lim in self.sets.iter_mut() {
                 lim.fmin *= ratio;
                 lim.fmax *= ratio;
             }
@@ -157,14 +151,37 @@ impl Problem {
     }
 
     pub(crate) fn num_contacts(&self) -> usize {
-        self.n
+        self.contacts
+    }
+
+    /// Every contact's friction set (coefficient, limits), in contact order.
+    pub(crate) fn friction_sets(&self) -> &[FrictionSet] {
+        &self.sets
+    }
+
+    /// Contact `i`'s friction set.
+    pub(crate) fn friction_set(&self, i: usize) -> &FrictionSet {
+        &self.sets[i]
+    }
+
+    /// Pyramid faces of the friction model (0 for the exact cone).
+    pub(crate) fn faces(&self) -> usize {
+        self.friction.faces()
+    }
+
+    /// `sum a a^T` over the rows of contact `i` (3 x 3): its block of `A^T A`.
+    pub(crate) fn row_gram(&self, i: usize) -> [[f64; 3]; 3] {
+        self.friction.gram(&self.sets[i])
     }
 
     fn check_count(&self, n: usize) -> Result<(), Error> {
-        if n == self.n {
+        if n == self.contacts {
             Ok(())
         } else {
-            invalid(format!("{n} contacts given, the solver was created for {}", self.n))
+            invalid(format!(
+                "{n} contacts given, the solver was created for {}",
+                self.contacts
+            ))
         }
     }
 
@@ -182,7 +199,7 @@ impl Problem {
             let c = contact(i);
             let frame: Frame = validate_contact(&c)?;
             grasp_block(&c.position, &frame, &mut self.g[18 * i..18 * (i + 1)]);
-            self.friction.set_mu(&mut self.limits[i], c.friction);
+            self.friction.set_mu(&mut self.sets[i], c.friction);
         }
         self.reduce();
         Ok(())
@@ -203,7 +220,7 @@ impl Problem {
             check_friction(mu).map_err(|e| prefix(e, i))?;
         }
         self.g.copy_from_slice(g);
-        for (lim, &mu) in self.limits.iter_mut().zip(friction) {
+        for (lim, &mu) in self.sets.iter_mut().zip(friction) {
             self.friction.set_mu(lim, mu);
         }
         self.reduce();
@@ -217,7 +234,7 @@ impl Problem {
         for (i, (&lo, &hi)) in min.iter().zip(max).enumerate() {
             check_normal_limits(lo, hi).map_err(|e| prefix(e, i))?;
         }
-        for ((lim, &lo), &hi) in self.limits.iter_mut().zip(min).zip(max) {
+        for ((lim, &lo), &hi) in self.sets.iter_mut().zip(min).zip(max) {
             lim.fmin = lo * self.scale;
             lim.fmax = hi * self.scale;
         }
@@ -271,7 +288,8 @@ impl Problem {
         self.red.null_dim()
     }
 
-    pub(crate) fn nt(&self) -> &[f64] {
+    /// `N^T` (`d x 3n`, column-major).
+    pub(crate) fn null_basis_transpose(&self) -> &[f64] {
         self.red.nt()
     }
 
@@ -295,8 +313,8 @@ impl Problem {
         self.red.range_rows()
     }
 
-    /// `N` (`3n x d`, column-major).
-    pub(crate) fn n(&self) -> &[f64] {
+    /// `N` (`3n x d`, column-major), an orthonormal basis of the null space of `G`.
+    pub(crate) fn null_basis(&self) -> &[f64] {
         self.red.n()
     }
 
@@ -304,14 +322,14 @@ impl Problem {
     pub(crate) fn force_from_h(&self, h: &[f64], f: &mut [f64]) {
         f.copy_from_slice(self.fp());
         for (k, &hk) in h.iter().take(self.null_dim()).enumerate() {
-            axpy(hk, column(self.n(), f.len(), k), f);
+            axpy(hk, column(self.null_basis(), f.len(), k), f);
         }
     }
 
     /// `h = N^T g` for a force-space vector `g`.
     pub(crate) fn project(&self, g: &[f64], h: &mut [f64]) {
         for (k, hk) in h.iter_mut().take(self.null_dim()).enumerate() {
-            *hk = dot(column(self.n(), g.len(), k), g);
+            *hk = dot(column(self.null_basis(), g.len(), k), g);
         }
     }
 
@@ -329,7 +347,7 @@ impl Problem {
             force_norm: 0.0,
         };
         let mut squares = 0.0;
-        for (i, lim) in self.limits.iter().enumerate() {
+        for (i, lim) in self.sets.iter().enumerate() {
             let fi = local(f, i);
             squares += fi[0] * fi[0] + fi[1] * fi[1] + fi[2] * fi[2];
             let e = self.friction.examine(lim, fi);
@@ -349,11 +367,11 @@ impl Problem {
 
     /// `a . f_i - rhs` for one constraint.
     pub(crate) fn value(&self, i: usize, kind: Kind, f: &[f64]) -> f64 {
-        self.friction.value(kind, &self.limits[i], local(f, i))
+        self.friction.value(kind, &self.sets[i], local(f, i))
     }
 
     pub(crate) fn row(&self, i: usize, kind: Kind) -> ([f64; 3], f64) {
-        self.friction.row(kind, &self.limits[i])
+        self.friction.row(kind, &self.sets[i])
     }
 
     /// Constraint `kind` of contact `i` with its row.
@@ -368,12 +386,12 @@ impl Problem {
     }
 
     /// Norm, equilibrium residual and friction violations of `f`.
-    pub(crate) fn assess(&self, f: &[f64]) -> Assessment {
+    pub(crate) fn assess(&self, f: &[f64]) -> Evaluation {
         self.assess_with(f, None)
     }
 
     /// [`Problem::assess`], reusing the friction figures of a scan of the same forces.
-    pub(crate) fn assess_with(&self, f: &[f64], scanned: Option<&Scan>) -> Assessment {
+    pub(crate) fn assess_with(&self, f: &[f64], scanned: Option<&Scan>) -> Evaluation {
         // G f + w, a column of G at a time (contiguous).
         let mut r = self.w;
         for (col, &fc) in self.g.as_chunks::<6>().0.iter().zip(f) {
@@ -385,7 +403,7 @@ impl Problem {
             Some(scan) => *scan,
             None => self.scan(f),
         };
-        Assessment {
+        Evaluation {
             force_norm: scan.force_norm,
             equilibrium_residual: norm(&r),
             model_violation: scan.model_violation,
@@ -394,7 +412,7 @@ impl Problem {
     }
 
     /// The acceptance test every reported success must pass (`model_tolerance` in force units).
-    pub(crate) fn accepts(&self, a: &Assessment, model_tolerance: f64) -> bool {
+    pub(crate) fn accepts(&self, a: &Evaluation, model_tolerance: f64) -> bool {
         let eq_scale = norm(&self.w) + self.g_norm * a.force_norm;
         // Infinite forces would pass both relative tests.
         a.force_norm.is_finite()
@@ -433,7 +451,7 @@ fn prefix(e: Error, i: usize) -> Error {
 impl Problem {
     /// Whether a constraint label names a constraint of the current model.
     pub(crate) fn exists(&self, i: usize, kind: Kind) -> bool {
-        let lim = &self.limits[i];
+        let lim = &self.sets[i];
         match kind {
             Kind::Face(k) => (k as usize) < self.friction.faces(),
             Kind::ConePlane { .. } => self.friction.is_cone(),
@@ -450,14 +468,14 @@ mod tests {
     #[test]
     fn infinite_forces_never_pass_the_acceptance_test() {
         let p = Problem::new(1, &Settings::default());
-        let a = Assessment {
+        let a = Evaluation {
             force_norm: f64::INFINITY,
             equilibrium_residual: f64::INFINITY,
-            ..Assessment::default()
+            ..Evaluation::default()
         };
         // Both relative tests alone would pass: inf <= 1e-9 * inf.
         assert!(!p.accepts(&a, f64::INFINITY));
-        assert!(p.accepts(&Assessment::default(), 0.0));
+        assert!(p.accepts(&Evaluation::default(), 0.0));
     }
 
     #[test]

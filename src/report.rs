@@ -73,3 +73,18 @@ impl Default for SolveReport {
         }
     }
 }
+
+/// Figures of a force vector against the grasp, the wrench and the friction model: what
+/// [`crate::Solver::evaluate`] returns for forces computed elsewhere, and what every solve's
+/// acceptance test and report are computed from (same meaning as in [`SolveReport`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Evaluation {
+    /// `||f||`.
+    pub force_norm: f64,
+    /// `||G f + w||`.
+    pub equilibrium_residual: f64,
+    /// Largest violation of the solver's friction model.
+    pub model_violation: f64,
+    /// Largest violation of the true Coulomb cone.
+    pub cone_violation: f64,
+}

@@ -1,17 +1,14 @@
-//! The public solver: owns the problem, both methods' state and the last solution.
+//! The public solver: owns the problem, the methods' state and the last solution, and turns
+//! every method's outcome into a checked report.
 
 use crate::domain::check_contact_count;
 use crate::error::{Error, invalid};
 use crate::geometry::contact::{COMPONENTS, Contact};
-use crate::methods::active_set::{ActiveSet, Outcome};
+use crate::methods::Methods;
 use crate::methods::dual_gradient::DualGradient;
 use crate::problem::Problem;
-use crate::report::{SolveReport, Status};
-use crate::settings::{Method, Settings};
-
-/// Friction-model tolerance of the exact method's acceptance test, relative to `||f||`. The method
-/// itself stops at `1e-13`; this is the guarantee behind every [`Status::Optimal`].
-pub const EXACT_ACCEPTANCE: f64 = 1e-9;
+use crate::report::{Evaluation, SolveReport, Status};
+use crate::settings::Settings;
 
 /// Minimum-force grasp solver for a fixed number of contacts.
 ///
@@ -25,8 +22,7 @@ pub const EXACT_ACCEPTANCE: f64 = 1e-9;
 pub struct Solver {
     settings: Settings,
     problem: Problem,
-    exact: ActiveSet,
-    gradient: DualGradient,
+    methods: Methods,
     forces: Vec<f64>,
     /// `f_p` in the units of the inputs, for [`Solver::particular_forces`].
     particular: Vec<f64>,
@@ -43,8 +39,7 @@ impl Solver {
         Ok(Solver {
             settings: *settings,
             problem: Problem::new(n, settings),
-            exact: ActiveSet::new(cols),
-            gradient: DualGradient::new(n, settings.pyramid_faces as usize),
+            methods: Methods::new(n, settings),
             forces: vec![0.0; cols],
             particular: vec![0.0; cols],
             report: SolveReport::default(),
@@ -118,10 +113,7 @@ impl Solver {
     }
 
     fn geometry_changed(&mut self) {
-        self.exact.invalidate();
-        if self.settings.method == Method::DualGradient {
-            self.gradient.update(&self.problem);
-        }
+        self.methods.geometry_changed(&self.problem);
         self.held = Status::NotSolved;
     }
 
@@ -140,36 +132,21 @@ impl Solver {
 
     /// Forget the warm start: the next solve starts from `lambda = 0` (`f = f_p`).
     pub fn reset_warm_start(&mut self) {
-        self.exact.reset();
-        self.gradient.reset();
+        self.methods.reset();
     }
 
     /// Solves for the current wrench, warm-started from the previous solve.
     pub fn solve(&mut self) -> SolveReport {
-        let outcome = if !self.problem.wrench_in_range() {
-            self.problem.update_particular();
-            self.forces.copy_from_slice(self.problem.fp());
-            Outcome {
-                status: Status::Infeasible("the wrench is outside the range of the grasp matrix"),
-                iterations: 0,
-                kkt: 0.0,
-                active: 0,
-                scan: None,
-            }
-        } else {
-            match self.settings.method {
-                Method::Exact => self
-                    .exact
-                    .solve(&mut self.problem, &mut self.forces, self.settings.max_iterations),
-                Method::DualGradient => {
-                    self.gradient
-                        .solve(&mut self.problem, &mut self.forces, &self.settings, &mut self.exact)
-                }
-            }
-        };
+        let outcome = self.methods.solve(&mut self.problem, &mut self.forces, &self.settings);
         let a = self.problem.assess_with(&self.forces, outcome.scan.as_ref());
         let status = match outcome.status {
-            Status::Optimal if !self.problem.accepts(&a, self.model_tolerance(a.force_norm)) => Status::Numerical,
+            Status::Optimal
+                if !self
+                    .problem
+                    .accepts(&a, self.methods.model_tolerance(&self.settings, a.force_norm)) =>
+            {
+                Status::Numerical
+            }
             s => s,
         };
         self.held = match status {
@@ -194,16 +171,6 @@ impl Solver {
         self.report
     }
 
-    /// Largest friction-model violation a successful solve may leave, in force units. Exact:
-    /// [`EXACT_ACCEPTANCE`] `* ||f||`. Dual gradient: `eps / alpha`, which the paper's stop test
-    /// implies (a violated row `j` moves its multiplier by `alpha * violation_j <= ||lambda' - lambda||`).
-    fn model_tolerance(&self, force_norm: f64) -> f64 {
-        match self.settings.method {
-            Method::Exact => EXACT_ACCEPTANCE * force_norm,
-            Method::DualGradient => self.settings.tolerance / self.gradient.step(&self.settings),
-        }
-    }
-
     /// Quality figures of any forces (`3n` local components) against this grasp, wrench and
     /// friction model: for checking forces computed elsewhere.
     pub fn evaluate(&self, forces: &[f64]) -> Result<Evaluation, Error> {
@@ -215,12 +182,12 @@ impl Solver {
             ));
         }
         let scale = self.problem.scale();
-        let a = if scale == 1.0 {
-            self.problem.assess(forces)
-        } else {
-            self.problem
-                .assess(&forces.iter().map(|x| x * scale).collect::<Vec<_>>())
-        };
+        if scale == 1.0 {
+            return Ok(self.problem.assess(forces));
+        }
+        let a = self
+            .problem
+            .assess(&forces.iter().map(|x| x * scale).collect::<Vec<_>>());
         Ok(Evaluation {
             force_norm: a.force_norm / scale,
             equilibrium_residual: a.equilibrium_residual / scale,
@@ -286,28 +253,16 @@ impl Solver {
     /// `N^T`: the orthonormal null-space basis of `G` as a `d x 3n` column-major matrix
     /// (leading dimension `d = 3n - rank`), returned with `d`.
     pub fn null_space_transpose(&self) -> (&[f64], usize) {
-        (self.problem.nt(), self.problem.null_dim())
+        (self.problem.null_basis_transpose(), self.problem.null_dim())
     }
 
-    /// The dual gradient's step for this grasp (given or automatic), and `||R||_2^2`.
+    /// The dual gradient's step for this grasp (given or automatic), and `||R||_2^2`, whatever
+    /// the solver's method (computed here: this allocates).
     pub fn dual_gradient_step(&self) -> (f64, f64) {
-        let mut g = self.gradient.clone();
+        let mut g = DualGradient::new(self.num_contacts(), self.settings.pyramid_faces as usize);
         g.update(&self.problem);
         (g.step(&self.settings), g.norm_r2())
     }
-}
-
-/// Figures of forces checked by [`Solver::evaluate`] (same meaning as in [`SolveReport`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Evaluation {
-    /// `||f||`.
-    pub force_norm: f64,
-    /// `||G f + w||`.
-    pub equilibrium_residual: f64,
-    /// Largest violation of the solver's friction model.
-    pub model_violation: f64,
-    /// Largest violation of the true Coulomb cone.
-    pub cone_violation: f64,
 }
 
 /// `BufferTooSmall` unless `given >= needed`.

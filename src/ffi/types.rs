@@ -3,9 +3,10 @@
 use super::Message;
 use crate::error::{Error, invalid};
 use crate::geometry::contact::Contact;
+use crate::report::Evaluation;
 use crate::report::{SolveReport, Status};
 use crate::settings::{FrictionModel, Method, Settings};
-use crate::solver::{Evaluation, Solver};
+use crate::solver::Solver;
 
 /// Status of every fallible call. A 32-bit unsigned value; the numbers are stable and part of
 /// the ABI. Functions return it; report fields and `gf_status_string` take it as `uint32_t`.

@@ -12,13 +12,12 @@
 //! needed: the method works on the forces themselves, where the most violated constraint is
 //! found in O(1) per contact.
 
+use super::kkt::Kkt;
+use super::outcome::Outcome;
+use super::warm_map::{Factors, WarmMap};
 use crate::linalg::{
-    axpy, column, givens, max, norm, reciprocal_diagonal, rotate, solve_upper, solve_upper_transposed, transposed_norm,
-    two_columns,
+    axpy, column, givens, norm, reciprocal_diagonal, rotate, solve_upper, solve_upper_transposed, two_columns,
 };
-use crate::methods::cone_dual::ConeDual;
-use crate::methods::cone_polish::ConePolish;
-use crate::methods::warm_map::{Factors, WarmMap};
 use crate::problem::{Constraint, Problem, Scan, Worst, local, local_mut};
 use crate::report::Status;
 
@@ -26,70 +25,22 @@ use crate::report::Status;
 /// unit row norm): round-off level for pyramids.
 const TERMINATION: f64 = 1e-13;
 
-/// The same for the exact cone, whose tangent planes converge on the optimum: a violation `v`
-/// leaves neighbouring planes `sqrt(8 v / mu)` apart in angle, so this keeps the active normals
-/// well conditioned (`~1e5`) while staying far below the acceptance tolerance.
-pub(crate) const CONE_TERMINATION: f64 = 1e-12;
-
-/// Below this violation (relative to `||f||`) the cutting planes have found which contacts sit on
-/// their cones, and the Newton polish takes over. Measured (instruction counts,
-/// random grasps of 3 to 10 contacts): 1e-3 beats 1e-2 (wrong active sets) and 1e-4 (more planes).
-const CONE_HANDOFF: f64 = 1e-3;
-
-/// A failed polish (a start outside Newton's region, or the wrong contacts on their cones) is
-/// tried again once the planes have cut the violation by this factor, at most this many times.
-const POLISH_RETRY: f64 = 1e-1;
-const POLISH_ATTEMPTS: u32 = 5;
-
 /// A constraint whose normal has less than this fraction of its length outside the span of the
 /// active normals counts as linearly dependent on them.
 const DEPENDENT: f64 = 1e-12;
 
-/// What a method returns besides the forces.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Outcome {
-    pub status: Status,
-    pub iterations: u32,
-    /// Stationarity and complementarity part of the KKT residual (the paper's scaling).
-    pub kkt: f64,
-    pub active: u32,
-    /// A scan of the final forces, when the method made one (saves the report a second pass).
-    pub scan: Option<Scan>,
-}
-
-impl Outcome {
-    fn with_scan(self, scan: Scan) -> Self {
-        Outcome {
-            scan: Some(scan),
-            ..self
-        }
-    }
-}
-
-/// What the exact cone's Newton methods (the dual method, the cutting planes' polish) report
-/// when they reach a verified optimum.
-pub(crate) struct Converged {
-    pub steps: u32,
-    /// KKT residual in the paper's scaling, measured at the final forces.
-    pub kkt: f64,
-    pub active: u32,
-    /// The scan of the final forces that verified them.
+/// The iterate between two steps of [`ActiveSet::run`], for its caller's look.
+pub(crate) struct Iterate<'a> {
+    /// The active constraints and their multipliers (scaling of `1/2 ||h||^2`).
+    pub active: &'a [Constraint],
+    pub multipliers: &'a [f64],
+    /// The forces, which the caller may replace when it ends the solve.
+    pub forces: &'a mut [f64],
+    /// Their scan: the most violated constraint, violations, `||f||`.
     pub scan: Scan,
 }
 
-impl Converged {
-    /// The outcome, after `earlier` iterations of other methods.
-    fn outcome(self, earlier: u32) -> Outcome {
-        Outcome {
-            status: Status::Optimal,
-            iterations: earlier + self.steps,
-            kkt: self.kkt,
-            active: self.active,
-            scan: Some(self.scan),
-        }
-    }
-}
-
+/// How adding one constraint ended.
 enum Step {
     Added,
     Infeasible,
@@ -116,9 +67,6 @@ pub(crate) struct ActiveSet {
     zf: Vec<f64>,
     dir: Vec<f64>,
     g: Vec<f64>,
-    newton: ConePolish,
-    /// The exact cone's first attempt, before any cutting plane.
-    dual: ConeDual,
     /// The warm start for an active set that stays put.
     map: WarmMap,
     factored: bool,
@@ -140,8 +88,6 @@ impl ActiveSet {
             zf: vec![0.0; cols],
             dir: vec![0.0; cols],
             g: vec![0.0; cols],
-            newton: ConePolish::new(cols),
-            dual: ConeDual::new(cols),
             map: WarmMap::new(cols),
             factored: false,
             scale: 1.0,
@@ -153,7 +99,6 @@ impl ActiveSet {
         self.active.clear();
         self.u.clear();
         self.factored = false;
-        self.dual.reset();
     }
 
     /// The geometry changed: keep the active constraints' labels, refactor before the next solve.
@@ -161,68 +106,71 @@ impl ActiveSet {
         self.factored = false;
     }
 
-    /// Solves from the warm start; `f_p` is computed only if the start needs it (an active set
-    /// that stays put starts from its map of the wrench instead).
+    /// Solves the pyramid problem from the warm start.
     pub(crate) fn solve(&mut self, p: &mut Problem, f: &mut [f64], max_iterations: u32) -> Outcome {
-        let cone = p.friction.is_cone();
         let mut iterations = 0;
-        if cone {
-            p.update_particular();
-            match self.dual.solve(p, max_iterations) {
-                Ok(done) => {
-                    f.copy_from_slice(self.dual.forces());
-                    return done.outcome(0);
-                }
-                Err(spent) => iterations = spent,
-            }
-        }
+        self.start(p, f, &mut iterations, max_iterations);
+        self.run(p, f, TERMINATION, &mut iterations, max_iterations, |_, _| None)
+    }
+
+    /// Sets `f` to the warm start's optimum on its active set (refactored first if the grasp,
+    /// the limits or the scale changed); `f_p` is computed only if the start needs it (an
+    /// active set that stays put starts from its map of the wrench instead).
+    pub(crate) fn start(&mut self, p: &mut Problem, f: &mut [f64], iterations: &mut u32, max_iterations: u32) {
         // The limits' right-hand sides of the active rows are kept at the scale they were added at.
         if !self.factored || self.d != p.null_dim() || self.scale != p.scale() {
             self.refactor(p);
         }
         if !self.start_from_map(p, f) {
             p.update_particular();
-            self.warm_start(p, f, &mut iterations, max_iterations);
+            self.warm_start(p, f, iterations, max_iterations);
         }
-        let p = &*p;
-        let termination = if cone { CONE_TERMINATION } else { TERMINATION };
-        let (mut handoff, mut attempts) = (CONE_HANDOFF, if cone { POLISH_ATTEMPTS } else { 0 });
+    }
+
+    /// Adds the most violated constraint until none is violated by more than `termination`
+    /// `* ||f||`, from the iterate [`ActiveSet::start`] left in `f`. Before each step `look`
+    /// sees the iterate and may end the solve with an outcome of its own (counting what it
+    /// spent in `iterations`); the active set stays as it is either way.
+    pub(crate) fn run(
+        &mut self,
+        p: &Problem,
+        f: &mut [f64],
+        termination: f64,
+        iterations: &mut u32,
+        max_iterations: u32,
+        mut look: impl FnMut(Iterate<'_>, &mut u32) -> Option<Outcome>,
+    ) -> Outcome {
         loop {
             let scan = p.scan(f);
             let (worst, size) = (scan.worst, scan.force_norm);
             if worst.value <= termination * size {
-                return self.finish(f, Status::Optimal, iterations).with_scan(scan);
+                return self.finish(f, Status::Optimal, *iterations).with_scan(scan);
             }
             if !size.is_finite() {
                 // The arithmetic broke down; the next solve starts from scratch.
-                let outcome = self.finish(f, Status::Numerical, iterations);
+                let outcome = self.finish(f, Status::Numerical, *iterations);
                 self.reset();
                 return outcome;
             }
-            if attempts > 0 && worst.value <= handoff * size {
-                attempts -= 1;
-                let budget = max_iterations.saturating_sub(iterations);
-                match self.newton.polish(p, &self.active, &self.u, f, budget) {
-                    Ok(done) => {
-                        f.copy_from_slice(&self.newton.f);
-                        return done.outcome(iterations);
-                    }
-                    Err(spent) => {
-                        iterations += spent;
-                        handoff = worst.value / size * POLISH_RETRY;
-                    }
-                }
+            let iterate = Iterate {
+                active: &self.active,
+                multipliers: &self.u,
+                forces: &mut *f,
+                scan,
+            };
+            if let Some(outcome) = look(iterate, iterations) {
+                return outcome;
             }
-            if iterations >= max_iterations {
-                return self.finish(f, Status::MaxIterations, iterations).with_scan(scan);
+            if *iterations >= max_iterations {
+                return self.finish(f, Status::MaxIterations, *iterations).with_scan(scan);
             }
-            match self.add(p, f, worst, &mut iterations, max_iterations) {
+            match self.add(p, f, worst, iterations, max_iterations) {
                 Step::Added => {}
                 Step::Infeasible => {
                     let why = "no forces of the friction model balance the wrench (Farkas certificate)";
-                    return self.finish(f, Status::Infeasible(why), iterations);
+                    return self.finish(f, Status::Infeasible(why), *iterations);
                 }
-                Step::IterationLimit => return self.finish(f, Status::MaxIterations, iterations),
+                Step::IterationLimit => return self.finish(f, Status::MaxIterations, *iterations),
             }
         }
     }
@@ -300,7 +248,7 @@ impl ActiveSet {
         self.d = d;
         self.scale = p.scale();
         self.map.invalidate();
-        self.b[..cols * d].copy_from_slice(p.n());
+        self.b[..cols * d].copy_from_slice(p.null_basis());
         let mut keep = 0;
         for j in 0..self.active.len() {
             let (i, kind) = (self.active[j].contact, self.active[j].kind);
@@ -428,23 +376,21 @@ impl ActiveSet {
     // Inlined for the same reason as `WarmMap::start`: it ends every solve.
     #[inline(always)]
     fn finish(&mut self, f: &[f64], status: Status, iterations: u32) -> Outcome {
-        // Stationarity h - sum u_j c_j = N^T (f - f_p + sum u_j a_j), in the paper's scaling x2,
-        // where N^T f_p = 0 (f_p lies in the row space of G; a start from the map has no f_p).
+        // Stationarity in force space, g = f + sum u_j a_j, measured as ||N^T g|| since
+        // N^T f_p = 0 (f_p lies in the row space of G; a start from the map has no f_p).
+        let mut kkt = Kkt::half();
         self.g.copy_from_slice(f);
-        let (mut complementarity, mut dual, mut positive) = (0.0f64, 0.0f64, 0);
         for (c, &u) in self.active.iter().zip(&self.u) {
             axpy(u, &c.a, local_mut(&mut self.g, c.contact));
-            complementarity = max(complementarity, (u * c.value(f)).abs());
-            dual = max(dual, -u);
-            positive += u32::from(u > 0.0);
+            kkt.row(u, c.value(f));
         }
-        // Measured through B^T = Q^T N^T: the same 2-norm, one contiguous dot product per column.
-        let stationarity = 2.0 * transposed_norm(&self.b, self.d, &self.g);
+        // Measured through B = N Q: the same 2-norm, one contiguous dot product per column.
+        let (kkt, active) = kkt.residual(&self.b, self.d, &self.g);
         Outcome {
             status,
             iterations,
-            kkt: stationarity.max(2.0 * complementarity).max(2.0 * dual),
-            active: positive,
+            kkt,
+            active,
             scan: None,
         }
     }

@@ -29,9 +29,10 @@
 //! grasps) the cutting-plane active-set method takes over from scratch and settles the case with
 //! its Farkas certificate.
 
+use super::kkt::Kkt;
+use super::outcome::Optimum;
 use crate::friction::{FrictionSet, Kind, Piece, project_onto_cone};
-use crate::linalg::{add_outer6, axpy6, dot3, dot6, ldl, ldl_solve, transposed_norm};
-use crate::methods::active_set::Converged;
+use crate::linalg::{add_outer6, axpy6, dot3, dot6, ldl, ldl_solve};
 use crate::problem::{Problem, contact_columns, local_mut};
 
 /// Newton steps at most; from `f_p` the paper's Examples 1 and 2 need 4 and 8, 537 feasible
@@ -205,7 +206,7 @@ impl ConeDual {
     /// Solves in at most `budget` Newton steps, from the last solve's multipliers when there are
     /// any. `Ok` only when converged (forces in [`ConeDual::forces`]), else `Err` with the steps
     /// spent.
-    pub(crate) fn solve(&mut self, p: &Problem, budget: u32) -> Result<Converged, u32> {
+    pub(crate) fn solve(&mut self, p: &Problem, budget: u32) -> Result<Optimum, u32> {
         let (columns, gram) = p.range_rows();
         self.target = [0.0; 6];
         for (col, &fc) in columns.iter().zip(p.fp()) {
@@ -400,7 +401,13 @@ impl ConeDual {
                 1.0
             };
         }
-        for (i, ((lim, piece), plane)) in p.limits.iter().zip(&self.pieces).zip(&mut self.planes).enumerate() {
+        for (i, ((lim, piece), plane)) in p
+            .friction_sets()
+            .iter()
+            .zip(&self.pieces)
+            .zip(&mut self.planes)
+            .enumerate()
+        {
             *plane = lose_curvature(piece, lim, contact_columns(columns, i), &mut m);
         }
         m
@@ -423,7 +430,7 @@ impl ConeDual {
         };
         let mut squares = 0.0;
         let contacts = columns.as_chunks::<3>().0.iter().zip(f.as_chunks_mut::<3>().0);
-        for (((g, fi), piece), lim) in contacts.zip(pieces.iter_mut()).zip(&p.limits) {
+        for (((g, fi), piece), lim) in contacts.zip(pieces.iter_mut()).zip(p.friction_sets()) {
             let v = [dot6(&g[0], &z), dot6(&g[1], &z), dot6(&g[2], &z)];
             let (x, pc) = project_onto_cone(lim, &v);
             for k in 0..3 {
@@ -442,44 +449,37 @@ impl ConeDual {
         point
     }
 
-    /// The KKT residual of the final forces, measured, not assumed: stationarity
-    /// `2 ||N^T (f + sum_j lambda_j a_j)||` with each contact's multipliers from its piece, their
-    /// complementarity and sign.
-    fn converged(&mut self, p: &Problem, steps: u32) -> Converged {
+    /// The KKT residual of the final forces, measured, not assumed ([`super::kkt`]), with each
+    /// contact's multipliers (of `1/2 ||f||^2`) from its piece.
+    fn converged(&mut self, p: &Problem, steps: u32) -> Optimum {
         let g = &mut self.trial_f;
         g.copy_from_slice(&self.f);
-        let (mut complementarity, mut dual, mut active) = (0.0f64, 0.0f64, 0);
+        let mut kkt = Kkt::half();
         for (i, piece) in self.pieces.iter().enumerate() {
-            let mut row = |kind: Kind, lambda: f64| {
+            let (rows, count) = piece.rows();
+            for &(kind, lambda) in &rows[..count] {
                 let (a, _) = p.row(i, kind);
                 let gi = local_mut(g, i);
                 for k in 0..3 {
                     gi[k] += lambda * a[k];
                 }
-                complementarity = complementarity.max((lambda * p.value(i, kind, &self.f)).abs());
-                dual = dual.max(-lambda);
-                active += u32::from(lambda > 0.0);
-            };
-            let (rows, count) = piece.rows();
-            rows[..count].iter().for_each(|&(kind, lambda)| row(kind, lambda));
+                kkt.row(lambda, p.value(i, kind, &self.f));
+            }
             if let Piece::Apex { v } = *piece {
                 // Multipliers of `f_i = 0`: `v` itself, which must lie in the polar cone.
                 let gi = local_mut(g, i);
                 for k in 0..3 {
                     gi[k] += v[k];
                 }
-                let mu = p.limits[i].mu;
-                dual = dual.max(mu * (v[1] * v[1] + v[2] * v[2]).sqrt() + v[0]);
-                active += u32::from(v != [0.0; 3]);
+                kkt.apex(v, p.friction_set(i).mu, [0.0; 3]);
             }
         }
-        let stationarity = transposed_norm(p.n(), p.null_dim(), g);
-        let scan = p.scan(&self.f);
-        Converged {
+        let (kkt, active) = kkt.residual(p.null_basis(), p.null_dim(), g);
+        Optimum {
             steps,
-            kkt: 2.0 * stationarity.max(complementarity).max(dual),
+            kkt,
             active,
-            scan,
+            scan: p.scan(&self.f),
         }
     }
 }

@@ -16,18 +16,14 @@
 //! in the reduction's basis, `V^T D G`, whose Gram matrix is diagonal, so contacts without rows
 //! add nothing to that system: a step costs `O(n)`, whatever the grasp's size.
 
+use super::kkt::Kkt;
+use super::outcome::Optimum;
 use crate::friction::Kind;
 use crate::linalg::{add_outer6, axpy6, dot3, dot6, ldl, ldl_forward, ldl_solve, norm};
-use crate::methods::active_set::Converged;
 use crate::problem::{Constraint, Problem, contact_columns, local};
 
 /// At most this many Newton steps; from a good start it needs three or four.
 const MAX_STEPS: u32 = 8;
-
-/// Newton stops when the KKT residual is below this fraction of `||f||`: the cutting planes'
-/// own termination level, so both paths end equally close to the cone. (One more quadratic
-/// step from there would only reach round-off.)
-const CONVERGED: f64 = crate::methods::active_set::CONE_TERMINATION;
 
 /// A multiplier above `-NEGATIVE * ||f||` counts as non-negative (round-off).
 const NEGATIVE: f64 = 1e-12;
@@ -121,7 +117,7 @@ impl ContactRows {
                     }
                     let inv = 1.0 / rho;
                     let (c, s) = (fi[1] * inv, fi[2] * inv);
-                    let mu = p.limits[self.contact].mu;
+                    let mu = p.friction_set(self.contact).mu;
                     (self.perp, self.rho) = ([0.0, -s, c], rho);
                     ([-mu, c, s], rho - mu * fi[0])
                 }
@@ -266,6 +262,14 @@ impl ContactRows {
     }
 }
 
+/// When the polish stops: after `max_steps` Newton steps, or at a KKT residual below
+/// `termination * ||f||`.
+#[derive(Clone, Copy, Debug)]
+struct Stop {
+    max_steps: u32,
+    termination: f64,
+}
+
 /// Buffers of the polish, sized once for `n` contacts.
 #[derive(Clone, Debug)]
 pub(crate) struct ConePolish {
@@ -275,7 +279,7 @@ pub(crate) struct ConePolish {
     /// The equilibrium rows' values `V^T D G f` at the start; steps keep them.
     balance: [f64; 6],
     /// The polished forces, valid after a successful polish.
-    pub(crate) f: Vec<f64>,
+    f: Vec<f64>,
     next: Vec<f64>,
     /// Sizes of the stationarity terms, per component.
     terms: Vec<f64>,
@@ -294,8 +298,10 @@ impl ConePolish {
     }
 
     /// Polishes the forces `f` of the active-set method, whose active constraints and
-    /// multipliers are `active`, `u`, in at most `budget` steps. `Ok` only for a verified
-    /// optimum, then held in `self.f`; else `Err` with the steps spent.
+    /// multipliers are `active`, `u`, in at most `budget` steps, until the KKT residual is below
+    /// `termination * ||f||` (one more quadratic step from the planes' own level would only reach
+    /// round-off). `Ok` only for a verified optimum, then held in [`ConePolish::forces`]; else
+    /// `Err` with the steps spent.
     pub(crate) fn polish(
         &mut self,
         p: &Problem,
@@ -303,10 +309,19 @@ impl ConePolish {
         u: &[f64],
         f: &[f64],
         budget: u32,
-    ) -> Result<Converged, u32> {
+        termination: f64,
+    ) -> Result<Optimum, u32> {
         let mut steps = 0;
-        self.iterate(p, active, u, f, budget.min(MAX_STEPS), &mut steps)
-            .ok_or(steps)
+        let stop = Stop {
+            max_steps: budget.min(MAX_STEPS),
+            termination,
+        };
+        self.iterate(p, active, u, f, stop, &mut steps).ok_or(steps)
+    }
+
+    /// The forces of the last successful polish.
+    pub(crate) fn forces(&self) -> &[f64] {
+        &self.f
     }
 
     fn iterate(
@@ -315,9 +330,9 @@ impl ConePolish {
         active: &[Constraint],
         u: &[f64],
         f: &[f64],
-        max_steps: u32,
+        Stop { max_steps, termination }: Stop,
         steps: &mut u32,
-    ) -> Option<Converged> {
+    ) -> Option<Optimum> {
         self.gather(active, u, f)?;
         self.f.copy_from_slice(f);
         let (columns, _) = p.range_rows();
@@ -338,8 +353,8 @@ impl ConePolish {
                 self.step(p, false)?;
             }
             let (stationarity, size) = self.stationarity(p);
-            if worst <= CONVERGED * scale && stationarity <= CONVERGED * size {
-                return self.verify(p, *steps, worst.max(stationarity), scale);
+            if worst <= termination * scale && stationarity <= termination * size {
+                return self.verify(p, *steps, termination, scale);
             }
             // Quadratic convergence shrinks the residual at every step once it has set in; a
             // residual that grows after the first step means the start was outside that region.
@@ -453,30 +468,46 @@ impl ConePolish {
         Some(())
     }
 
-    /// Accepts a converged point only if it is a KKT point of the whole problem.
-    fn verify(&self, p: &Problem, steps: u32, residual: f64, scale: f64) -> Option<Converged> {
+    /// Accepts a converged point only if it is a KKT point of the whole problem: multipliers of
+    /// the right sign and every contact within `termination * scale` of its set. Its KKT residual
+    /// is then measured in the reduced problem, with the rows' multipliers and values.
+    fn verify(&mut self, p: &Problem, steps: u32, termination: f64, scale: f64) -> Option<Optimum> {
         let slack = NEGATIVE * scale;
         if !self
             .locals
             .iter()
-            .all(|l| l.dual_feasible(p.limits[l.contact].mu, slack))
+            .all(|l| l.dual_feasible(p.friction_set(l.contact).mu, slack))
         {
             return None;
         }
         let scan = p.scan(&self.f);
-        if scan.model_violation > crate::methods::active_set::CONE_TERMINATION * scale {
+        if scan.model_violation > termination * scale {
             return None;
         }
-        let rows = || {
-            self.locals
-                .iter()
-                .flat_map(|l| (0..l.rows).map(move |r| (l.lambda[r], l.value[r])))
-        };
-        let complementarity = rows().map(|(l, v)| (l * v).abs()).fold(0.0, f64::max);
-        Some(Converged {
+        let mut kkt = Kkt::paper();
+        for (g, &fc) in self.next.iter_mut().zip(&self.f) {
+            *g = 2.0 * fc;
+        }
+        for l in &self.locals {
+            let (mut nu, mut values, mut apex) = ([0.0; 3], [0.0; 3], false);
+            for r in 0..l.rows {
+                match l.row[r] {
+                    Row::Apex(k) => (nu[k], values[k], apex) = (l.lambda[r], l.value[r], true),
+                    _ => kkt.row(l.lambda[r], l.value[r]),
+                }
+                for k in 0..3 {
+                    self.next[3 * l.contact + k] += l.lambda[r] * l.a[r][k];
+                }
+            }
+            if apex {
+                kkt.apex(nu, p.friction_set(l.contact).mu, values);
+            }
+        }
+        let (kkt, active) = kkt.residual(p.null_basis(), p.null_dim(), &self.next);
+        Some(Optimum {
             steps,
-            kkt: residual.max(complementarity),
-            active: rows().filter(|&(l, _)| l > 0.0).count() as u32,
+            kkt,
+            active,
             scan,
         })
     }

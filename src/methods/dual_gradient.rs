@@ -6,9 +6,10 @@
 //! `R = A N` is never formed: `R' lambda = N' (A' lambda)` and `R h + b = A f - rhs` are
 //! evaluated in force space, where `A` is block diagonal, so a step costs `O(n m + n d)`.
 
+use super::kkt::Kkt;
+use super::outcome::Outcome;
 use crate::friction::Kind;
-use crate::linalg::{axpy, max_symmetric_eigenvalue, norm};
-use crate::methods::active_set::{ActiveSet, Outcome};
+use crate::linalg::{axpy, max_symmetric_eigenvalue};
 use crate::problem::Problem;
 use crate::report::Status;
 use crate::settings::Settings;
@@ -28,7 +29,6 @@ pub(crate) struct DualGradient {
     g: Vec<f64>,
     h: Vec<f64>,
     gram: Vec<f64>,
-    scratch: Vec<f64>,
     norm_r2: f64,
 }
 
@@ -41,7 +41,6 @@ impl DualGradient {
             g: vec![0.0; cols],
             h: vec![0.0; cols],
             gram: vec![0.0; cols * cols],
-            scratch: vec![0.0; cols],
             norm_r2: 0.0,
         }
     }
@@ -54,10 +53,10 @@ impl DualGradient {
     /// grasp or the limits. Zeroes the multipliers of constraints that no longer exist.
     pub(crate) fn update(&mut self, p: &Problem) {
         let d = p.null_dim();
-        let nt = p.nt();
+        let nt = p.null_basis_transpose();
         self.gram[..d * d].fill(0.0);
-        for (i, lim) in p.limits.iter().enumerate() {
-            let m = p.friction.gram(lim);
+        for i in 0..p.num_contacts() {
+            let m = p.row_gram(i);
             for (r, mr) in m.iter().enumerate() {
                 for (c, &mrc) in mr.iter().enumerate() {
                     let (cr, cc) = (3 * i + r, 3 * i + c);
@@ -68,11 +67,12 @@ impl DualGradient {
                     }
                 }
             }
-            let base = i * self.per_contact + p.friction.faces();
-            if !lim.has_min() {
+            let base = i * self.per_contact + p.faces();
+            let set = p.friction_set(i);
+            if !set.has_min() {
                 self.lambda[base] = 0.0;
             }
-            if !lim.has_max() {
+            if !set.has_max() {
                 self.lambda[base + 1] = 0.0;
             }
         }
@@ -96,12 +96,12 @@ impl DualGradient {
 
     /// The constraints of contact `i` with their multiplier slots.
     fn rows(&self, p: &Problem, i: usize) -> impl Iterator<Item = (usize, Kind)> + use<> {
-        let (m, base) = (p.friction.faces(), i * self.per_contact);
-        let lim = p.limits[i];
+        let (m, base) = (p.faces(), i * self.per_contact);
+        let set = *p.friction_set(i);
         (0..m)
             .map(move |k| (base + k, Kind::Face(k as u32)))
-            .chain(lim.has_min().then_some((base + m, Kind::MinNormal)))
-            .chain(lim.has_max().then_some((base + m + 1, Kind::MaxNormal)))
+            .chain(set.has_min().then_some((base + m, Kind::MinNormal)))
+            .chain(set.has_max().then_some((base + m + 1, Kind::MaxNormal)))
     }
 
     /// `f = f_p + N h` with `h = -1/2 N^T A^T lambda`.
@@ -133,12 +133,14 @@ impl DualGradient {
         delta2.sqrt()
     }
 
+    /// Solves from the warm start. When the multipliers' steps stop shrinking, `certify` is asked
+    /// once whether the wrench is infeasible (the reason if so).
     pub(crate) fn solve(
         &mut self,
         p: &mut Problem,
         f: &mut [f64],
         settings: &Settings,
-        exact: &mut ActiveSet,
+        mut certify: impl FnMut(&mut Problem) -> Option<&'static str>,
     ) -> Outcome {
         p.update_particular();
         let alpha = self.step(settings);
@@ -168,11 +170,10 @@ impl DualGradient {
                     break Status::Diverged;
                 }
                 // A multiplier step that stops shrinking is the signature of an unbounded dual
-                // (an infeasible wrench): confirm once with the exact method's certificate.
+                // (an infeasible wrench): confirm once with a certificate.
                 if !settling && !feasibility_checked {
                     feasibility_checked = true;
-                    let check = exact.solve(p, &mut self.scratch, settings.max_iterations);
-                    if let Status::Infeasible(why) = check.status {
+                    if let Some(why) = certify(p) {
                         break Status::Infeasible(why);
                     }
                 }
@@ -183,31 +184,26 @@ impl DualGradient {
     }
 
     fn finish(&mut self, p: &Problem, f: &[f64], status: Status, iterations: u32) -> Outcome {
-        // Stationarity 2h + R^T lambda, with h read back from f.
-        let mut complementarity = 0.0f64;
-        let mut active = 0;
-        self.g.fill(0.0);
-        let fp = p.fp();
+        // The multipliers are the paper's: g = 2f + A^T lambda as it is.
+        let mut kkt = Kkt::paper();
+        for (gc, &fc) in self.g.iter_mut().zip(f) {
+            *gc = 2.0 * fc;
+        }
         for i in 0..p.num_contacts() {
-            for c in 3 * i..3 * i + 3 {
-                self.g[c] = 2.0 * (f[c] - fp[c]);
-            }
             for (j, kind) in self.rows(p, i) {
                 let l = self.lambda[j];
                 if l > 0.0 {
-                    active += 1;
                     let (a, _) = p.row(i, kind);
                     axpy(l, &a, &mut self.g[3 * i..3 * i + 3]);
-                    complementarity = complementarity.max((l * p.value(i, kind, f)).abs());
+                    kkt.row(l, p.value(i, kind, f));
                 }
             }
         }
-        p.project(&self.g, &mut self.h);
-        let stationarity = norm(&self.h[..p.null_dim()]);
+        let (kkt, active) = kkt.residual(p.null_basis(), p.null_dim(), &self.g);
         Outcome {
             status,
             iterations,
-            kkt: stationarity.max(complementarity),
+            kkt,
             active,
             scan: None,
         }

@@ -1,7 +1,119 @@
-//! The solution methods of the reduced problem.
+//! The solution methods, and the one place that decides which of them run for a solver's
+//! settings and in what order ([`Methods`]). Each method works on the [`Problem`] and hands back
+//! an [`Outcome`]; the KKT residual they report has one convention ([`kkt`]).
 
 pub(crate) mod active_set;
 pub(crate) mod cone_dual;
 pub(crate) mod cone_polish;
 pub(crate) mod dual_gradient;
+pub(crate) mod exact_cone;
+pub(crate) mod kkt;
+pub(crate) mod outcome;
 pub(crate) mod warm_map;
+
+pub(crate) use outcome::Outcome;
+
+use crate::problem::Problem;
+use crate::report::Status;
+use crate::settings::{FrictionModel, Method, Settings};
+use active_set::ActiveSet;
+use dual_gradient::DualGradient;
+use exact_cone::ExactCone;
+
+/// Friction-model tolerance of the exact methods' acceptance test, relative to `||f||`. The
+/// methods themselves stop at `1e-13` (pyramids) and `1e-12` (the cone); this is the guarantee
+/// behind every [`Status::Optimal`].
+pub const EXACT_ACCEPTANCE: f64 = 1e-9;
+
+/// The methods a solver runs, chosen once from its settings, with their state (kept between
+/// solves for warm starts).
+#[derive(Clone, Debug)]
+pub(crate) enum Methods {
+    /// Pyramids, method exact: the dual active-set method.
+    ActiveSet(ActiveSet),
+    /// The exact cone: its dual Newton method, then cutting planes with a Newton polish (boxed:
+    /// its fixed-size state is the largest).
+    ExactCone(Box<ExactCone>),
+    /// The paper's dual gradient, with an active-set method of its own that only certifies
+    /// infeasibility, always from a cold start (so the check depends on nothing but the problem).
+    DualGradient {
+        gradient: DualGradient,
+        certificate: ActiveSet,
+        /// The certificate's forces, which the gradient's solve does not use.
+        scratch: Vec<f64>,
+    },
+}
+
+impl Methods {
+    /// The methods for `n` contacts and these (validated) settings, all their buffers allocated.
+    pub(crate) fn new(n: usize, settings: &Settings) -> Self {
+        let cols = 3 * n;
+        match (settings.method, settings.friction_model) {
+            (Method::DualGradient, _) => Methods::DualGradient {
+                gradient: DualGradient::new(n, settings.pyramid_faces as usize),
+                certificate: ActiveSet::new(cols),
+                scratch: vec![0.0; cols],
+            },
+            (Method::Exact, FrictionModel::ExactCone) => Methods::ExactCone(Box::new(ExactCone::new(cols))),
+            (Method::Exact, _) => Methods::ActiveSet(ActiveSet::new(cols)),
+        }
+    }
+
+    /// The grasp or the limits changed: keep the warm starts' labels, refactor before the next
+    /// solve (and the dual gradient's step follows the new grasp).
+    pub(crate) fn geometry_changed(&mut self, p: &Problem) {
+        match self {
+            Methods::ActiveSet(a) => a.invalidate(),
+            Methods::ExactCone(c) => c.invalidate(),
+            Methods::DualGradient { gradient, .. } => gradient.update(p),
+        }
+    }
+
+    /// Forget the warm starts: the next solve starts from `lambda = 0` (`f = f_p`).
+    pub(crate) fn reset(&mut self) {
+        match self {
+            Methods::ActiveSet(a) => a.reset(),
+            Methods::ExactCone(c) => c.reset(),
+            Methods::DualGradient { gradient, .. } => gradient.reset(),
+        }
+    }
+
+    /// Solves for the problem's wrench into `f`. A wrench outside the range of the grasp matrix
+    /// is infeasible before any method runs (its forces are `f_p`).
+    pub(crate) fn solve(&mut self, p: &mut Problem, f: &mut [f64], settings: &Settings) -> Outcome {
+        if !p.wrench_in_range() {
+            p.update_particular();
+            f.copy_from_slice(p.fp());
+            return Outcome::verdict(Status::Infeasible(
+                "the wrench is outside the range of the grasp matrix",
+            ));
+        }
+        let limit = settings.max_iterations;
+        match self {
+            Methods::ActiveSet(a) => a.solve(p, f, limit),
+            Methods::ExactCone(c) => c.solve(p, f, limit),
+            Methods::DualGradient {
+                gradient,
+                certificate,
+                scratch,
+            } => gradient.solve(p, f, settings, |p| {
+                certificate.reset();
+                match certificate.solve(p, scratch, limit).status {
+                    Status::Infeasible(why) => Some(why),
+                    _ => None,
+                }
+            }),
+        }
+    }
+
+    /// Largest friction-model violation a successful solve may leave, in force units: exact
+    /// methods [`EXACT_ACCEPTANCE`] `* ||f||`; the dual gradient `eps / alpha`, which the paper's
+    /// stop test implies (a violated row `j` moves its multiplier by
+    /// `alpha * violation_j <= ||lambda' - lambda||`).
+    pub(crate) fn model_tolerance(&self, settings: &Settings, force_norm: f64) -> f64 {
+        match self {
+            Methods::DualGradient { gradient, .. } => settings.tolerance / gradient.step(settings),
+            _ => EXACT_ACCEPTANCE * force_norm,
+        }
+    }
+}

@@ -1,0 +1,69 @@
+//! The KKT residual every method reports, in one convention: the paper's reduced problem
+//! `min ||h||^2  s.t.  R h + b <= 0` with its multipliers `lambda` (the scaling of
+//! `GfReport.kkt_residual`). Its parts are stationarity `||2h + R^T lambda||`, which is
+//! `||N^T (2f + A^T lambda)||` in force space (`N^T f_p = 0`) and does not depend on which
+//! orthonormal basis of the null space measures it; complementarity `max |lambda_j (R h + b)_j|`;
+//! and the dual sign `max (-lambda_j)^+`. Primal feasibility, `max (R h + b)_j^+`, is the
+//! model violation, which the solver adds. Methods whose multipliers belong to
+//! `1/2 ||f||^2` pass them as they are, and the residual is scaled once, at the end.
+
+use crate::linalg::{max, transposed_norm};
+
+/// The complementarity and dual-sign parts, accumulated one constraint at a time.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Kkt {
+    /// What turns the method's multipliers into the paper's: 1, or 2 for `1/2 ||f||^2`.
+    scale: f64,
+    complementarity: f64,
+    dual: f64,
+    active: u32,
+}
+
+impl Kkt {
+    /// For multipliers of the paper's objective `||f||^2`.
+    pub(crate) fn paper() -> Self {
+        Kkt::with_scale(1.0)
+    }
+
+    /// For multipliers of `1/2 ||f||^2`, half the paper's.
+    pub(crate) fn half() -> Self {
+        Kkt::with_scale(2.0)
+    }
+
+    fn with_scale(scale: f64) -> Self {
+        Kkt {
+            scale,
+            complementarity: 0.0,
+            dual: 0.0,
+            active: 0,
+        }
+    }
+
+    /// One constraint: its multiplier `lambda` and value `a . f_i - rhs`.
+    #[inline(always)]
+    pub(crate) fn row(&mut self, lambda: f64, value: f64) {
+        self.complementarity = max(self.complementarity, (lambda * value).abs());
+        self.dual = max(self.dual, -lambda);
+        self.active += u32::from(lambda > 0.0);
+    }
+
+    /// A contact held at its cone's apex (`f_i = 0`) with the multipliers `nu` of its three
+    /// components, which must lie in the polar of its cone of friction
+    /// coefficient `mu`: `mu ||nu_t|| + nu_n <= 0`; `values` are the components' values.
+    pub(crate) fn apex(&mut self, nu: [f64; 3], mu: f64, values: [f64; 3]) {
+        for (l, v) in nu.iter().zip(values) {
+            self.complementarity = max(self.complementarity, (l * v).abs());
+        }
+        self.dual = max(self.dual, mu * (nu[1] * nu[1] + nu[2] * nu[2]).sqrt() + nu[0]);
+        self.active += u32::from(nu != [0.0; 3]);
+    }
+
+    /// The residual with stationarity `||basis^T g||` for `g = 2f + A^T lambda` (`f + A^T u`
+    /// with the multipliers `u` of `1/2 ||f||^2`), `basis` an orthonormal basis of the null
+    /// space (`cols x d`, column-major), and the count of constraints with a positive multiplier.
+    pub(crate) fn residual(&self, basis: &[f64], d: usize, g: &[f64]) -> (f64, u32) {
+        let stationarity = transposed_norm(basis, d, g);
+        let largest = stationarity.max(self.complementarity).max(self.dual);
+        (self.scale * largest, self.active)
+    }
+}
