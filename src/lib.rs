@@ -39,7 +39,8 @@ mod solver;
 
 pub use domain::{MAX_CONTACTS, MAX_MAGNITUDE, MAX_PYRAMID_FACES};
 pub use error::Error;
-pub use geometry::contact::{COMPONENTS, Contact, Frame, contact_frame};
+pub use geometry::contact::{Contact, Frame, contact_frame};
+pub use geometry::layout::Layout;
 pub use geometry::reduction::RANK_TOLERANCE;
 pub use methods::EXACT_ACCEPTANCE;
 pub use methods::dual_gradient::AUTO_STEP;
@@ -48,3 +49,7 @@ pub use report::Evaluation;
 pub use report::{SolveReport, Status};
 pub use settings::{FrictionModel, Method, Settings};
 pub use solver::Solver;
+
+/// Force components per hard-finger contact: `[fn, ft1, ft2]`.
+#[deprecated(since = "0.2.0", note = "contacts may differ in components: use `Solver::layout`")]
+pub const COMPONENTS: usize = 3;

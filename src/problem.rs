@@ -3,7 +3,8 @@
 use crate::domain::check_magnitude;
 use crate::error::{Error, invalid};
 use crate::friction::{Friction, FrictionSet, Kind};
-use crate::geometry::contact::{COMPONENTS, Contact, Frame, check_friction, grasp_block, validate_contact};
+use crate::geometry::contact::{Contact, Frame, check_friction, grasp_block, validate_contact};
+use crate::geometry::layout::{HARD, Layout};
 use crate::geometry::reduction::Reduction;
 use crate::linalg::{axpy, column, dot, max, norm};
 use crate::report::Evaluation;
@@ -32,6 +33,8 @@ pub(crate) struct Worst {
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Constraint {
     pub contact: usize,
+    /// The contact's first component in the force vector ([`Layout::offset`]).
+    pub offset: usize,
     pub kind: Kind,
     pub a: [f64; 3],
     pub rhs: f64,
@@ -40,28 +43,9 @@ pub(crate) struct Constraint {
 impl Constraint {
     /// `a . f_i - rhs` (positive: violated) for the forces `f` of all contacts.
     pub(crate) fn value(&self, f: &[f64]) -> f64 {
-        let fi = local(f, self.contact);
+        let fi = Layout::hard(f, self.offset);
         self.a[0] * fi[0] + self.a[1] * fi[1] + self.a[2] * fi[2] - self.rhs
     }
-}
-
-/// The local force of contact `i` in `f`, as a fixed-size array (one bounds check).
-pub(crate) fn local(f: &[f64], i: usize) -> &[f64; 3] {
-    f[COMPONENTS * i..COMPONENTS * (i + 1)]
-        .try_into()
-        .expect("3 components")
-}
-
-/// [`local`], mutable.
-pub(crate) fn local_mut(f: &mut [f64], i: usize) -> &mut [f64; 3] {
-    (&mut f[COMPONENTS * i..COMPONENTS * (i + 1)])
-        .try_into()
-        .expect("3 components")
-}
-
-/// The three equilibrium columns of contact `i` among [`Problem::range_rows`]' columns.
-pub(crate) fn contact_columns(columns: &[[f64; 6]], i: usize) -> &[[f64; 6]; 3] {
-    columns[3 * i..3 * i + 3].try_into().expect("3 components")
 }
 
 /// One pass over the contacts at some forces.
@@ -80,7 +64,7 @@ pub(crate) struct Scan {
 /// it through its methods, and only the solver changes it.
 #[derive(Clone, Debug)]
 pub(crate) struct Problem {
-    contacts: usize,
+    layout: Layout,
     g: Vec<f64>,
     g_norm: f64,
     sets: Vec<FrictionSet>,
@@ -100,9 +84,10 @@ pub(crate) struct Problem {
 }
 
 impl Problem {
-    /// Buffers for `n` contacts; the grasp is loaded separately.
+    /// Buffers for `n` hard contacts; the grasp is loaded separately.
     pub(crate) fn new(n: usize, settings: &Settings) -> Self {
-        let cols = COMPONENTS * n;
+        let layout = Layout::uniform(n, HARD);
+        let cols = layout.num_forces();
         let friction = Friction::new(settings.friction_model, settings.pyramid_faces);
         let mut lim = FrictionSet {
             mu: 1.0,
@@ -112,7 +97,7 @@ impl Problem {
         };
         friction.set_mu(&mut lim, 1.0);
         let mut p = Problem {
-            contacts: n,
+            layout,
             g: vec![0.0; 6 * cols],
             g_norm: 0.0,
             sets: vec![lim; n],
@@ -151,7 +136,24 @@ impl Problem {
     }
 
     pub(crate) fn num_contacts(&self) -> usize {
-        self.contacts
+        self.layout.num_contacts()
+    }
+
+    /// Where each contact's components sit in the force vector.
+    pub(crate) fn layout(&self) -> &Layout {
+        &self.layout
+    }
+
+    /// Contact `i`'s local force in `f` (a hard contact's three components).
+    #[inline(always)]
+    pub(crate) fn local<'a>(&self, f: &'a [f64], i: usize) -> &'a [f64; 3] {
+        Layout::hard(f, self.layout.offset(i))
+    }
+
+    /// The equilibrium columns of contact `i` among [`Problem::range_rows`]' columns.
+    pub(crate) fn contact_columns(&self, i: usize) -> &[[f64; 6]; 3] {
+        let (columns, _) = self.red.range_rows();
+        Layout::hard_columns(columns, self.layout.offset(i))
     }
 
     /// Every contact's friction set (coefficient, limits), in contact order.
@@ -175,12 +177,12 @@ impl Problem {
     }
 
     fn check_count(&self, n: usize) -> Result<(), Error> {
-        if n == self.contacts {
+        if n == self.num_contacts() {
             Ok(())
         } else {
             invalid(format!(
                 "{n} contacts given, the solver was created for {}",
-                self.contacts
+                self.num_contacts()
             ))
         }
     }
@@ -198,7 +200,8 @@ impl Problem {
         for i in 0..n {
             let c = contact(i);
             let frame: Frame = validate_contact(&c)?;
-            grasp_block(&c.position, &frame, &mut self.g[18 * i..18 * (i + 1)]);
+            let columns = self.layout.range(i);
+            grasp_block(&c.position, &frame, &mut self.g[6 * columns.start..6 * columns.end]);
             self.friction.set_mu(&mut self.sets[i], c.friction);
         }
         self.reduce();
@@ -335,6 +338,8 @@ impl Problem {
 
     /// The most violated constraint (per unit row norm) at forces `f`, with the friction figures
     /// of the report, in one pass over the contacts.
+    // Inlined into the methods' loops, which it ends or continues once per step.
+    #[inline(always)]
     pub(crate) fn scan(&self, f: &[f64]) -> Scan {
         let mut scan = Scan {
             worst: Worst {
@@ -347,8 +352,8 @@ impl Problem {
             force_norm: 0.0,
         };
         let mut squares = 0.0;
-        for (i, lim) in self.sets.iter().enumerate() {
-            let fi = local(f, i);
+        for (i, (lim, &o)) in self.sets.iter().zip(self.layout.starts()).enumerate() {
+            let fi = Layout::hard(f, o);
             squares += fi[0] * fi[0] + fi[1] * fi[1] + fi[2] * fi[2];
             let e = self.friction.examine(lim, fi);
             if e.value > scan.worst.value {
@@ -367,7 +372,7 @@ impl Problem {
 
     /// `a . f_i - rhs` for one constraint.
     pub(crate) fn value(&self, i: usize, kind: Kind, f: &[f64]) -> f64 {
-        self.friction.value(kind, &self.sets[i], local(f, i))
+        self.friction.value(kind, &self.sets[i], self.local(f, i))
     }
 
     pub(crate) fn row(&self, i: usize, kind: Kind) -> ([f64; 3], f64) {
@@ -379,6 +384,7 @@ impl Problem {
         let (a, rhs) = self.row(i, kind);
         Constraint {
             contact: i,
+            offset: self.layout.offset(i),
             kind,
             a,
             rhs,
@@ -420,13 +426,16 @@ impl Problem {
             && a.model_violation <= model_tolerance
     }
 
-    /// Object-frame force of each contact: the force rows of `G` times the local force.
+    /// Object-frame force of each contact (3 values per contact in `out`): the force rows of
+    /// `G` times the local force.
     pub(crate) fn object_forces(&self, f: &[f64], out: &mut [f64]) {
-        for (c, o) in out.iter_mut().enumerate() {
-            let (i, r) = (c / COMPONENTS, c % COMPONENTS);
-            *o = (0..COMPONENTS)
-                .map(|k| self.g[r + 6 * (COMPONENTS * i + k)] * f[COMPONENTS * i + k])
-                .sum();
+        for (i, o) in out.as_chunks_mut::<3>().0.iter_mut().enumerate() {
+            *o = [0.0; 3];
+            for c in self.layout.range(i) {
+                for (r, or) in o.iter_mut().enumerate() {
+                    *or += self.g[r + 6 * c] * f[c];
+                }
+            }
         }
     }
 }

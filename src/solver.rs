@@ -3,7 +3,8 @@
 
 use crate::domain::check_contact_count;
 use crate::error::{Error, invalid};
-use crate::geometry::contact::{COMPONENTS, Contact};
+use crate::geometry::contact::Contact;
+use crate::geometry::layout::{HARD, Layout};
 use crate::methods::Methods;
 use crate::methods::dual_gradient::DualGradient;
 use crate::problem::Problem;
@@ -35,11 +36,12 @@ impl Solver {
     fn allocate(n: usize, settings: &Settings) -> Result<Self, Error> {
         settings.validate()?;
         check_contact_count(n)?;
-        let cols = COMPONENTS * n;
+        let problem = Problem::new(n, settings);
+        let cols = problem.layout().num_forces();
         Ok(Solver {
             settings: *settings,
-            problem: Problem::new(n, settings),
-            methods: Methods::new(n, settings),
+            methods: Methods::new(problem.layout(), settings),
+            problem,
             forces: vec![0.0; cols],
             particular: vec![0.0; cols],
             report: SolveReport::default(),
@@ -81,8 +83,20 @@ impl Solver {
     }
 
     /// Force components per contact (3: `[fn, ft1, ft2]`).
+    #[deprecated(since = "0.2.0", note = "contacts may differ in components: use `Solver::layout`")]
     pub fn components(&self) -> usize {
-        COMPONENTS
+        HARD
+    }
+
+    /// Where each contact's components sit in the force vector ([`Solver::forces`],
+    /// [`Solver::evaluate`], the grasp matrix's columns).
+    pub fn layout(&self) -> &Layout {
+        self.problem.layout()
+    }
+
+    /// Length of the force vector: every contact's components, summed.
+    pub fn num_forces(&self) -> usize {
+        self.problem.layout().num_forces()
     }
 
     /// New contact geometry (same count). Keeps the active-set labels and multipliers as a warm
@@ -223,8 +237,9 @@ impl Solver {
     /// as [`Solver::last_iterate`].
     pub fn object_forces(&self, out: &mut [f64]) -> Result<Status, Error> {
         let (f, status) = self.last_iterate()?;
-        check_len(out.len(), f.len())?;
-        self.problem.object_forces(f, &mut out[..f.len()]);
+        let needed = 3 * self.num_contacts();
+        check_len(out.len(), needed)?;
+        self.problem.object_forces(f, &mut out[..needed]);
         Ok(status)
     }
 
@@ -259,7 +274,7 @@ impl Solver {
     /// The dual gradient's step for this grasp (given or automatic), and `||R||_2^2`, whatever
     /// the solver's method (computed here: this allocates).
     pub fn dual_gradient_step(&self) -> (f64, f64) {
-        let mut g = DualGradient::new(self.num_contacts(), self.settings.pyramid_faces as usize);
+        let mut g = DualGradient::new(self.problem.layout(), self.settings.pyramid_faces as usize);
         g.update(&self.problem);
         (g.step(&self.settings), g.norm_r2())
     }

@@ -4,9 +4,6 @@ use crate::domain::MAX_MAGNITUDE;
 use crate::error::{Error, invalid};
 use crate::linalg::dot3;
 
-/// Force components per hard-finger contact: `[fn, ft1, ft2]`.
-pub const COMPONENTS: usize = 3;
-
 /// One point contact with Coulomb friction, in the object frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Contact {

@@ -2,4 +2,5 @@
 //! `f = f_p + N h` from its SVD.
 
 pub(crate) mod contact;
+pub(crate) mod layout;
 pub(crate) mod reduction;

@@ -15,10 +15,11 @@
 use super::kkt::Kkt;
 use super::outcome::Outcome;
 use super::warm_map::{Factors, WarmMap};
+use crate::geometry::layout::Layout;
 use crate::linalg::{
     axpy, column, givens, norm, reciprocal_diagonal, rotate, solve_upper, solve_upper_transposed, two_columns,
 };
-use crate::problem::{Constraint, Problem, Scan, Worst, local, local_mut};
+use crate::problem::{Constraint, Problem, Scan, Worst};
 use crate::report::Status;
 
 /// The method stops when no constraint is violated by more than this fraction of `||f||` (per
@@ -180,7 +181,7 @@ impl ActiveSet {
     fn load_dv(&mut self, c: &Constraint, q: usize) -> (f64, f64) {
         let a = c.a;
         for (j, dv) in self.dv[..self.d].iter_mut().enumerate() {
-            let col = local(column(&self.b, self.cols, j), c.contact);
+            let col = Layout::hard(column(&self.b, self.cols, j), c.offset);
             *dv = -(a[0] * col[0] + a[1] * col[1] + a[2] * col[2]);
         }
         (norm(&self.dv[..self.d]), norm(&self.dv[q..self.d]))
@@ -325,6 +326,9 @@ impl ActiveSet {
 
     /// Step 2 of the method: moves towards satisfying `worst`, dropping blocking constraints,
     /// until it can be added. Ends infeasible when it can be neither added nor approached.
+    // Inlined into `run`, which runs it once per step (a call per step costs more than its
+    // bookkeeping saves).
+    #[inline(always)]
     fn add(&mut self, p: &Problem, f: &mut [f64], worst: Worst, iterations: &mut u32, limit: u32) -> Step {
         let cols = self.cols;
         let c = p.constraint(worst.contact, worst.kind);
@@ -381,7 +385,7 @@ impl ActiveSet {
         let mut kkt = Kkt::half();
         self.g.copy_from_slice(f);
         for (c, &u) in self.active.iter().zip(&self.u) {
-            axpy(u, &c.a, local_mut(&mut self.g, c.contact));
+            axpy(u, &c.a, Layout::hard_mut(&mut self.g, c.offset));
             kkt.row(u, c.value(f));
         }
         // Measured through B = N Q: the same 2-norm, one contiguous dot product per column.

@@ -32,8 +32,9 @@
 use super::kkt::Kkt;
 use super::outcome::Optimum;
 use crate::friction::{FrictionSet, Kind, Piece, project_onto_cone};
+use crate::geometry::layout::Layout;
 use crate::linalg::{add_outer6, axpy6, dot3, dot6, ldl, ldl_solve};
-use crate::problem::{Problem, contact_columns, local_mut};
+use crate::problem::Problem;
 
 /// Newton steps at most; from `f_p` the paper's Examples 1 and 2 need 4 and 8, 537 feasible
 /// random grasps of 3 to 20 contacts 3 to 7 (90% of them; median 5, mean 5.3), and those that
@@ -179,17 +180,21 @@ impl Plane {
 }
 
 impl ConeDual {
-    pub(crate) fn new(cols: usize) -> Self {
+    /// State for contacts laid out as `layout`, which must all be hard (the cone's friction set
+    /// is that of a point contact).
+    pub(crate) fn new(layout: &Layout) -> Self {
+        assert!(layout.all_hard(), "the exact cone's dual method takes hard contacts");
+        let (n, cols) = (layout.num_contacts(), layout.num_forces());
         ConeDual {
             warm: None,
             target: [0.0; 6],
             inv_gram: [0.0; 6],
             lm: LM_START,
             f: vec![0.0; cols],
-            pieces: vec![Piece::Inside; cols / 3],
+            pieces: vec![Piece::Inside; n],
             trial_f: vec![0.0; cols],
-            trial_pieces: vec![Piece::Inside; cols / 3],
-            planes: vec![None; cols / 3],
+            trial_pieces: vec![Piece::Inside; n],
+            planes: vec![None; n],
         }
     }
 
@@ -392,7 +397,7 @@ impl ConeDual {
 
     /// The negated generalised Hessian `sum_i B_i J_i B_i^T` at the current point.
     fn hessian(&mut self, p: &Problem) -> [[f64; 6]; 6] {
-        let (columns, gram) = p.range_rows();
+        let (_, gram) = p.range_rows();
         let mut m = [[0.0; 6]; 6];
         for j in 0..6 {
             m[j][j] = if gram[j] > 0.0 {
@@ -408,14 +413,13 @@ impl ConeDual {
             .zip(&mut self.planes)
             .enumerate()
         {
-            *plane = lose_curvature(piece, lim, contact_columns(columns, i), &mut m);
+            *plane = lose_curvature(piece, lim, p.contact_columns(i), &mut m);
         }
         m
     }
 
     /// Forces, dual value and gradient at `z`, into the trial buffers or the current ones.
     fn evaluate(&mut self, p: &Problem, z: [f64; 6], trial: bool) -> Point {
-        let (columns, _) = p.range_rows();
         let (f, pieces) = if trial {
             (&mut self.trial_f, &mut self.trial_pieces)
         } else {
@@ -429,7 +433,9 @@ impl ConeDual {
             size: 0.0,
         };
         let mut squares = 0.0;
-        let contacts = columns.as_chunks::<3>().0.iter().zip(f.as_chunks_mut::<3>().0);
+        let (columns, _) = p.range_rows();
+        // The cone's contacts are hard ([`ConeDual::new`]).
+        let contacts = Layout::hard_contacts(columns).iter().zip(Layout::hard_contacts_mut(f));
         for (((g, fi), piece), lim) in contacts.zip(pieces.iter_mut()).zip(p.friction_sets()) {
             let v = [dot6(&g[0], &z), dot6(&g[1], &z), dot6(&g[2], &z)];
             let (x, pc) = project_onto_cone(lim, &v);
@@ -459,7 +465,7 @@ impl ConeDual {
             let (rows, count) = piece.rows();
             for &(kind, lambda) in &rows[..count] {
                 let (a, _) = p.row(i, kind);
-                let gi = local_mut(g, i);
+                let gi = Layout::hard_mut(g, p.layout().offset(i));
                 for k in 0..3 {
                     gi[k] += lambda * a[k];
                 }
@@ -467,7 +473,7 @@ impl ConeDual {
             }
             if let Piece::Apex { v } = *piece {
                 // Multipliers of `f_i = 0`: `v` itself, which must lie in the polar cone.
-                let gi = local_mut(g, i);
+                let gi = Layout::hard_mut(g, p.layout().offset(i));
                 for k in 0..3 {
                     gi[k] += v[k];
                 }
@@ -553,7 +559,7 @@ mod tests {
     fn hessian_is_the_derivative_of_the_gradient() {
         for (min, max) in [(0.0, f64::INFINITY), (0.4, 0.9), (0.0, 0.5)] {
             let p = report_problem(min, max);
-            let mut d = ConeDual::new(9);
+            let mut d = ConeDual::new(p.layout());
             let _ = d.solve(&p, 0);
             for scale in [1.0, 3.0, 10.0, -2.0] {
                 let z0: [f64; 6] = std::array::from_fn(|j| scale * (d.target[j] + 0.1 * j as f64));
@@ -593,7 +599,7 @@ mod tests {
                 let mut p = report_problem(min, max);
                 p.set_wrench(&w).unwrap();
                 p.update_particular();
-                let mut d = ConeDual::new(9);
+                let mut d = ConeDual::new(p.layout());
                 // The start (`v = f_p`), scaled, and the optimum, where limits hold contacts.
                 let _ = d.solve(&p, 100);
                 let optimum = d.warm.map_or([0.0; 6], |(z, _)| z);
@@ -705,7 +711,7 @@ mod tests {
         let mut p = report_problem(0.0, f64::INFINITY);
         p.set_wrench(&[0.0, 0.0, -1.0, 0.0, 0.0, 0.0]).unwrap();
         p.update_particular();
-        let mut d = ConeDual::new(9);
+        let mut d = ConeDual::new(p.layout());
         let done = d.solve(&p, 100).expect("converges");
         // Six steps (and three rejected trials) without the crossing step.
         assert!(done.steps <= 4, "{} steps", done.steps);

@@ -19,8 +19,9 @@
 use super::kkt::Kkt;
 use super::outcome::Optimum;
 use crate::friction::Kind;
+use crate::geometry::layout::Layout;
 use crate::linalg::{add_outer6, axpy6, dot3, dot6, ldl, ldl_forward, ldl_solve, norm};
-use crate::problem::{Constraint, Problem, contact_columns, local};
+use crate::problem::{Constraint, Problem};
 
 /// At most this many Newton steps; from a good start it needs three or four.
 const MAX_STEPS: u32 = 8;
@@ -51,6 +52,8 @@ enum Row {
 #[derive(Clone, Copy, Debug)]
 struct ContactRows {
     contact: usize,
+    /// The contact's first component in the force vector.
+    offset: usize,
     rows: usize,
     row: [Row; MAX_ROWS],
     lambda: [f64; MAX_ROWS],
@@ -73,9 +76,10 @@ struct ContactRows {
 }
 
 impl ContactRows {
-    fn new(contact: usize) -> Self {
+    fn new(contact: usize, offset: usize) -> Self {
         ContactRows {
             contact,
+            offset,
             rows: 0,
             row: [Row::Cone; MAX_ROWS],
             lambda: [0.0; MAX_ROWS],
@@ -286,9 +290,10 @@ pub(crate) struct ConePolish {
 }
 
 impl ConePolish {
-    pub(crate) fn new(cols: usize) -> Self {
+    pub(crate) fn new(layout: &Layout) -> Self {
+        let cols = layout.num_forces();
         ConePolish {
-            locals: Vec::with_capacity(cols / 3),
+            locals: Vec::with_capacity(layout.num_contacts()),
             nu: [0.0; 6],
             balance: [0.0; 6],
             f: vec![0.0; cols],
@@ -345,7 +350,7 @@ impl ConePolish {
             let scale = norm(&self.f);
             let mut worst = 0.0f64;
             for l in self.locals.iter_mut() {
-                worst = worst.max(l.linearise(p, local(&self.f, l.contact))?);
+                worst = worst.max(l.linearise(p, Layout::hard(&self.f, l.offset))?);
             }
             if *steps == 0 {
                 // The planes' multipliers belong to their polyhedral model: start from those
@@ -378,12 +383,12 @@ impl ConePolish {
             let l = match self.locals.iter().position(|l| l.contact == i) {
                 Some(l) => l,
                 None => {
-                    self.locals.push(ContactRows::new(i));
+                    self.locals.push(ContactRows::new(i, c.offset));
                     self.locals.len() - 1
                 }
             };
             let fits = match c.kind {
-                Kind::ConePlane { .. } if norm(local(f, i)) <= APEX * scale => {
+                Kind::ConePlane { .. } if norm(Layout::hard(f, c.offset)) <= APEX * scale => {
                     (0..3).all(|k| self.locals[l].add(Row::Apex(k)))
                 }
                 Kind::ConePlane { .. } => self.locals[l].add(Row::Cone),
@@ -410,8 +415,8 @@ impl ConePolish {
             for r in 0..l.rows {
                 for k in 0..3 {
                     let ja = l.lambda[r] * l.a[r][k];
-                    self.next[3 * l.contact + k] += ja;
-                    self.terms[3 * l.contact + k] += ja.abs();
+                    self.next[l.offset + k] += ja;
+                    self.terms[l.offset + k] += ja.abs();
                 }
             }
         }
@@ -434,9 +439,9 @@ impl ConePolish {
             a[j][j] = if gram[j] > 0.0 { 0.5 * gram[j] } else { 1.0 };
         }
         for l in self.locals.iter_mut() {
-            let fi = local(&self.f, l.contact);
+            let fi = Layout::hard(&self.f, l.offset);
             l.eliminate(fi, newton)?;
-            let g = contact_columns(columns, l.contact);
+            let g = p.contact_columns(l.contact);
             l.add_schur(g, &mut a);
             for k in 0..3 {
                 axpy6(fi[k] - l.u[k], &g[k], &mut rhs);
@@ -452,14 +457,14 @@ impl ConePolish {
             *x = -0.5 * dot6(col, &self.nu);
         }
         for l in self.locals.iter_mut() {
-            let i = l.contact;
-            let fi = *local(&self.f, i);
-            let gt: [f64; 3] = std::array::from_fn(|k| dot6(&columns[3 * i + k], &self.nu));
+            let o = l.offset;
+            let fi = *Layout::hard(&self.f, o);
+            let gt: [f64; 3] = std::array::from_fn(|k| dot6(&columns[o + k], &self.nu));
             let x: [f64; 3] = std::array::from_fn(|k| 2.0 * fi[k] + gt[k]);
             l.multipliers(&x, newton);
             let mgt = l.apply_m(&gt);
             for k in 0..3 {
-                self.next[3 * i + k] = fi[k] - mgt[k] - l.u[k];
+                self.next[o + k] = fi[k] - mgt[k] - l.u[k];
             }
         }
         if newton {
@@ -496,7 +501,7 @@ impl ConePolish {
                     _ => kkt.row(l.lambda[r], l.value[r]),
                 }
                 for k in 0..3 {
-                    self.next[3 * l.contact + k] += l.lambda[r] * l.a[r][k];
+                    self.next[l.offset + k] += l.lambda[r] * l.a[r][k];
                 }
             }
             if apex {

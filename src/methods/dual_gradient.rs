@@ -9,6 +9,7 @@
 use super::kkt::Kkt;
 use super::outcome::Outcome;
 use crate::friction::Kind;
+use crate::geometry::layout::Layout;
 use crate::linalg::{axpy, max_symmetric_eigenvalue};
 use crate::problem::Problem;
 use crate::report::Status;
@@ -33,8 +34,8 @@ pub(crate) struct DualGradient {
 }
 
 impl DualGradient {
-    pub(crate) fn new(n: usize, faces: usize) -> Self {
-        let cols = 3 * n;
+    pub(crate) fn new(layout: &Layout, faces: usize) -> Self {
+        let (n, cols) = (layout.num_contacts(), layout.num_forces());
         DualGradient {
             per_contact: faces + 2,
             lambda: vec![0.0; n * (faces + 2)],
@@ -57,9 +58,10 @@ impl DualGradient {
         self.gram[..d * d].fill(0.0);
         for i in 0..p.num_contacts() {
             let m = p.row_gram(i);
+            let o = p.layout().offset(i);
             for (r, mr) in m.iter().enumerate() {
                 for (c, &mrc) in mr.iter().enumerate() {
-                    let (cr, cc) = (3 * i + r, 3 * i + c);
+                    let (cr, cc) = (o + r, o + c);
                     for b in 0..d {
                         let coef = mrc * nt[b + d * cc];
                         let col = &mut self.gram[d * b..d * (b + 1)];
@@ -111,7 +113,7 @@ impl DualGradient {
             for (j, kind) in self.rows(p, i) {
                 if self.lambda[j] != 0.0 {
                     let (a, _) = p.row(i, kind);
-                    axpy(-0.5 * self.lambda[j], &a, &mut self.g[3 * i..3 * i + 3]);
+                    axpy(-0.5 * self.lambda[j], &a, &mut self.g[p.layout().range(i)]);
                 }
             }
         }
@@ -194,7 +196,7 @@ impl DualGradient {
                 let l = self.lambda[j];
                 if l > 0.0 {
                     let (a, _) = p.row(i, kind);
-                    axpy(l, &a, &mut self.g[3 * i..3 * i + 3]);
+                    axpy(l, &a, &mut self.g[p.layout().range(i)]);
                     kkt.row(l, p.value(i, kind, f));
                 }
             }

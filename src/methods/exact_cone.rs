@@ -10,6 +10,7 @@ use super::active_set::{ActiveSet, Iterate};
 use super::cone_dual::ConeDual;
 use super::cone_polish::ConePolish;
 use super::outcome::Outcome;
+use crate::geometry::layout::Layout;
 use crate::problem::Problem;
 
 /// The cutting planes stop when no tangent plane is violated by more than this fraction of
@@ -36,11 +37,11 @@ pub(crate) struct ExactCone {
 }
 
 impl ExactCone {
-    pub(crate) fn new(cols: usize) -> Self {
+    pub(crate) fn new(layout: &Layout) -> Self {
         ExactCone {
-            dual: ConeDual::new(cols),
-            planes: ActiveSet::new(cols),
-            polish: ConePolish::new(cols),
+            dual: ConeDual::new(layout),
+            planes: ActiveSet::new(layout.num_forces()),
+            polish: ConePolish::new(layout),
         }
     }
 

@@ -13,6 +13,7 @@ pub(crate) mod warm_map;
 
 pub(crate) use outcome::Outcome;
 
+use crate::geometry::layout::Layout;
 use crate::problem::Problem;
 use crate::report::Status;
 use crate::settings::{FrictionModel, Method, Settings};
@@ -45,16 +46,17 @@ pub(crate) enum Methods {
 }
 
 impl Methods {
-    /// The methods for `n` contacts and these (validated) settings, all their buffers allocated.
-    pub(crate) fn new(n: usize, settings: &Settings) -> Self {
-        let cols = 3 * n;
+    /// The methods for contacts laid out as `layout` and these (validated) settings, all their
+    /// buffers allocated.
+    pub(crate) fn new(layout: &Layout, settings: &Settings) -> Self {
+        let cols = layout.num_forces();
         match (settings.method, settings.friction_model) {
             (Method::DualGradient, _) => Methods::DualGradient {
-                gradient: DualGradient::new(n, settings.pyramid_faces as usize),
+                gradient: DualGradient::new(layout, settings.pyramid_faces as usize),
                 certificate: ActiveSet::new(cols),
                 scratch: vec![0.0; cols],
             },
-            (Method::Exact, FrictionModel::ExactCone) => Methods::ExactCone(Box::new(ExactCone::new(cols))),
+            (Method::Exact, FrictionModel::ExactCone) => Methods::ExactCone(Box::new(ExactCone::new(layout))),
             (Method::Exact, _) => Methods::ActiveSet(ActiveSet::new(cols)),
         }
     }
@@ -80,6 +82,8 @@ impl Methods {
 
     /// Solves for the problem's wrench into `f`. A wrench outside the range of the grasp matrix
     /// is infeasible before any method runs (its forces are `f_p`).
+    // Inlined into the solver's `solve`, its one caller, as the dispatch it is.
+    #[inline(always)]
     pub(crate) fn solve(&mut self, p: &mut Problem, f: &mut [f64], settings: &Settings) -> Outcome {
         if !p.wrench_in_range() {
             p.update_particular();

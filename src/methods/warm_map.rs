@@ -94,7 +94,7 @@ impl WarmMap {
         for (j, c) in active.iter().enumerate() {
             self.l[j] = [0.0; 6];
             for (k, &ak) in c.a.iter().enumerate() {
-                axpy6(ak, &pinv[3 * c.contact + k], &mut self.l[j]);
+                axpy6(ak, &pinv[c.offset + k], &mut self.l[j]);
             }
             self.l0[j] = -c.rhs;
         }
