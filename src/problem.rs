@@ -289,6 +289,12 @@ impl Problem {
         &self.w
     }
 
+    /// Whether products with [`Problem::pseudo_inverse`] lose accuracy on this grasp (see
+    /// [`Reduction::ill_conditioned`]); `f_p` is computed without it then.
+    pub(crate) fn ill_conditioned(&self) -> bool {
+        self.red.ill_conditioned()
+    }
+
     /// `P` with `f_p = P w` ([`Problem::wrench`]), one row per force component.
     pub(crate) fn pseudo_inverse(&self) -> &[[f64; 6]] {
         self.red.pseudo_inverse()

@@ -1,7 +1,7 @@
 //! The report's reduction `f = f_p + N h`: particular solution `f_p = -G^+ w` and an orthonormal
 //! null-space basis `N` of the grasp matrix, from a rank-revealing SVD.
 
-use crate::linalg::{dot6, jacobi_svd, norm, orthogonal_complement};
+use crate::linalg::{axpy, dot6, jacobi_svd, norm, orthogonal_complement};
 
 /// Singular values at or below this fraction of the largest one count as zero. Decided on the
 /// grasp matrix with its torque rows divided by the grasp's length scale, so that the rank does
@@ -9,6 +9,17 @@ use crate::linalg::{dot6, jacobi_svd, norm, orthogonal_complement};
 /// times the wrench along its weak direction: reporting the direction as unresistable is the
 /// honest answer.
 pub const RANK_TOLERANCE: f64 = 1e-10;
+
+/// Grasps whose smallest kept singular value is below this fraction of the largest compute `f_p`
+/// through the SVD's factors instead of the explicit pseudo-inverse `P`. `P` has norm
+/// `1 / sigma_min`: forming `P w` leaves round-off of `eps ||P|| ||w||` in every direction of
+/// force space, which `G` maps to an equilibrium residual of about `eps sigma_max / sigma_min`
+/// relative to the acceptance test's scale (below `1e-12` of it above this ratio, `1e-6` at the
+/// rank cut). Through the factors, the round-off of each singular direction stays in that
+/// direction, where `G` scales it back by its `sigma_j`: the residual stays at round-off
+/// (backward stable). The factored product costs more (a cold solve of the report's Example 1
+/// would take 4% more instructions), so well-conditioned grasps keep the explicit one.
+const FACTORED_BELOW: f64 = 1e-4;
 
 /// SVD-based reduction of one grasp matrix, in buffers sized once for `cols = 3n` columns.
 #[derive(Clone, Debug)]
@@ -34,6 +45,8 @@ pub(crate) struct Reduction {
     range_gram: [f64; 6],
     scratch: Vec<f64>,
     tau: [f64; 6],
+    /// Whether the kept singular values span more than `1 / FACTORED_BELOW`.
+    ill_conditioned: bool,
 }
 
 impl Reduction {
@@ -52,6 +65,7 @@ impl Reduction {
             range_gram: [0.0; 6],
             scratch: vec![0.0; cols * 6],
             tau: [0.0; 6],
+            ill_conditioned: false,
         }
     }
 
@@ -78,6 +92,11 @@ impl Reduction {
         let smax = sigma.iter().cloned().fold(0.0, f64::max);
         self.in_range = std::array::from_fn(|j| smax > 0.0 && sigma[j] > RANK_TOLERANCE * smax);
         self.rank = self.in_range.iter().filter(|&&b| b).count();
+        let smin = (0..6)
+            .filter(|&j| self.in_range[j])
+            .map(|j| sigma[j])
+            .fold(smax, f64::min);
+        self.ill_conditioned = smin < FACTORED_BELOW * smax;
 
         self.pinv.fill([0.0; 6]);
         self.range_columns.fill([0.0; 6]);
@@ -139,10 +158,33 @@ impl Reduction {
         (&self.range_columns, &self.range_gram)
     }
 
-    /// Writes `f_p = -G^+ w`.
+    /// Whether the grasp is ill-conditioned enough for [`Reduction::particular`] to avoid the
+    /// explicit pseudo-inverse (see [`FACTORED_BELOW`]); other products with it, such as the warm
+    /// start's map, are then inaccurate too.
+    pub(crate) fn ill_conditioned(&self) -> bool {
+        self.ill_conditioned
+    }
+
+    /// Writes `f_p = -G^+ w`: through the SVD's factors on an ill-conditioned grasp (see
+    /// [`FACTORED_BELOW`]), through the explicit pseudo-inverse otherwise.
     pub(crate) fn particular(&self, w: &[f64; 6], fp: &mut [f64]) {
+        if self.ill_conditioned {
+            self.particular_factored(w, fp);
+            return;
+        }
         for (fc, row) in fp.iter_mut().zip(&self.pinv) {
             *fc = dot6(row, w);
+        }
+    }
+
+    /// `f_p = -(D G)^+ D w = -sum_j u_j (v_j . D w) / sigma_j` over the range.
+    fn particular_factored(&self, w: &[f64; 6], fp: &mut [f64]) {
+        let cols = self.cols;
+        fp.fill(0.0);
+        let dw: [f64; 6] = std::array::from_fn(|k| w[k] * self.row_scale(k));
+        for j in (0..6).filter(|&j| self.in_range[j]) {
+            let y: f64 = (0..6).map(|k| self.v[k + 6 * j] * dw[k]).sum();
+            axpy(-y / self.range_gram[j], &self.usig[cols * j..cols * (j + 1)], fp);
         }
     }
 
@@ -221,6 +263,21 @@ pub(crate) mod tests {
         for a in 0..3 {
             let s: f64 = (0..9).map(|c| nt[a + 3 * c] * fp[c]).sum();
             assert!(s.abs() < 1e-13);
+        }
+    }
+
+    #[test]
+    fn factored_and_explicit_particular_solutions_agree() {
+        let g = report_g();
+        let mut red = Reduction::new(9);
+        red.compute(&g);
+        assert!(!red.ill_conditioned());
+        let w = [1.0, -2.0, 5.0, -4.0, 1.0, 2.0];
+        let (mut explicit, mut factored) = (vec![0.0; 9], vec![0.0; 9]);
+        red.particular(&w, &mut explicit);
+        red.particular_factored(&w, &mut factored);
+        for (a, b) in explicit.iter().zip(&factored) {
+            assert!((a - b).abs() < 1e-14, "{explicit:?} vs {factored:?}");
         }
     }
 

@@ -58,7 +58,11 @@ impl WarmMap {
 
     /// Writes the optimum on `active` into `f` and its multipliers into `u` when they are dual
     /// feasible (all finite and non-negative); `false` otherwise, with `f` untouched and `u`
-    /// left as scratch (the caller's general warm start then recomputes both).
+    /// left as scratch (the caller's general warm start then recomputes both). Always `false` on
+    /// an ill-conditioned grasp ([`Problem::ill_conditioned`]): `K` holds the pseudo-inverse,
+    /// whose product with the wrench would leave errors of `eps ||P|| ||w||` in the equilibrium
+    /// and in the active rows alike, whereas the general start works from `f_p` (computed
+    /// through the SVD's factors there) and moves only within the null space.
     // Inlined into the active set's solve: one frame less on every warm step (measured: 65 fewer
     // instructions, 167 -> 162 ns per Example 3 step together with `finish`).
     #[inline(always)]
@@ -70,6 +74,9 @@ impl WarmMap {
         u: &mut [f64],
         f: &mut [f64],
     ) -> bool {
+        if p.ill_conditioned() {
+            return false;
+        }
         if !self.matches(active) {
             self.build(p, fact, active);
         }
