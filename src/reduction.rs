@@ -281,6 +281,45 @@ pub(crate) mod tests {
         }
     }
 
+    /// Three contacts 1e-9 off a line along (1, 1, 1) pinch it from both ends; a wrench that
+    /// forces of order one hold (`-G f*`). The explicit product leaves a residual far above
+    /// round-off, beyond the acceptance test, the factored one does not.
+    #[test]
+    fn nearly_singular_grasp_takes_the_factored_particular_solution() {
+        let (s, h) = (1.0 / 3f64.sqrt(), 0.5f64.sqrt());
+        let line = [s, s, s];
+        // Normals along the line, first tangents orthogonal to it.
+        let frames = [
+            (line, [0.0, h, -h]),
+            (line.map(|x| -x), [2.0 * h * s, -h * s, -h * s]),
+            (line.map(|x| -x), [0.0, h, -h]),
+        ]
+        .map(|(n, t)| [n, t, crate::contact::cross(&n, &t)]);
+        let off = [[1e-9, 0.0, -1e-9], [0.0, 2e-9, 1e-9], [-1e-9, 1e-9, 0.0]];
+        let mut g = vec![0.0; 54];
+        for (i, at) in [-1.0, 0.8, 1.1].iter().enumerate() {
+            let p: [f64; 3] = std::array::from_fn(|k| at * line[k] + off[i][k]);
+            crate::contact::grasp_block(&p, &frames[i], &mut g[18 * i..18 * (i + 1)]);
+        }
+        let mut red = Reduction::new(9);
+        red.compute(&g);
+        assert_eq!(red.rank(), 6);
+        assert!(red.ill_conditioned());
+        let inside = [1.0, 0.1, -0.1, 1.2, 0.0, 0.2, 0.9, -0.1, 0.0];
+        let w = gemv(&g, &inside).map(|x| -x);
+        let residual = |fp: &[f64]| {
+            let gf = gemv(&g, fp);
+            norm(&std::array::from_fn::<f64, 6, _>(|k| gf[k] + w[k])) / (norm(&w) + norm(&g) * norm(fp))
+        };
+        let mut fp = vec![0.0; 9];
+        red.particular(&w, &mut fp);
+        let explicit: Vec<f64> = red.pinv.iter().map(|row| dot6(row, &w)).collect();
+        assert!(residual(&fp) < 1e-15, "{}", residual(&fp));
+        // The explicit product would fail the acceptance test.
+        let limit = crate::problem::EQUILIBRIUM_TOLERANCE;
+        assert!(residual(&explicit) > limit, "{}", residual(&explicit));
+    }
+
     #[test]
     fn two_collinear_contacts_are_rank_deficient_and_detect_outside_wrenches() {
         // Two opposing contacts on the x axis: no torque about x can be resisted.
