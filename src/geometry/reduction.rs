@@ -17,7 +17,7 @@ pub const RANK_TOLERANCE: f64 = 1e-10;
 /// relative to the acceptance test's scale (below `1e-12` of it above this ratio, `1e-6` at the
 /// rank cut). Through the factors, the round-off of each singular direction stays in that
 /// direction, where `G` scales it back by its `sigma_j`: the residual stays at round-off
-/// (backward stable). The factored product costs more (a cold solve of the report's Example 1
+/// (backward stable). The factored product costs more (a cold solve of the paper's Example 1
 /// would take 4% more instructions), so well-conditioned grasps keep the explicit one.
 const FACTORED_BELOW: f64 = 1e-4;
 
@@ -294,12 +294,12 @@ pub(crate) mod tests {
             (line.map(|x| -x), [2.0 * h * s, -h * s, -h * s]),
             (line.map(|x| -x), [0.0, h, -h]),
         ]
-        .map(|(n, t)| [n, t, crate::contact::cross(&n, &t)]);
+        .map(|(n, t)| [n, t, crate::geometry::contact::cross(&n, &t)]);
         let off = [[1e-9, 0.0, -1e-9], [0.0, 2e-9, 1e-9], [-1e-9, 1e-9, 0.0]];
         let mut g = vec![0.0; 54];
         for (i, at) in [-1.0, 0.8, 1.1].iter().enumerate() {
             let p: [f64; 3] = std::array::from_fn(|k| at * line[k] + off[i][k]);
-            crate::contact::grasp_block(&p, &frames[i], &mut g[18 * i..18 * (i + 1)]);
+            crate::geometry::contact::grasp_block(&p, &frames[i], &mut g[18 * i..18 * (i + 1)]);
         }
         let mut red = Reduction::new(9);
         red.compute(&g);
