@@ -63,16 +63,20 @@ fn bench_graspforce(group: &mut BenchmarkGroup<WallTime>, grasp: &Grasp, records
 fn bench_capi(group: &mut BenchmarkGroup<WallTime>, grasp: &Grasp) {
     let options = gf_options_default();
     let mut h: *mut GfSolver = std::ptr::null_mut();
-    let st = gf_solver_create_from_grasp_matrix(
-        grasp.g.as_ptr(),
-        grasp.num_contacts(),
-        grasp.mu.as_ptr(),
-        &options,
-        &mut h,
-    );
+    // SAFETY: the grasp's buffers hold 18 n and n values; `h` is written on success only.
+    let st = unsafe {
+        gf_solver_create_from_grasp_matrix(
+            grasp.g.as_ptr(),
+            grasp.num_contacts(),
+            grasp.mu.as_ptr(),
+            &options,
+            &mut h,
+        )
+    };
     assert_eq!(st, GfStatus::GfOk);
     let mut report = GfReport::default();
-    let cold = |h: *mut GfSolver, w: &[f64; 6], report: &mut GfReport| {
+    // SAFETY: `h` is the live handle created above, used by this thread only; `w` has 6 values.
+    let cold = |h: *mut GfSolver, w: &[f64; 6], report: &mut GfReport| unsafe {
         gf_solver_reset_warm_start(h);
         gf_solver_set_wrench(h, w.as_ptr());
         gf_solver_solve(h, report)
@@ -82,7 +86,8 @@ fn bench_capi(group: &mut BenchmarkGroup<WallTime>, grasp: &Grasp) {
     group.bench_function("gf_exact_capi", |b| {
         b.iter(|| black_box(cold(h, black_box(&w), &mut report)))
     });
-    gf_solver_destroy(h);
+    // SAFETY: the live handle created above, destroyed once.
+    unsafe { gf_solver_destroy(h) };
 }
 
 fn bench_peers(group: &mut BenchmarkGroup<WallTime>, grasp: &Grasp, records: &mut Vec<Record>) {

@@ -14,8 +14,21 @@
 
 #include <stddef.h>
 #include <stdint.h>
+
 /** Version of this header; equals the string returned by gf_version(). */
-#define GF_VERSION "0.1.0"
+#define GF_VERSION "0.2.0"
+/** Major version of this header: the number in the soname (libgraspforce.so.0). */
+#define GF_VERSION_MAJOR 0
+/** Minor version of this header. */
+#define GF_VERSION_MINOR 2
+/** Patch version of this header. */
+#define GF_VERSION_PATCH 0
+/**
+ * Version of this header as one number, major * 10000 + minor * 100 + patch; equals
+ * gf_version_number() of the matching library. A caller checks at run time that
+ * gf_version_number() >= GF_VERSION_NUMBER (docs/abi.md).
+ */
+#define GF_VERSION_NUMBER (GF_VERSION_MAJOR * 10000 + GF_VERSION_MINOR * 100 + GF_VERSION_PATCH)
 
 
 /**
@@ -35,7 +48,8 @@
 
 /**
  * Status of every fallible call. A 32-bit unsigned value; the numbers are stable and part of
- * the ABI. Functions return it; report fields and `gf_status_string` take it as `uint32_t`.
+ * the ABI. Functions return it; report fields and `gf_status_string` take it as `uint32_t`
+ * (the library never reads a C integer as this type: new statuses may be added).
  */
 enum GfStatus
 #if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
@@ -103,7 +117,8 @@ typedef uint32_t GfStatus;
 #endif // __cplusplus
 
 /**
- * Friction model integers of `GfOptions::friction_model`.
+ * Friction model integers of `GfOptions::friction_model` (read as `uint32_t` and range-checked;
+ * new models may be added).
  */
 enum GfFrictionModel
 #if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
@@ -133,7 +148,8 @@ typedef uint32_t GfFrictionModel;
 #endif // __cplusplus
 
 /**
- * Method integers of `GfOptions::method`.
+ * Method integers of `GfOptions::method` (read as `uint32_t` and range-checked; new methods may
+ * be added).
  */
 enum GfMethod
 #if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
@@ -163,6 +179,9 @@ typedef uint32_t GfMethod;
  * Thread safety: a handle may move between threads but must be used by one thread at a time
  * (every function, including those taking `const GfSolver *`, may update its error message).
  * Distinct handles are fully independent and can be used in parallel.
+ *
+ * Opaque: C sees only pointers to it (it is not `repr(C)` and never passed by value), so its
+ * contents are not part of the ABI.
  */
 typedef struct GfSolver GfSolver;
 
@@ -310,6 +329,11 @@ struct GfOptions gf_options_default(void);
  * `options` may be NULL (defaults). On success `*out_solver` receives a new handle, owned by the
  * caller and released with `gf_solver_destroy`; on failure it is left untouched and
  * `gf_solver_last_error(NULL)` tells why. The wrench starts at zero.
+ *
+ * # Safety
+ * `contacts` is NULL or points to `num_contacts` readable `GfContact`s (read only when
+ * `num_contacts` is in range); `options` is NULL or points to a readable `GfOptions`;
+ * `out_solver` is NULL or writable.
  */
 GfStatus gf_solver_create(const struct GfContact *contacts,
                           size_t num_contacts,
@@ -320,6 +344,11 @@ GfStatus gf_solver_create(const struct GfContact *contacts,
  * Creates a solver from a raw grasp matrix: `grasp_matrix` holds `6 x 3 num_contacts` values,
  * column-major (column `3i + k` is contact `i`'s component `k` = normal, t1, t2), `friction`
  * holds `num_contacts` coefficients. Ownership and failure as for `gf_solver_create`.
+ *
+ * # Safety
+ * `grasp_matrix` is NULL or points to `18 num_contacts` readable doubles, `friction` NULL or
+ * to `num_contacts` (both read only when `num_contacts` is in range); `options` is NULL or
+ * points to a readable `GfOptions`; `out_solver` is NULL or writable.
  */
 GfStatus gf_solver_create_from_grasp_matrix(const double *grasp_matrix,
                                             size_t num_contacts,
@@ -331,6 +360,10 @@ GfStatus gf_solver_create_from_grasp_matrix(const double *grasp_matrix,
  * Replaces the contact geometry; `num_contacts` must equal the solver's. Allocates nothing.
  * Keeps the warm start (active-set labels, multipliers); drops the held solution. On failure
  * the solver is unchanged.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `contacts` is NULL or points to `num_contacts` readable
+ * `GfContact`s (read only when `num_contacts` equals the solver's).
  */
 GfStatus gf_solver_set_contacts(struct GfSolver *solver,
                                 const struct GfContact *contacts,
@@ -339,6 +372,11 @@ GfStatus gf_solver_set_contacts(struct GfSolver *solver,
 /**
  * Replaces the grasp matrix (`6 x 3 num_contacts`, column-major) and the friction coefficients;
  * `num_contacts` must equal the solver's. Same rules as `gf_solver_set_contacts`.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `grasp_matrix` is NULL or points to `18 num_contacts`
+ * readable doubles, `friction` NULL or to `num_contacts` (both read only when `num_contacts`
+ * equals the solver's).
  */
 GfStatus gf_solver_set_grasp_matrix(struct GfSolver *solver,
                                     const double *grasp_matrix,
@@ -348,6 +386,10 @@ GfStatus gf_solver_set_grasp_matrix(struct GfSolver *solver,
 /**
  * Per-contact normal-force limits `min[i] <= fn_i <= max[i]` (`max[i]` may be `INFINITY`),
  * replacing the options' uniform limits; `num_contacts` must equal the solver's.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `min` and `max` are each NULL or point to `num_contacts`
+ * readable doubles (read only when `num_contacts` equals the solver's).
  */
 GfStatus gf_solver_set_normal_force_limits(struct GfSolver *solver,
                                            const double *min,
@@ -357,6 +399,9 @@ GfStatus gf_solver_set_normal_force_limits(struct GfSolver *solver,
 /**
  * Sets the external wrench `w = [fx fy fz tx ty tz]` (6 values) to balance: `G f = -w`.
  * Allocates nothing; drops the held solution; on failure the solver is unchanged.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `wrench` is NULL or points to 6 readable doubles.
  */
 GfStatus gf_solver_set_wrench(struct GfSolver *solver, const double *wrench);
 
@@ -364,17 +409,26 @@ GfStatus gf_solver_set_wrench(struct GfSolver *solver, const double *wrench);
  * Solves for the current wrench, warm-started from this handle's previous solve. Allocates
  * nothing. Returns the solve's status; `out_report` (may be NULL) receives the report of every
  * solve that ran, whatever its status.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `out_report` is NULL or points to a writable `GfReport`.
  */
 GfStatus gf_solver_solve(struct GfSolver *solver, struct GfReport *out_report);
 
 /**
  * Copies the report of the last solve into `out_report` (all zero with status `GF_NOT_SOLVED`
  * before any solve).
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `out_report` is NULL or points to a writable `GfReport`.
  */
 GfStatus gf_solver_report(const struct GfSolver *solver, struct GfReport *out_report);
 
 /**
  * Forgets the warm start: the next solve starts from `lambda = 0` (`f = f_p`), as the report does.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle.
  */
 GfStatus gf_solver_reset_warm_start(struct GfSolver *solver);
 
@@ -384,24 +438,38 @@ GfStatus gf_solver_reset_warm_start(struct GfSolver *solver);
  * that returned `GF_OK`. After `GF_MAX_ITERATIONS` or `GF_DIVERGED` writes the last iterate and
  * returns that status. Otherwise (no solve, inputs changed since, other failure) writes nothing
  * and returns `GF_NOT_SOLVED`. Allocates nothing.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `out_forces` is NULL or writable for `len` doubles.
  */
 GfStatus gf_solver_forces(const struct GfSolver *solver, double *out_forces, size_t len);
 
 /**
  * Reads the forces in the object frame (3 values per contact: the force each contact applies to
  * the object). Same rules as `gf_solver_forces`.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `out_forces` is NULL or writable for `len` doubles.
  */
 GfStatus gf_solver_object_forces(const struct GfSolver *solver, double *out_forces, size_t len);
 
 /**
  * Reads the grasp matrix: `6 x 3 num_contacts` values, column-major, into `out` (`len` = its
  * capacity in values).
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `out` is NULL or writable for `len` doubles.
  */
 GfStatus gf_solver_grasp_matrix(const struct GfSolver *solver, double *out, size_t len);
 
 /**
  * Checks forces computed elsewhere (`3 num_contacts` local components in `forces`, `len` values)
  * against this solver's grasp, wrench and friction model; writes the figures to `out_evaluation`.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `forces` is NULL or points to `len` readable doubles (read
+ * only when `len` is the expected count); `out_evaluation` is NULL or points to a writable
+ * `GfEvaluation`.
  */
 GfStatus gf_solver_evaluate(const struct GfSolver *solver,
                             const double *forces,
@@ -410,13 +478,20 @@ GfStatus gf_solver_evaluate(const struct GfSolver *solver,
 
 /**
  * Writes the solver's contact count to `out_num_contacts`.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `out_num_contacts` is NULL or writable.
  */
 GfStatus gf_solver_num_contacts(const struct GfSolver *solver, size_t *out_num_contacts);
 
 /**
  * The message of the last failed call on `solver`, or, for `solver == NULL`, of the calling
- * thread's last failed call that had no handle (creation, NULL handle). Empty if none. Owned by
- * the library, valid until the next call on the same handle (or thread); never NULL.
+ * thread's last failed call that had no handle (creation, NULL handle). Empty if none. It names
+ * its kind once (e.g. "invalid argument: ..."), so callers print it as it is. Owned by the
+ * library, valid until the next call on the same handle (or thread); never NULL.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle.
  */
 const char *gf_solver_last_error(const struct GfSolver *solver);
 
@@ -426,12 +501,24 @@ const char *gf_solver_last_error(const struct GfSolver *solver);
 const char *gf_status_string(uint32_t status);
 
 /**
- * The library version, e.g. "0.1.0" (static string), equal to the header's `GF_VERSION`.
+ * The library version, e.g. "0.2.0" (static string), equal to the header's `GF_VERSION`.
  */
 const char *gf_version(void);
 
 /**
+ * The library version as one number, `major * 10000 + minor * 100 + patch` (0.2.0 is 200), equal
+ * to the header's `GF_VERSION_NUMBER`. A caller compiled against the header checks at run time
+ * that `gf_version_number() >= GF_VERSION_NUMBER` (the loaded library has everything the header
+ * declared; the soname guarantees the same major).
+ */
+uint32_t gf_version_number(void);
+
+/**
  * Releases a solver. NULL is a no-op. The handle must not be used afterwards.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle, not used by another thread during the call and never
+ * again after it (destroying a handle twice is undefined behaviour).
  */
 void gf_solver_destroy(struct GfSolver *solver);
 

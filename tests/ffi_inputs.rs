@@ -25,12 +25,16 @@ fn report_contacts_c() -> Vec<GfContact> {
 }
 
 fn create(contacts: &[GfContact], options: &GfOptions) -> (GfStatus, *mut GfSolver) {
-    let mut h = null_mut();
-    let s = gf_solver_create(contacts.as_ptr(), contacts.len(), options, &mut h);
-    (s, h)
+    // SAFETY: the handles are live or NULL as each case says, and every buffer holds the length passed with it.
+    unsafe {
+        let mut h = null_mut();
+        let s = gf_solver_create(contacts.as_ptr(), contacts.len(), options, &mut h);
+        (s, h)
+    }
 }
 
 fn message(h: *const GfSolver) -> String {
+    // SAFETY: `h` is NULL or live; the message is a NUL-terminated string the library owns.
     unsafe { CStr::from_ptr(gf_solver_last_error(h)) }
         .to_string_lossy()
         .into_owned()
@@ -38,15 +42,18 @@ fn message(h: *const GfSolver) -> String {
 
 /// The handle still solves Example 1 (exact, geometry path) to the known optimum.
 fn assert_still_solves(h: *mut GfSolver) {
-    let contacts = report_contacts_c();
-    assert_eq!(gf_solver_set_contacts(h, contacts.as_ptr(), 3), OK, "{}", message(h));
-    assert_eq!(gf_solver_set_wrench(h, EX1.as_ptr()), OK);
-    let mut r = std::mem::MaybeUninit::<GfReport>::zeroed();
-    assert_eq!(gf_solver_solve(h, r.as_mut_ptr()), OK, "{}", message(h));
-    let r = unsafe { r.assume_init() };
-    assert!((r.force_norm - 2.4872326232).abs() < 1e-9, "{r:?}");
-    let mut f = [0.0; 9];
-    assert_eq!(gf_solver_forces(h, f.as_mut_ptr(), 9), OK);
+    // SAFETY: the handles are live or NULL as each case says, and every buffer holds the length passed with it.
+    unsafe {
+        let contacts = report_contacts_c();
+        assert_eq!(gf_solver_set_contacts(h, contacts.as_ptr(), 3), OK, "{}", message(h));
+        assert_eq!(gf_solver_set_wrench(h, EX1.as_ptr()), OK);
+        let mut r = std::mem::MaybeUninit::<GfReport>::zeroed();
+        assert_eq!(gf_solver_solve(h, r.as_mut_ptr()), OK, "{}", message(h));
+        let r = r.assume_init();
+        assert!((r.force_norm - 2.4872326232).abs() < 1e-9, "{r:?}");
+        let mut f = [0.0; 9];
+        assert_eq!(gf_solver_forces(h, f.as_mut_ptr(), 9), OK);
+    }
 }
 
 /// Cases that create a handle of their own check its message themselves.
@@ -62,598 +69,623 @@ const OWN_HANDLE: [&str; 3] = [
 type Case = (&'static str, GfStatus, Box<dyn Fn(*mut GfSolver) -> GfStatus>);
 
 fn with_contact(edit: impl Fn(&mut GfContact) + 'static) -> Box<dyn Fn(*mut GfSolver) -> GfStatus> {
-    Box::new(move |h| {
-        let mut c = report_contacts_c();
-        edit(&mut c[1]);
-        gf_solver_set_contacts(h, c.as_ptr(), 3)
-    })
+    // SAFETY: the handles are live or NULL as each case says, and every buffer holds the length passed with it.
+    unsafe {
+        Box::new(move |h| {
+            let mut c = report_contacts_c();
+            edit(&mut c[1]);
+            gf_solver_set_contacts(h, c.as_ptr(), 3)
+        })
+    }
 }
 
 fn with_options(edit: impl Fn(&mut GfOptions) + 'static) -> Box<dyn Fn(*mut GfSolver) -> GfStatus> {
-    Box::new(move |_| {
-        let mut o = gf_options_default();
-        edit(&mut o);
-        let (s, h) = create(&report_contacts_c(), &o);
-        assert!(h.is_null() || s == OK);
-        gf_solver_destroy(h);
-        s
-    })
+    // SAFETY: the handles are live or NULL as each case says, and every buffer holds the length passed with it.
+    unsafe {
+        Box::new(move |_| {
+            let mut o = gf_options_default();
+            edit(&mut o);
+            let (s, h) = create(&report_contacts_c(), &o);
+            assert!(h.is_null() || s == OK);
+            gf_solver_destroy(h);
+            s
+        })
+    }
 }
 
 fn with_wrench(w: [f64; 6]) -> Box<dyn Fn(*mut GfSolver) -> GfStatus> {
-    Box::new(move |h| gf_solver_set_wrench(h, w.as_ptr()))
+    // SAFETY: the handles are live or NULL as each case says, and every buffer holds the length passed with it.
+    unsafe { Box::new(move |h| gf_solver_set_wrench(h, w.as_ptr())) }
 }
 
 fn cases() -> Vec<Case> {
-    let mut v: Vec<Case> = vec![
-        (
-            "create: contacts NULL",
+    // SAFETY: the handles are live or NULL as each case says, and every buffer holds the length passed with it.
+    unsafe {
+        let mut v: Vec<Case> = vec![
+            (
+                "create: contacts NULL",
+                NULL,
+                Box::new(|_| {
+                    let mut h = null_mut();
+                    gf_solver_create(null(), 3, null(), &mut h)
+                }),
+            ),
+            (
+                "create: out_solver NULL",
+                NULL,
+                Box::new(|_| gf_solver_create(report_contacts_c().as_ptr(), 3, null(), null_mut())),
+            ),
+            (
+                "create: 0 contacts",
+                INVALID,
+                Box::new(|_| {
+                    let mut h = null_mut();
+                    gf_solver_create(report_contacts_c().as_ptr(), 0, null(), &mut h)
+                }),
+            ),
+            (
+                "create: absurd count",
+                INVALID,
+                Box::new(|_| {
+                    let mut h = null_mut();
+                    gf_solver_create(report_contacts_c().as_ptr(), usize::MAX, null(), &mut h)
+                }),
+            ),
+            (
+                "create from matrix: NULL matrix",
+                NULL,
+                Box::new(|_| {
+                    let mut h = null_mut();
+                    gf_solver_create_from_grasp_matrix(null(), 3, [0.3; 3].as_ptr(), null(), &mut h)
+                }),
+            ),
+            (
+                "create from matrix: NULL friction",
+                NULL,
+                Box::new(|_| {
+                    let mut h = null_mut();
+                    gf_solver_create_from_grasp_matrix(report_grasp_matrix().as_ptr(), 3, null(), null(), &mut h)
+                }),
+            ),
+            (
+                "create from matrix: NaN entry",
+                INVALID,
+                Box::new(|_| {
+                    let mut g = report_grasp_matrix();
+                    g[7] = f64::NAN;
+                    let mut h = null_mut();
+                    gf_solver_create_from_grasp_matrix(g.as_ptr(), 3, [0.3; 3].as_ptr(), null(), &mut h)
+                }),
+            ),
+            (
+                "create from matrix: mu = 0",
+                INVALID,
+                Box::new(|_| {
+                    let mut h = null_mut();
+                    gf_solver_create_from_grasp_matrix(
+                        report_grasp_matrix().as_ptr(),
+                        3,
+                        [0.3, 0.0, 0.3].as_ptr(),
+                        null(),
+                        &mut h,
+                    )
+                }),
+            ),
+            (
+                "set_contacts: NULL handle",
+                NULL,
+                Box::new(|_| gf_solver_set_contacts(null_mut(), report_contacts_c().as_ptr(), 3)),
+            ),
+            (
+                "set_contacts: NULL contacts",
+                NULL,
+                Box::new(|h| gf_solver_set_contacts(h, null(), 3)),
+            ),
+            (
+                "set_contacts: other count",
+                INVALID,
+                Box::new(|h| gf_solver_set_contacts(h, report_contacts_c().as_ptr(), 2)),
+            ),
+            (
+                "set_contacts: count 0",
+                INVALID,
+                Box::new(|h| gf_solver_set_contacts(h, report_contacts_c().as_ptr(), 0)),
+            ),
+            ("contact: zero normal", INVALID, with_contact(|c| c.normal = [0.0; 3])),
+            (
+                "contact: tangent parallel to normal",
+                INVALID,
+                with_contact(|c| c.tangent = [-2.0, 0.0, 0.0]),
+            ),
+            ("contact: mu negative", INVALID, with_contact(|c| c.friction = -0.3)),
+            ("contact: mu zero", INVALID, with_contact(|c| c.friction = 0.0)),
+            ("contact: mu NaN", INVALID, with_contact(|c| c.friction = f64::NAN)),
+            (
+                "contact: mu +inf",
+                INVALID,
+                with_contact(|c| c.friction = f64::INFINITY),
+            ),
+            (
+                "contact: position 1e308",
+                INVALID,
+                with_contact(|c| c.position[0] = 1e308),
+            ),
+            (
+                "set_wrench: NULL handle",
+                NULL,
+                Box::new(|_| gf_solver_set_wrench(null_mut(), EX1.as_ptr())),
+            ),
+            (
+                "set_wrench: NULL wrench",
+                NULL,
+                Box::new(|h| gf_solver_set_wrench(h, null())),
+            ),
+            ("wrench: 1e308", INVALID, with_wrench([0.0, 0.0, 1e308, 0.0, 0.0, 0.0])),
+            (
+                "solve: NULL handle",
+                NULL,
+                Box::new(|_| gf_solver_solve(null_mut(), null_mut())),
+            ),
+            (
+                "forces: NULL handle",
+                NULL,
+                Box::new(|_| gf_solver_forces(null(), [0.0; 9].as_mut_ptr(), 9)),
+            ),
+            (
+                "forces: NULL buffer",
+                NULL,
+                Box::new(|h| {
+                    gf_solver_solve(h, null_mut());
+                    gf_solver_forces(h, null_mut(), 9)
+                }),
+            ),
+            (
+                "forces: buffer too small",
+                GfStatus::GfBufferTooSmall,
+                Box::new(|h| {
+                    gf_solver_solve(h, null_mut());
+                    let mut f = [7.0; 9];
+                    let s = gf_solver_forces(h, f.as_mut_ptr(), 8);
+                    assert!(f.iter().all(|&x| x == 7.0), "nothing written");
+                    s
+                }),
+            ),
+            (
+                "forces: len 0",
+                GfStatus::GfBufferTooSmall,
+                Box::new(|h| {
+                    gf_solver_solve(h, null_mut());
+                    gf_solver_forces(h, [0.0; 1].as_mut_ptr(), 0)
+                }),
+            ),
+            (
+                "forces: before any solve",
+                GfStatus::GfNotSolved,
+                Box::new(|h| {
+                    gf_solver_set_wrench(h, EX2.as_ptr());
+                    let mut f = [7.0; 9];
+                    let s = gf_solver_forces(h, f.as_mut_ptr(), 9);
+                    assert!(f.iter().all(|&x| x == 7.0));
+                    s
+                }),
+            ),
+            (
+                "object_forces: NULL handle",
+                NULL,
+                Box::new(|_| gf_solver_object_forces(null(), [0.0; 9].as_mut_ptr(), 9)),
+            ),
+            (
+                "grasp_matrix: NULL out",
+                NULL,
+                Box::new(|h| gf_solver_grasp_matrix(h, null_mut(), 54)),
+            ),
+            (
+                "grasp_matrix: too small",
+                GfStatus::GfBufferTooSmall,
+                Box::new(|h| gf_solver_grasp_matrix(h, [0.0; 54].as_mut_ptr(), 53)),
+            ),
+            (
+                "reset_warm_start: NULL handle",
+                NULL,
+                Box::new(|_| gf_solver_reset_warm_start(null_mut())),
+            ),
+            ("report: NULL out", NULL, Box::new(|h| gf_solver_report(h, null_mut()))),
+            (
+                "evaluate: wrong length",
+                INVALID,
+                Box::new(|h| {
+                    let mut e = std::mem::MaybeUninit::<GfEvaluation>::zeroed();
+                    gf_solver_evaluate(h, [0.0; 9].as_ptr(), 8, e.as_mut_ptr())
+                }),
+            ),
+            (
+                "evaluate: NULL forces",
+                NULL,
+                Box::new(|h| {
+                    let mut e = std::mem::MaybeUninit::<GfEvaluation>::zeroed();
+                    gf_solver_evaluate(h, null(), 9, e.as_mut_ptr())
+                }),
+            ),
+            (
+                "limits: fmin > fmax",
+                INVALID,
+                Box::new(|h| gf_solver_set_normal_force_limits(h, [2.0; 3].as_ptr(), [1.0; 3].as_ptr(), 3)),
+            ),
+            (
+                "limits: negative fmax",
+                INVALID,
+                Box::new(|h| gf_solver_set_normal_force_limits(h, [0.0; 3].as_ptr(), [-1.0; 3].as_ptr(), 3)),
+            ),
+            (
+                "limits: NaN fmin",
+                INVALID,
+                Box::new(|h| gf_solver_set_normal_force_limits(h, [f64::NAN; 3].as_ptr(), [1.0; 3].as_ptr(), 3)),
+            ),
+            (
+                "limits: NULL max",
+                NULL,
+                Box::new(|h| gf_solver_set_normal_force_limits(h, [0.0; 3].as_ptr(), null(), 3)),
+            ),
+            (
+                "options: friction_model 3",
+                INVALID,
+                with_options(|o| o.friction_model = 3),
+            ),
+            (
+                "options: friction_model u32::MAX",
+                INVALID,
+                with_options(|o| o.friction_model = u32::MAX),
+            ),
+            ("options: method 2", INVALID, with_options(|o| o.method = 2)),
+            (
+                "options: cone with dual gradient",
+                INVALID,
+                with_options(|o| {
+                    o.friction_model = 2;
+                    o.method = 1
+                }),
+            ),
+            ("options: m = 2", INVALID, with_options(|o| o.pyramid_faces = 2)),
+            ("options: m huge", INVALID, with_options(|o| o.pyramid_faces = 1 << 30)),
+            (
+                "options: max_iterations 0",
+                INVALID,
+                with_options(|o| o.max_iterations = 0),
+            ),
+            (
+                "options: tolerance NaN",
+                INVALID,
+                with_options(|o| o.tolerance = f64::NAN),
+            ),
+            ("options: tolerance 0", INVALID, with_options(|o| o.tolerance = 0.0)),
+            (
+                "options: step +inf",
+                INVALID,
+                with_options(|o| o.step_size = f64::INFINITY),
+            ),
+            (
+                "options: fmin > fmax",
+                INVALID,
+                with_options(|o| {
+                    o.min_normal_force = 2.0;
+                    o.max_normal_force = 1.0
+                }),
+            ),
+            (
+                "options: fmax negative",
+                INVALID,
+                with_options(|o| o.max_normal_force = -1.0),
+            ),
+            (
+                "options: fmin -inf",
+                INVALID,
+                with_options(|o| o.min_normal_force = f64::NEG_INFINITY),
+            ),
+            (
+                "options: iteration limit 1 is valid",
+                OK,
+                with_options(|o| o.max_iterations = 1),
+            ),
+            (
+                "options: exact cone is valid",
+                OK,
+                with_options(|o| o.friction_model = 2),
+            ),
+            (
+                OWN_HANDLE_OUTSIDE_RANGE,
+                GfStatus::GfInfeasible,
+                Box::new(|_| {
+                    let two = [
+                        report_contacts_c()[1],
+                        GfContact {
+                            position: [1.0, 0.0, 0.0],
+                            normal: [-1.0, 0.0, 0.0],
+                            tangent: [0.0; 3],
+                            friction: 0.3,
+                        },
+                    ];
+                    let mut t = null_mut();
+                    assert_eq!(gf_solver_create(two.as_ptr(), 2, null(), &mut t), OK);
+                    gf_solver_set_wrench(t, [0.0, 0.0, 0.0, 1.0, 0.0, 0.0].as_ptr());
+                    let s = gf_solver_solve(t, null_mut());
+                    assert!(message(t).contains("range"), "{}", message(t));
+                    gf_solver_destroy(t);
+                    s
+                }),
+            ),
+            (
+                "solve: infeasible wrench",
+                GfStatus::GfInfeasible,
+                Box::new(|h| {
+                    gf_solver_set_normal_force_limits(h, [0.0; 3].as_ptr(), [0.1; 3].as_ptr(), 3);
+                    gf_solver_set_wrench(h, EX1.as_ptr());
+                    let s = gf_solver_solve(h, null_mut());
+                    gf_solver_set_normal_force_limits(h, [0.0; 3].as_ptr(), [f64::INFINITY; 3].as_ptr(), 3);
+                    s
+                }),
+            ),
+            (
+                OWN_HANDLE_ITERATION_LIMIT,
+                GfStatus::GfMaxIterations,
+                Box::new(|_| {
+                    let o = GfOptions {
+                        max_iterations: 1,
+                        ..gf_options_default()
+                    };
+                    let (s, t) = create(&report_contacts_c(), &o);
+                    assert_eq!(s, OK);
+                    gf_solver_set_wrench(t, EX2.as_ptr());
+                    let s = gf_solver_solve(t, null_mut());
+                    assert!(message(t).contains("iteration limit"), "{}", message(t));
+                    let mut f = [f64::NAN; 9];
+                    assert_eq!(gf_solver_forces(t, f.as_mut_ptr(), 9), GfStatus::GfMaxIterations);
+                    assert!(f.iter().all(|x| x.is_finite()), "last iterate written");
+                    gf_solver_destroy(t);
+                    s
+                }),
+            ),
+            (
+                OWN_HANDLE_DIVERGING,
+                GfStatus::GfDiverged,
+                Box::new(|_| {
+                    let o = GfOptions {
+                        method: 1,
+                        step_size: 5.0,
+                        ..gf_options_default()
+                    };
+                    let (s, t) = create(&report_contacts_c(), &o);
+                    assert_eq!(s, OK);
+                    gf_solver_set_wrench(t, EX2.as_ptr());
+                    let s = gf_solver_solve(t, null_mut());
+                    assert!(message(t).contains("diverged"), "{}", message(t));
+                    assert_eq!(gf_solver_forces(t, [0.0; 9].as_mut_ptr(), 9), GfStatus::GfDiverged);
+                    gf_solver_destroy(t);
+                    s
+                }),
+            ),
+        ];
+        v.push((
+            "num_contacts: NULL out",
             NULL,
-            Box::new(|_| {
-                let mut h = null_mut();
-                gf_solver_create(null(), 3, null(), &mut h)
-            }),
-        ),
-        (
-            "create: out_solver NULL",
-            NULL,
-            Box::new(|_| gf_solver_create(report_contacts_c().as_ptr(), 3, null(), null_mut())),
-        ),
-        (
-            "create: 0 contacts",
-            INVALID,
-            Box::new(|_| {
-                let mut h = null_mut();
-                gf_solver_create(report_contacts_c().as_ptr(), 0, null(), &mut h)
-            }),
-        ),
-        (
-            "create: absurd count",
-            INVALID,
-            Box::new(|_| {
-                let mut h = null_mut();
-                gf_solver_create(report_contacts_c().as_ptr(), usize::MAX, null(), &mut h)
-            }),
-        ),
-        (
-            "create from matrix: NULL matrix",
-            NULL,
-            Box::new(|_| {
-                let mut h = null_mut();
-                gf_solver_create_from_grasp_matrix(null(), 3, [0.3; 3].as_ptr(), null(), &mut h)
-            }),
-        ),
-        (
-            "create from matrix: NULL friction",
-            NULL,
-            Box::new(|_| {
-                let mut h = null_mut();
-                gf_solver_create_from_grasp_matrix(report_grasp_matrix().as_ptr(), 3, null(), null(), &mut h)
-            }),
-        ),
-        (
-            "create from matrix: NaN entry",
-            INVALID,
-            Box::new(|_| {
-                let mut g = report_grasp_matrix();
-                g[7] = f64::NAN;
-                let mut h = null_mut();
-                gf_solver_create_from_grasp_matrix(g.as_ptr(), 3, [0.3; 3].as_ptr(), null(), &mut h)
-            }),
-        ),
-        (
-            "create from matrix: mu = 0",
-            INVALID,
-            Box::new(|_| {
-                let mut h = null_mut();
-                gf_solver_create_from_grasp_matrix(
-                    report_grasp_matrix().as_ptr(),
-                    3,
-                    [0.3, 0.0, 0.3].as_ptr(),
-                    null(),
-                    &mut h,
-                )
-            }),
-        ),
-        (
-            "set_contacts: NULL handle",
-            NULL,
-            Box::new(|_| gf_solver_set_contacts(null_mut(), report_contacts_c().as_ptr(), 3)),
-        ),
-        (
-            "set_contacts: NULL contacts",
-            NULL,
-            Box::new(|h| gf_solver_set_contacts(h, null(), 3)),
-        ),
-        (
-            "set_contacts: other count",
-            INVALID,
-            Box::new(|h| gf_solver_set_contacts(h, report_contacts_c().as_ptr(), 2)),
-        ),
-        (
-            "set_contacts: count 0",
-            INVALID,
-            Box::new(|h| gf_solver_set_contacts(h, report_contacts_c().as_ptr(), 0)),
-        ),
-        ("contact: zero normal", INVALID, with_contact(|c| c.normal = [0.0; 3])),
-        (
-            "contact: tangent parallel to normal",
-            INVALID,
-            with_contact(|c| c.tangent = [-2.0, 0.0, 0.0]),
-        ),
-        ("contact: mu negative", INVALID, with_contact(|c| c.friction = -0.3)),
-        ("contact: mu zero", INVALID, with_contact(|c| c.friction = 0.0)),
-        ("contact: mu NaN", INVALID, with_contact(|c| c.friction = f64::NAN)),
-        (
-            "contact: mu +inf",
-            INVALID,
-            with_contact(|c| c.friction = f64::INFINITY),
-        ),
-        (
-            "contact: position 1e308",
-            INVALID,
-            with_contact(|c| c.position[0] = 1e308),
-        ),
-        (
-            "set_wrench: NULL handle",
-            NULL,
-            Box::new(|_| gf_solver_set_wrench(null_mut(), EX1.as_ptr())),
-        ),
-        (
-            "set_wrench: NULL wrench",
-            NULL,
-            Box::new(|h| gf_solver_set_wrench(h, null())),
-        ),
-        ("wrench: 1e308", INVALID, with_wrench([0.0, 0.0, 1e308, 0.0, 0.0, 0.0])),
-        (
-            "solve: NULL handle",
-            NULL,
-            Box::new(|_| gf_solver_solve(null_mut(), null_mut())),
-        ),
-        (
-            "forces: NULL handle",
-            NULL,
-            Box::new(|_| gf_solver_forces(null(), [0.0; 9].as_mut_ptr(), 9)),
-        ),
-        (
-            "forces: NULL buffer",
-            NULL,
-            Box::new(|h| {
-                gf_solver_solve(h, null_mut());
-                gf_solver_forces(h, null_mut(), 9)
-            }),
-        ),
-        (
-            "forces: buffer too small",
-            GfStatus::GfBufferTooSmall,
-            Box::new(|h| {
-                gf_solver_solve(h, null_mut());
-                let mut f = [7.0; 9];
-                let s = gf_solver_forces(h, f.as_mut_ptr(), 8);
-                assert!(f.iter().all(|&x| x == 7.0), "nothing written");
-                s
-            }),
-        ),
-        (
-            "forces: len 0",
-            GfStatus::GfBufferTooSmall,
-            Box::new(|h| {
-                gf_solver_solve(h, null_mut());
-                gf_solver_forces(h, [0.0; 1].as_mut_ptr(), 0)
-            }),
-        ),
-        (
-            "forces: before any solve",
-            GfStatus::GfNotSolved,
-            Box::new(|h| {
-                gf_solver_set_wrench(h, EX2.as_ptr());
-                let mut f = [7.0; 9];
-                let s = gf_solver_forces(h, f.as_mut_ptr(), 9);
-                assert!(f.iter().all(|&x| x == 7.0));
-                s
-            }),
-        ),
-        (
-            "object_forces: NULL handle",
-            NULL,
-            Box::new(|_| gf_solver_object_forces(null(), [0.0; 9].as_mut_ptr(), 9)),
-        ),
-        (
-            "grasp_matrix: NULL out",
-            NULL,
-            Box::new(|h| gf_solver_grasp_matrix(h, null_mut(), 54)),
-        ),
-        (
-            "grasp_matrix: too small",
-            GfStatus::GfBufferTooSmall,
-            Box::new(|h| gf_solver_grasp_matrix(h, [0.0; 54].as_mut_ptr(), 53)),
-        ),
-        (
-            "reset_warm_start: NULL handle",
-            NULL,
-            Box::new(|_| gf_solver_reset_warm_start(null_mut())),
-        ),
-        ("report: NULL out", NULL, Box::new(|h| gf_solver_report(h, null_mut()))),
-        (
-            "evaluate: wrong length",
-            INVALID,
-            Box::new(|h| {
-                let mut e = std::mem::MaybeUninit::<GfEvaluation>::zeroed();
-                gf_solver_evaluate(h, [0.0; 9].as_ptr(), 8, e.as_mut_ptr())
-            }),
-        ),
-        (
-            "evaluate: NULL forces",
-            NULL,
-            Box::new(|h| {
-                let mut e = std::mem::MaybeUninit::<GfEvaluation>::zeroed();
-                gf_solver_evaluate(h, null(), 9, e.as_mut_ptr())
-            }),
-        ),
-        (
-            "limits: fmin > fmax",
-            INVALID,
-            Box::new(|h| gf_solver_set_normal_force_limits(h, [2.0; 3].as_ptr(), [1.0; 3].as_ptr(), 3)),
-        ),
-        (
-            "limits: negative fmax",
-            INVALID,
-            Box::new(|h| gf_solver_set_normal_force_limits(h, [0.0; 3].as_ptr(), [-1.0; 3].as_ptr(), 3)),
-        ),
-        (
-            "limits: NaN fmin",
-            INVALID,
-            Box::new(|h| gf_solver_set_normal_force_limits(h, [f64::NAN; 3].as_ptr(), [1.0; 3].as_ptr(), 3)),
-        ),
-        (
-            "limits: NULL max",
-            NULL,
-            Box::new(|h| gf_solver_set_normal_force_limits(h, [0.0; 3].as_ptr(), null(), 3)),
-        ),
-        (
-            "options: friction_model 3",
-            INVALID,
-            with_options(|o| o.friction_model = 3),
-        ),
-        (
-            "options: friction_model u32::MAX",
-            INVALID,
-            with_options(|o| o.friction_model = u32::MAX),
-        ),
-        ("options: method 2", INVALID, with_options(|o| o.method = 2)),
-        (
-            "options: cone with dual gradient",
-            INVALID,
-            with_options(|o| {
-                o.friction_model = 2;
-                o.method = 1
-            }),
-        ),
-        ("options: m = 2", INVALID, with_options(|o| o.pyramid_faces = 2)),
-        ("options: m huge", INVALID, with_options(|o| o.pyramid_faces = 1 << 30)),
-        (
-            "options: max_iterations 0",
-            INVALID,
-            with_options(|o| o.max_iterations = 0),
-        ),
-        (
-            "options: tolerance NaN",
-            INVALID,
-            with_options(|o| o.tolerance = f64::NAN),
-        ),
-        ("options: tolerance 0", INVALID, with_options(|o| o.tolerance = 0.0)),
-        (
-            "options: step +inf",
-            INVALID,
-            with_options(|o| o.step_size = f64::INFINITY),
-        ),
-        (
-            "options: fmin > fmax",
-            INVALID,
-            with_options(|o| {
-                o.min_normal_force = 2.0;
-                o.max_normal_force = 1.0
-            }),
-        ),
-        (
-            "options: fmax negative",
-            INVALID,
-            with_options(|o| o.max_normal_force = -1.0),
-        ),
-        (
-            "options: fmin -inf",
-            INVALID,
-            with_options(|o| o.min_normal_force = f64::NEG_INFINITY),
-        ),
-        (
-            "options: iteration limit 1 is valid",
-            OK,
-            with_options(|o| o.max_iterations = 1),
-        ),
-        (
-            "options: exact cone is valid",
-            OK,
-            with_options(|o| o.friction_model = 2),
-        ),
-        (
-            OWN_HANDLE_OUTSIDE_RANGE,
-            GfStatus::GfInfeasible,
-            Box::new(|_| {
-                let two = [
-                    report_contacts_c()[1],
-                    GfContact {
-                        position: [1.0, 0.0, 0.0],
-                        normal: [-1.0, 0.0, 0.0],
-                        tangent: [0.0; 3],
-                        friction: 0.3,
-                    },
-                ];
-                let mut t = null_mut();
-                assert_eq!(gf_solver_create(two.as_ptr(), 2, null(), &mut t), OK);
-                gf_solver_set_wrench(t, [0.0, 0.0, 0.0, 1.0, 0.0, 0.0].as_ptr());
-                let s = gf_solver_solve(t, null_mut());
-                assert!(message(t).contains("range"), "{}", message(t));
-                gf_solver_destroy(t);
-                s
-            }),
-        ),
-        (
-            "solve: infeasible wrench",
-            GfStatus::GfInfeasible,
-            Box::new(|h| {
-                gf_solver_set_normal_force_limits(h, [0.0; 3].as_ptr(), [0.1; 3].as_ptr(), 3);
-                gf_solver_set_wrench(h, EX1.as_ptr());
-                let s = gf_solver_solve(h, null_mut());
-                gf_solver_set_normal_force_limits(h, [0.0; 3].as_ptr(), [f64::INFINITY; 3].as_ptr(), 3);
-                s
-            }),
-        ),
-        (
-            OWN_HANDLE_ITERATION_LIMIT,
-            GfStatus::GfMaxIterations,
-            Box::new(|_| {
-                let o = GfOptions {
-                    max_iterations: 1,
-                    ..gf_options_default()
-                };
-                let (s, t) = create(&report_contacts_c(), &o);
-                assert_eq!(s, OK);
-                gf_solver_set_wrench(t, EX2.as_ptr());
-                let s = gf_solver_solve(t, null_mut());
-                assert!(message(t).contains("iteration limit"), "{}", message(t));
-                let mut f = [f64::NAN; 9];
-                assert_eq!(gf_solver_forces(t, f.as_mut_ptr(), 9), GfStatus::GfMaxIterations);
-                assert!(f.iter().all(|x| x.is_finite()), "last iterate written");
-                gf_solver_destroy(t);
-                s
-            }),
-        ),
-        (
-            OWN_HANDLE_DIVERGING,
-            GfStatus::GfDiverged,
-            Box::new(|_| {
-                let o = GfOptions {
-                    method: 1,
-                    step_size: 5.0,
-                    ..gf_options_default()
-                };
-                let (s, t) = create(&report_contacts_c(), &o);
-                assert_eq!(s, OK);
-                gf_solver_set_wrench(t, EX2.as_ptr());
-                let s = gf_solver_solve(t, null_mut());
-                assert!(message(t).contains("diverged"), "{}", message(t));
-                assert_eq!(gf_solver_forces(t, [0.0; 9].as_mut_ptr(), 9), GfStatus::GfDiverged);
-                gf_solver_destroy(t);
-                s
-            }),
-        ),
-    ];
-    v.push((
-        "num_contacts: NULL out",
-        NULL,
-        Box::new(|h| gf_solver_num_contacts(h, null_mut())),
-    ));
-    v.extend(null_pointer_cases());
-    v
+            Box::new(|h| gf_solver_num_contacts(h, null_mut())),
+        ));
+        v.extend(null_pointer_cases());
+        v
+    }
 }
 
 /// The pointer arguments not covered above, each NULL in turn, and the count rules of the
 /// remaining setters.
 fn null_pointer_cases() -> Vec<Case> {
-    let g = report_grasp_matrix;
-    vec![
-        (
-            "create from matrix: NULL out_solver",
-            NULL,
-            Box::new(move |_| {
-                gf_solver_create_from_grasp_matrix(g().as_ptr(), 3, [0.3; 3].as_ptr(), null(), null_mut())
-            }),
-        ),
-        (
-            "create: 1 contact is valid",
-            OK,
-            Box::new(|_| {
-                let mut t = null_mut();
-                let s = gf_solver_create(report_contacts_c().as_ptr(), 1, null(), &mut t);
-                gf_solver_destroy(t);
-                s
-            }),
-        ),
-        (
-            "set_grasp_matrix: NULL handle",
-            NULL,
-            Box::new(move |_| gf_solver_set_grasp_matrix(null_mut(), g().as_ptr(), 3, [0.3; 3].as_ptr())),
-        ),
-        (
-            "set_grasp_matrix: NULL matrix",
-            NULL,
-            Box::new(|h| gf_solver_set_grasp_matrix(h, null(), 3, [0.3; 3].as_ptr())),
-        ),
-        (
-            "set_grasp_matrix: NULL friction",
-            NULL,
-            Box::new(move |h| gf_solver_set_grasp_matrix(h, g().as_ptr(), 3, null())),
-        ),
-        (
-            "set_grasp_matrix: other count",
-            INVALID,
-            Box::new(move |h| gf_solver_set_grasp_matrix(h, g().as_ptr(), 2, [0.3; 3].as_ptr())),
-        ),
-        (
-            "limits: NULL handle",
-            NULL,
-            Box::new(|_| gf_solver_set_normal_force_limits(null_mut(), [0.0; 3].as_ptr(), [1.0; 3].as_ptr(), 3)),
-        ),
-        (
-            "limits: NULL min",
-            NULL,
-            Box::new(|h| gf_solver_set_normal_force_limits(h, null(), [1.0; 3].as_ptr(), 3)),
-        ),
-        (
-            "limits: absurd count",
-            INVALID,
-            Box::new(|h| gf_solver_set_normal_force_limits(h, [0.0; 3].as_ptr(), [1.0; 3].as_ptr(), usize::MAX)),
-        ),
-        (
-            "object_forces: NULL buffer",
-            NULL,
-            Box::new(|h| {
-                gf_solver_solve(h, null_mut());
-                gf_solver_object_forces(h, null_mut(), 9)
-            }),
-        ),
-        (
-            "object_forces: too small",
-            GfStatus::GfBufferTooSmall,
-            Box::new(|h| {
-                gf_solver_solve(h, null_mut());
-                gf_solver_object_forces(h, [0.0; 9].as_mut_ptr(), 8)
-            }),
-        ),
-        (
-            "grasp_matrix: NULL handle",
-            NULL,
-            Box::new(|_| gf_solver_grasp_matrix(null(), [0.0; 54].as_mut_ptr(), 54)),
-        ),
-        (
-            "report: NULL handle",
-            NULL,
-            Box::new(|_| {
-                let mut r = std::mem::MaybeUninit::<GfReport>::zeroed();
-                gf_solver_report(null(), r.as_mut_ptr())
-            }),
-        ),
-        (
-            "evaluate: NULL handle",
-            NULL,
-            Box::new(|_| {
-                let mut e = std::mem::MaybeUninit::<GfEvaluation>::zeroed();
-                gf_solver_evaluate(null(), [0.0; 9].as_ptr(), 9, e.as_mut_ptr())
-            }),
-        ),
-        (
-            "evaluate: NULL out",
-            NULL,
-            Box::new(|h| gf_solver_evaluate(h, [0.0; 9].as_ptr(), 9, null_mut())),
-        ),
-        (
-            "num_contacts: NULL handle",
-            NULL,
-            Box::new(|_| {
-                let mut n = 0usize;
-                gf_solver_num_contacts(null(), &mut n)
-            }),
-        ),
-    ]
+    // SAFETY: the handles are live or NULL as each case says, and every buffer holds the length passed with it.
+    unsafe {
+        let g = report_grasp_matrix;
+        vec![
+            (
+                "create from matrix: NULL out_solver",
+                NULL,
+                Box::new(move |_| {
+                    gf_solver_create_from_grasp_matrix(g().as_ptr(), 3, [0.3; 3].as_ptr(), null(), null_mut())
+                }),
+            ),
+            (
+                "create: 1 contact is valid",
+                OK,
+                Box::new(|_| {
+                    let mut t = null_mut();
+                    let s = gf_solver_create(report_contacts_c().as_ptr(), 1, null(), &mut t);
+                    gf_solver_destroy(t);
+                    s
+                }),
+            ),
+            (
+                "set_grasp_matrix: NULL handle",
+                NULL,
+                Box::new(move |_| gf_solver_set_grasp_matrix(null_mut(), g().as_ptr(), 3, [0.3; 3].as_ptr())),
+            ),
+            (
+                "set_grasp_matrix: NULL matrix",
+                NULL,
+                Box::new(|h| gf_solver_set_grasp_matrix(h, null(), 3, [0.3; 3].as_ptr())),
+            ),
+            (
+                "set_grasp_matrix: NULL friction",
+                NULL,
+                Box::new(move |h| gf_solver_set_grasp_matrix(h, g().as_ptr(), 3, null())),
+            ),
+            (
+                "set_grasp_matrix: other count",
+                INVALID,
+                Box::new(move |h| gf_solver_set_grasp_matrix(h, g().as_ptr(), 2, [0.3; 3].as_ptr())),
+            ),
+            (
+                "limits: NULL handle",
+                NULL,
+                Box::new(|_| gf_solver_set_normal_force_limits(null_mut(), [0.0; 3].as_ptr(), [1.0; 3].as_ptr(), 3)),
+            ),
+            (
+                "limits: NULL min",
+                NULL,
+                Box::new(|h| gf_solver_set_normal_force_limits(h, null(), [1.0; 3].as_ptr(), 3)),
+            ),
+            (
+                "limits: absurd count",
+                INVALID,
+                Box::new(|h| gf_solver_set_normal_force_limits(h, [0.0; 3].as_ptr(), [1.0; 3].as_ptr(), usize::MAX)),
+            ),
+            (
+                "object_forces: NULL buffer",
+                NULL,
+                Box::new(|h| {
+                    gf_solver_solve(h, null_mut());
+                    gf_solver_object_forces(h, null_mut(), 9)
+                }),
+            ),
+            (
+                "object_forces: too small",
+                GfStatus::GfBufferTooSmall,
+                Box::new(|h| {
+                    gf_solver_solve(h, null_mut());
+                    gf_solver_object_forces(h, [0.0; 9].as_mut_ptr(), 8)
+                }),
+            ),
+            (
+                "grasp_matrix: NULL handle",
+                NULL,
+                Box::new(|_| gf_solver_grasp_matrix(null(), [0.0; 54].as_mut_ptr(), 54)),
+            ),
+            (
+                "report: NULL handle",
+                NULL,
+                Box::new(|_| {
+                    let mut r = std::mem::MaybeUninit::<GfReport>::zeroed();
+                    gf_solver_report(null(), r.as_mut_ptr())
+                }),
+            ),
+            (
+                "evaluate: NULL handle",
+                NULL,
+                Box::new(|_| {
+                    let mut e = std::mem::MaybeUninit::<GfEvaluation>::zeroed();
+                    gf_solver_evaluate(null(), [0.0; 9].as_ptr(), 9, e.as_mut_ptr())
+                }),
+            ),
+            (
+                "evaluate: NULL out",
+                NULL,
+                Box::new(|h| gf_solver_evaluate(h, [0.0; 9].as_ptr(), 9, null_mut())),
+            ),
+            (
+                "num_contacts: NULL handle",
+                NULL,
+                Box::new(|_| {
+                    let mut n = 0usize;
+                    gf_solver_num_contacts(null(), &mut n)
+                }),
+            ),
+        ]
+    }
 }
 
 /// Puts recognisable messages in the handle's and the thread's slot.
 fn set_markers(h: *mut GfSolver) -> (String, String) {
-    assert_eq!(gf_solver_set_wrench(h, [f64::NAN; 6].as_ptr()), INVALID);
-    let mut t = null_mut();
-    assert_eq!(
-        gf_solver_create(report_contacts_c().as_ptr(), 300, null(), &mut t),
-        INVALID
-    );
-    (message(h), message(null()))
+    // SAFETY: the handles are live or NULL as each case says, and every buffer holds the length passed with it.
+    unsafe {
+        assert_eq!(gf_solver_set_wrench(h, [f64::NAN; 6].as_ptr()), INVALID);
+        let mut t = null_mut();
+        assert_eq!(
+            gf_solver_create(report_contacts_c().as_ptr(), 300, null(), &mut t),
+            INVALID
+        );
+        (message(h), message(null()))
+    }
 }
 
 #[test]
 fn every_bad_input_has_its_status_message_and_leaves_the_handle_usable() {
-    let cases = cases();
-    assert!(cases.len() >= 40, "{} cases", cases.len());
-    let (s, h) = create(&report_contacts_c(), &gf_options_default());
-    assert_eq!(s, OK);
-    for (name, want, call) in &cases {
-        let markers = set_markers(h);
-        assert_eq!(gf_solver_set_wrench(h, EX1.as_ptr()), OK);
-        let got = call(h);
-        assert_eq!(got, *want, "{name}: {}", message(h));
-        if got != OK && !OWN_HANDLE.contains(name) {
-            // The failure replaced the marker message of the handle or of the thread.
-            assert!(markers != (message(h), message(null())), "{name}: no message");
+    // SAFETY: the handles are live or NULL as each case says, and every buffer holds the length passed with it.
+    unsafe {
+        let cases = cases();
+        assert!(cases.len() >= 40, "{} cases", cases.len());
+        let (s, h) = create(&report_contacts_c(), &gf_options_default());
+        assert_eq!(s, OK);
+        for (name, want, call) in &cases {
+            let markers = set_markers(h);
+            assert_eq!(gf_solver_set_wrench(h, EX1.as_ptr()), OK);
+            let got = call(h);
+            assert_eq!(got, *want, "{name}: {}", message(h));
+            if got != OK && !OWN_HANDLE.contains(name) {
+                // The failure replaced the marker message of the handle or of the thread.
+                assert!(markers != (message(h), message(null())), "{name}: no message");
+            }
+            assert_still_solves(h);
         }
-        assert_still_solves(h);
+        gf_solver_destroy(h);
+        println!("{} bad-input cases", cases.len());
     }
-    gf_solver_destroy(h);
-    println!("{} bad-input cases", cases.len());
 }
 
 #[test]
 fn messages_name_the_problem() {
-    let mut h = null_mut();
-    assert_eq!(gf_solver_create(null(), 3, null(), &mut h), NULL);
-    assert!(h.is_null(), "out_solver untouched on failure");
-    assert!(message(null()).contains("contacts"), "{}", message(null()));
-    let (_, h) = create(&report_contacts_c(), &gf_options_default());
-    let mut c = report_contacts_c();
-    c[2].normal = [0.0; 3];
-    assert_eq!(gf_solver_set_contacts(h, c.as_ptr(), 3), INVALID);
-    assert!(
-        message(h).contains("contact 2") && message(h).contains("normal is zero"),
-        "{}",
-        message(h)
-    );
-    gf_solver_destroy(h);
+    // SAFETY: the handles are live or NULL as each case says, and every buffer holds the length passed with it.
+    unsafe {
+        let mut h = null_mut();
+        assert_eq!(gf_solver_create(null(), 3, null(), &mut h), NULL);
+        assert!(h.is_null(), "out_solver untouched on failure");
+        assert!(message(null()).contains("contacts"), "{}", message(null()));
+        let (_, h) = create(&report_contacts_c(), &gf_options_default());
+        let mut c = report_contacts_c();
+        c[2].normal = [0.0; 3];
+        assert_eq!(gf_solver_set_contacts(h, c.as_ptr(), 3), INVALID);
+        assert!(
+            message(h).contains("contact 2") && message(h).contains("normal is zero"),
+            "{}",
+            message(h)
+        );
+        gf_solver_destroy(h);
+    }
 }
 
 #[test]
 fn status_strings_cover_every_value_and_unknowns() {
-    for s in 0..=9u32 {
-        let text = unsafe { CStr::from_ptr(gf_status_string(s)) }.to_str().unwrap();
-        assert!(!text.is_empty() && text != "unknown status", "{s}");
+    // SAFETY: the handles are live or NULL as each case says, and every buffer holds the length passed with it.
+    unsafe {
+        for s in 0..=9u32 {
+            let text = CStr::from_ptr(gf_status_string(s)).to_str().unwrap();
+            assert!(!text.is_empty() && text != "unknown status", "{s}");
+        }
+        for s in [10u32, 99, u32::MAX] {
+            assert_eq!(CStr::from_ptr(gf_status_string(s)).to_str().unwrap(), "unknown status");
+        }
+        let v = CStr::from_ptr(gf_version()).to_str().unwrap();
+        assert_eq!(v, env!("CARGO_PKG_VERSION"));
+        gf_solver_destroy(null_mut());
     }
-    for s in [10u32, 99, u32::MAX] {
-        assert_eq!(
-            unsafe { CStr::from_ptr(gf_status_string(s)) }.to_str().unwrap(),
-            "unknown status"
-        );
-    }
-    let v = unsafe { CStr::from_ptr(gf_version()) }.to_str().unwrap();
-    assert_eq!(v, env!("CARGO_PKG_VERSION"));
-    gf_solver_destroy(null_mut());
 }
 
 #[test]
 fn report_and_object_forces_through_the_c_api() {
-    let (_, h) = create(&report_contacts_c(), &gf_options_default());
-    let mut r = std::mem::MaybeUninit::<GfReport>::zeroed();
-    assert_eq!(gf_solver_report(h, r.as_mut_ptr()), OK);
-    assert_eq!(unsafe { r.assume_init() }.status, GfStatus::GfNotSolved as u32);
-    assert_eq!(gf_solver_set_wrench(h, EX1.as_ptr()), OK);
-    assert_eq!(gf_solver_solve(h, null_mut()), OK);
-    let mut world = [0.0; 9];
-    assert_eq!(gf_solver_object_forces(h, world.as_mut_ptr(), 9), OK);
-    // The contact forces balance the weight: their object-frame sum is (0, 0, 1).
-    let sum: Vec<f64> = (0..3).map(|k| world[k] + world[3 + k] + world[6 + k]).collect();
-    assert!(
-        sum[0].abs() < 1e-12 && sum[1].abs() < 1e-12 && (sum[2] - 1.0).abs() < 1e-12,
-        "{sum:?}"
-    );
-    let mut n = 0usize;
-    assert_eq!(gf_solver_num_contacts(h, &mut n), OK);
-    assert_eq!(n, 3);
-    gf_solver_destroy(h);
+    // SAFETY: the handles are live or NULL as each case says, and every buffer holds the length passed with it.
+    unsafe {
+        let (_, h) = create(&report_contacts_c(), &gf_options_default());
+        let mut r = std::mem::MaybeUninit::<GfReport>::zeroed();
+        assert_eq!(gf_solver_report(h, r.as_mut_ptr()), OK);
+        assert_eq!(r.assume_init().status, GfStatus::GfNotSolved as u32);
+        assert_eq!(gf_solver_set_wrench(h, EX1.as_ptr()), OK);
+        assert_eq!(gf_solver_solve(h, null_mut()), OK);
+        let mut world = [0.0; 9];
+        assert_eq!(gf_solver_object_forces(h, world.as_mut_ptr(), 9), OK);
+        // The contact forces balance the weight: their object-frame sum is (0, 0, 1).
+        let sum: Vec<f64> = (0..3).map(|k| world[k] + world[3 + k] + world[6 + k]).collect();
+        assert!(
+            sum[0].abs() < 1e-12 && sum[1].abs() < 1e-12 && (sum[2] - 1.0).abs() < 1e-12,
+            "{sum:?}"
+        );
+        let mut n = 0usize;
+        assert_eq!(gf_solver_num_contacts(h, &mut n), OK);
+        assert_eq!(n, 3);
+        gf_solver_destroy(h);
+    }
 }
 
 /// The hostile values of the issue in every double a caller passes.
@@ -676,71 +708,74 @@ fn verdict(field: &str, x: f64) -> GfStatus {
 
 #[test]
 fn nan_inf_and_1e308_in_every_double_field_get_their_documented_status() {
-    let (_, h) = create(&report_contacts_c(), &gf_options_default());
-    let mut checked = 0;
-    for &x in &HOSTILE {
-        for (field, k) in [("position", 0), ("normal", 1), ("tangent", 2), ("friction", 3)] {
-            for component in 0..if k == 3 { 1 } else { 3 } {
-                let mut c = report_contacts_c();
-                match k {
-                    0 => c[0].position[component] = x,
-                    1 => c[0].normal[component] = x,
-                    2 => c[0].tangent[component] = x,
-                    _ => c[0].friction = x,
+    // SAFETY: the handles are live or NULL as each case says, and every buffer holds the length passed with it.
+    unsafe {
+        let (_, h) = create(&report_contacts_c(), &gf_options_default());
+        let mut checked = 0;
+        for &x in &HOSTILE {
+            for (field, k) in [("position", 0), ("normal", 1), ("tangent", 2), ("friction", 3)] {
+                for component in 0..if k == 3 { 1 } else { 3 } {
+                    let mut c = report_contacts_c();
+                    match k {
+                        0 => c[0].position[component] = x,
+                        1 => c[0].normal[component] = x,
+                        2 => c[0].tangent[component] = x,
+                        _ => c[0].friction = x,
+                    }
+                    let got = gf_solver_set_contacts(h, c.as_ptr(), 3);
+                    assert_eq!(got, verdict(field, x), "{field}[{component}] = {x}: {}", message(h));
+                    assert_still_solves(h);
+                    checked += 1;
                 }
-                let got = gf_solver_set_contacts(h, c.as_ptr(), 3);
-                assert_eq!(got, verdict(field, x), "{field}[{component}] = {x}: {}", message(h));
+            }
+            for component in 0..6 {
+                let mut w = EX1;
+                w[component] = x;
+                assert_eq!(
+                    gf_solver_set_wrench(h, w.as_ptr()),
+                    INVALID,
+                    "wrench[{component}] = {x}"
+                );
                 assert_still_solves(h);
                 checked += 1;
             }
-        }
-        for component in 0..6 {
-            let mut w = EX1;
-            w[component] = x;
-            assert_eq!(
-                gf_solver_set_wrench(h, w.as_ptr()),
-                INVALID,
-                "wrench[{component}] = {x}"
-            );
-            assert_still_solves(h);
-            checked += 1;
-        }
-        for field in ["step_size", "tolerance", "min_normal_force", "max_normal_force"] {
-            let mut o = gf_options_default();
-            match field {
-                "step_size" => o.step_size = x,
-                "tolerance" => o.tolerance = x,
-                "min_normal_force" => o.min_normal_force = x,
-                _ => o.max_normal_force = x,
-            }
-            let (got, t) = create(&report_contacts_c(), &o);
-            assert_eq!(got, verdict(field, x), "{field} = {x}: {}", message(null()));
-            gf_solver_destroy(t);
-            let limits = |v: f64| {
-                if field == "min_normal_force" {
-                    ([v; 3], [f64::INFINITY; 3])
-                } else {
-                    ([0.0; 3], [v; 3])
+            for field in ["step_size", "tolerance", "min_normal_force", "max_normal_force"] {
+                let mut o = gf_options_default();
+                match field {
+                    "step_size" => o.step_size = x,
+                    "tolerance" => o.tolerance = x,
+                    "min_normal_force" => o.min_normal_force = x,
+                    _ => o.max_normal_force = x,
                 }
-            };
-            if field.ends_with("normal_force") {
-                let (lo, hi) = limits(x);
-                assert_eq!(
-                    gf_solver_set_normal_force_limits(h, lo.as_ptr(), hi.as_ptr(), 3),
-                    verdict(field, x),
-                    "{field} = {x}"
-                );
-                let (lo, hi) = limits(if field == "min_normal_force" {
-                    0.0
-                } else {
-                    f64::INFINITY
-                });
-                assert_eq!(gf_solver_set_normal_force_limits(h, lo.as_ptr(), hi.as_ptr(), 3), OK);
-                assert_still_solves(h);
+                let (got, t) = create(&report_contacts_c(), &o);
+                assert_eq!(got, verdict(field, x), "{field} = {x}: {}", message(null()));
+                gf_solver_destroy(t);
+                let limits = |v: f64| {
+                    if field == "min_normal_force" {
+                        ([v; 3], [f64::INFINITY; 3])
+                    } else {
+                        ([0.0; 3], [v; 3])
+                    }
+                };
+                if field.ends_with("normal_force") {
+                    let (lo, hi) = limits(x);
+                    assert_eq!(
+                        gf_solver_set_normal_force_limits(h, lo.as_ptr(), hi.as_ptr(), 3),
+                        verdict(field, x),
+                        "{field} = {x}"
+                    );
+                    let (lo, hi) = limits(if field == "min_normal_force" {
+                        0.0
+                    } else {
+                        f64::INFINITY
+                    });
+                    assert_eq!(gf_solver_set_normal_force_limits(h, lo.as_ptr(), hi.as_ptr(), 3), OK);
+                    assert_still_solves(h);
+                }
+                checked += 1;
             }
-            checked += 1;
         }
+        gf_solver_destroy(h);
+        assert_eq!(checked, 4 * (10 + 6 + 4));
     }
-    gf_solver_destroy(h);
-    assert_eq!(checked, 4 * (10 + 6 + 4));
 }

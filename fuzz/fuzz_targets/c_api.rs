@@ -25,7 +25,8 @@ fuzz_target!(|data: &[u8]| {
         })
         .collect();
     let mut h = null_mut();
-    let status = gf_solver_create(contacts.as_ptr(), n, &options, &mut h);
+    // SAFETY: `contacts` holds at least `n` values (the one extra contact of n = 0 is never read).
+    let status = unsafe { gf_solver_create(contacts.as_ptr(), n, &options, &mut h) };
     if status != GfStatus::GfOk {
         assert!(h.is_null());
         return;
@@ -35,15 +36,18 @@ fuzz_target!(|data: &[u8]| {
         let w = b.wrench();
         let which = b.byte();
         let wp = if which == 255 { null() } else { w.as_ptr() };
-        if gf_solver_set_wrench(h, wp) != GfStatus::GfOk {
+        // SAFETY (the three calls): `h` is the live handle created above; `wp` is NULL or 6
+        // values; `forces` holds 3 n >= `len` values.
+        if unsafe { gf_solver_set_wrench(h, wp) } != GfStatus::GfOk {
             continue;
         }
         let mut report = std::mem::MaybeUninit::<GfReport>::zeroed();
-        let solved = gf_solver_solve(h, report.as_mut_ptr());
+        let solved = unsafe { gf_solver_solve(h, report.as_mut_ptr()) };
+        // SAFETY: written by the solve that ran (zeroed otherwise, a valid GfReport either way).
         let report = unsafe { report.assume_init() };
         assert_eq!(report.status, solved as u32);
         let len = if which == 254 { 3 * n - 1 } else { 3 * n };
-        let read = gf_solver_forces(h, forces.as_mut_ptr(), len);
+        let read = unsafe { gf_solver_forces(h, forces.as_mut_ptr(), len) };
         match solved {
             GfStatus::GfOk => assert!(read == GfStatus::GfOk || (len < 3 * n && read == GfStatus::GfBufferTooSmall)),
             GfStatus::GfMaxIterations | GfStatus::GfDiverged => {
@@ -59,5 +63,6 @@ fuzz_target!(|data: &[u8]| {
             check(solver, &w, &mu, solver.report());
         }
     }
-    gf_solver_destroy(h);
+    // SAFETY: the live handle created above, destroyed once.
+    unsafe { gf_solver_destroy(h) };
 });

@@ -1,10 +1,12 @@
-//! The C ABI: a thin layer over the safe core. Every function null-checks its pointers, bounds
-//! its lengths before building slices, converts and validates C values (enumerations arrive as
-//! integers), runs the core inside a panic boundary, and maps [`Error`] onto [`GfStatus`].
-
-// The functions are for C callers, whose pointer contract each one documents; every pointer is
-// checked for NULL before use, so Rust callers (tests) can call them without `unsafe`.
-#![allow(clippy::not_unsafe_ptr_arg_deref)]
+//! The C ABI: a thin layer over the safe core. Every function checks its arguments in one order
+//! (the handle, then NULL pointers in argument order, then counts and lengths, then values; see
+//! docs/abi.md), bounds its lengths before building slices, converts and validates C values
+//! (enumerations arrive as integers), runs the core inside a panic boundary, and maps [`Error`]
+//! onto [`GfStatus`].
+//!
+//! The functions that take pointers are `unsafe`: the checks above catch NULL, not a dangling
+//! pointer or a buffer shorter than its length says, so each states its pointer contract in a
+//! `# Safety` section (the header's documentation too).
 
 #[macro_use]
 mod macros;
@@ -92,28 +94,46 @@ pub(crate) fn fail(handle: Option<&GfSolver>, failure: &dyn Failure) -> GfStatus
     failure.status()
 }
 
-pub(crate) fn fail_without_handle(failure: &dyn Failure) -> GfStatus {
-    fail(None, failure)
+/// What a caught panic leaves behind, by the mutability of the handle the function took.
+pub(crate) trait Recover {
+    /// Records `err` on the handle (or the thread for NULL) and returns its status.
+    fn recover(self, err: &Error) -> GfStatus;
 }
 
-/// After a caught panic: the handle's solution and warm start are dropped (they may be half
-/// updated), the message says what happened.
-pub(crate) fn after_panic(handle: *const GfSolver, payload: Box<dyn std::any::Any + Send>) -> GfStatus {
+/// A function that may change the handle: its solution and warm start may be half updated, so
+/// both are dropped.
+impl Recover for *mut GfSolver {
+    fn recover(self, err: &Error) -> GfStatus {
+        // SAFETY: the pointer came from the caller of the panicking function and was NULL or a
+        // live handle that the caller lent mutably for the call; the panicking closure's borrow
+        // of it has ended.
+        match unsafe { self.as_mut() } {
+            Some(h) => {
+                h.solver.discard_solution();
+                fail(Some(h), err)
+            }
+            None => fail(None, err),
+        }
+    }
+}
+
+/// A function that reads the handle (`const GfSolver *`): it changed nothing but the message, so
+/// only the message is set, through the message's interior mutability (never a `&mut`).
+impl Recover for *const GfSolver {
+    fn recover(self, err: &Error) -> GfStatus {
+        // SAFETY: as above, with a shared borrow of the handle.
+        fail(unsafe { self.as_ref() }, err)
+    }
+}
+
+/// After a caught panic: the handle recovers as [`Recover`] says, the message says what happened.
+pub(crate) fn after_panic(handle: impl Recover, payload: Box<dyn std::any::Any + Send>) -> GfStatus {
     let what = payload
         .downcast_ref::<&str>()
         .map(|s| s.to_string())
         .or_else(|| payload.downcast_ref::<String>().cloned())
         .unwrap_or_else(|| "unknown panic".to_string());
-    let err = Error::Internal(format!("panic caught at the C boundary: {what}"));
-    // SAFETY: the pointer came from the caller of the panicking function and was either NULL or a
-    // live handle; the panicking closure's borrow of it has ended.
-    match unsafe { (handle as *mut GfSolver).as_mut() } {
-        Some(h) => {
-            h.solver.discard_solution();
-            fail(Some(h), &err)
-        }
-        None => fail(None, &err),
-    }
+    handle.recover(&Error::Internal(format!("panic caught at the C boundary: {what}")))
 }
 
 /// Pointer to the thread's message.

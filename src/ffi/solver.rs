@@ -1,16 +1,22 @@
-//! Exported functions. Conventions (README "API conventions"): the handle comes first, output
-//! parameters last and written only on success, every buffer is followed by its length in
-//! values, every failure returns a status and sets the message of the handle (or of the calling
-//! thread when there is no handle: creation, NULL handle).
+//! Exported functions. Conventions (docs/abi.md): the handle comes first, output parameters last
+//! and written only on success, every buffer is followed by its length in values, every failure
+//! returns a status and sets the message of the handle (or of the calling thread when there is
+//! no handle: creation, NULL handle). Arguments are checked in one order: the handle, then NULL
+//! pointers in argument order, then counts and lengths, then values, then the handle's state
+//! (`GF_NOT_SOLVED`).
+//!
+//! Every pointer contract below assumes what C cannot check: a non-NULL pointer points to as
+//! many valid values as the documented length, a handle came from `gf_solver_create*` and is not
+//! destroyed, and no other thread uses the handle during the call.
 
 use super::types::*;
-use super::{NullArgument, fail, thread_message};
-use crate::contact::Contact;
-use crate::error::{Error, invalid};
-use crate::settings::Settings;
-use crate::solver::{MAX_CONTACTS, Solver, check_len};
+use super::{fail, thread_message};
+use crate::error::invalid;
+use crate::solver::check_len;
+use crate::{Contact, Error, MAX_CONTACTS, Settings, Solver};
 use std::ffi::c_char;
 use std::ptr::null;
+use std::slice;
 
 /// The default options: outer pyramid, 12 faces, exact method, automatic step, tolerance 1e-4,
 /// 100000 iterations, normal force in `[0, INFINITY)`.
@@ -19,8 +25,12 @@ pub extern "C" fn gf_options_default() -> GfOptions {
     GfOptions::from_settings(&Settings::default())
 }
 
-fn settings_from(options: *const GfOptions) -> Result<Settings, Error> {
-    // SAFETY: NULL or a valid GfOptions, as documented.
+/// The settings of an optional `options` pointer.
+///
+/// # Safety
+/// `options` is NULL (the defaults) or points to a readable `GfOptions`.
+unsafe fn settings_from(options: *const GfOptions) -> Result<Settings, Error> {
+    // SAFETY: as the caller promises.
     match unsafe { options.as_ref() } {
         None => Ok(Settings::default()),
         Some(o) => o.to_settings(),
@@ -36,8 +46,29 @@ fn check_count(n: usize) -> Result<(), Error> {
     }
 }
 
-fn publish(solver: Solver, out_solver: *mut *mut GfSolver) -> GfStatus {
-    // SAFETY: out_solver was checked non-NULL by the caller of this function.
+/// A contact count of a setter, which must equal the solver's.
+fn check_len_eq(given: usize, expected: usize) -> Result<(), Error> {
+    if given == expected {
+        Ok(())
+    } else {
+        invalid(format!("num_contacts = {given}, the solver was created for {expected}"))
+    }
+}
+
+/// Values in the grasp matrix per contact (6 rows, 3 columns).
+const GRASP_VALUES_PER_CONTACT: usize = 18;
+
+/// Force values of the solver's result: one per column of its grasp matrix (6 rows).
+fn force_len(s: &Solver) -> usize {
+    s.grasp_matrix().len() / 6
+}
+
+/// Moves a new solver into a handle the caller owns.
+///
+/// # Safety
+/// `out_solver` is non-NULL and writable.
+unsafe fn publish(solver: Solver, out_solver: *mut *mut GfSolver) -> GfStatus {
+    // SAFETY: as the caller promises.
     unsafe { *out_solver = Box::into_raw(Box::new(GfSolver::new(solver))) };
     GfStatus::GfOk
 }
@@ -47,79 +78,87 @@ fn publish(solver: Solver, out_solver: *mut *mut GfSolver) -> GfStatus {
 /// `options` may be NULL (defaults). On success `*out_solver` receives a new handle, owned by the
 /// caller and released with `gf_solver_destroy`; on failure it is left untouched and
 /// `gf_solver_last_error(NULL)` tells why. The wrench starts at zero.
+///
+/// # Safety
+/// `contacts` is NULL or points to `num_contacts` readable `GfContact`s (read only when
+/// `num_contacts` is in range); `options` is NULL or points to a readable `GfOptions`;
+/// `out_solver` is NULL or writable.
 #[unsafe(no_mangle)]
-pub extern "C" fn gf_solver_create(
+pub unsafe extern "C" fn gf_solver_create(
     contacts: *const GfContact,
     num_contacts: usize,
     options: *const GfOptions,
     out_solver: *mut *mut GfSolver,
 ) -> GfStatus {
-    ffi_guard!(null(), {
-        if out_solver.is_null() {
-            return fail(None, &NullArgument("out_solver"));
-        }
-        if contacts.is_null() {
-            return fail(None, &NullArgument("contacts"));
-        }
-        let settings = try_core!(None, settings_from(options));
+    ffi_guard!(null::<GfSolver>(), {
+        require!(None, contacts, out_solver);
         try_core!(None, check_count(num_contacts));
-        let cs = try_slice!(None, contacts, num_contacts, "contacts");
+        // SAFETY: NULL or readable (the contract).
+        let settings = try_core!(None, unsafe { settings_from(options) });
+        // SAFETY: non-NULL, `num_contacts` bounded and readable (the contract).
+        let cs = unsafe { slice::from_raw_parts(contacts, num_contacts) };
         let solver = try_core!(
             None,
             Solver::with_contacts(num_contacts, |i| Contact::from(&cs[i]), &settings)
         );
-        publish(solver, out_solver)
+        // SAFETY: checked non-NULL; writable (the contract).
+        unsafe { publish(solver, out_solver) }
     })
 }
 
 /// Creates a solver from a raw grasp matrix: `grasp_matrix` holds `6 x 3 num_contacts` values,
 /// column-major (column `3i + k` is contact `i`'s component `k` = normal, t1, t2), `friction`
 /// holds `num_contacts` coefficients. Ownership and failure as for `gf_solver_create`.
+///
+/// # Safety
+/// `grasp_matrix` is NULL or points to `18 num_contacts` readable doubles, `friction` NULL or
+/// to `num_contacts` (both read only when `num_contacts` is in range); `options` is NULL or
+/// points to a readable `GfOptions`; `out_solver` is NULL or writable.
 #[unsafe(no_mangle)]
-pub extern "C" fn gf_solver_create_from_grasp_matrix(
+pub unsafe extern "C" fn gf_solver_create_from_grasp_matrix(
     grasp_matrix: *const f64,
     num_contacts: usize,
     friction: *const f64,
     options: *const GfOptions,
     out_solver: *mut *mut GfSolver,
 ) -> GfStatus {
-    ffi_guard!(null(), {
-        if out_solver.is_null() {
-            return fail(None, &NullArgument("out_solver"));
-        }
-        if grasp_matrix.is_null() || friction.is_null() {
-            let which = if grasp_matrix.is_null() {
-                "grasp_matrix"
-            } else {
-                "friction"
-            };
-            return fail(None, &NullArgument(which));
-        }
-        let settings = try_core!(None, settings_from(options));
+    ffi_guard!(null::<GfSolver>(), {
+        require!(None, grasp_matrix, friction, out_solver);
         try_core!(None, check_count(num_contacts));
-        let g = try_slice!(None, grasp_matrix, 18 * num_contacts, "grasp_matrix");
-        let mu = try_slice!(None, friction, num_contacts, "friction");
+        // SAFETY: NULL or readable (the contract).
+        let settings = try_core!(None, unsafe { settings_from(options) });
+        // SAFETY: non-NULL, lengths bounded by the count check and readable (the contract).
+        let (g, mu) = unsafe {
+            (
+                slice::from_raw_parts(grasp_matrix, GRASP_VALUES_PER_CONTACT * num_contacts),
+                slice::from_raw_parts(friction, num_contacts),
+            )
+        };
         let solver = try_core!(None, Solver::from_grasp_matrix(g, mu, &settings));
-        publish(solver, out_solver)
+        // SAFETY: checked non-NULL; writable (the contract).
+        unsafe { publish(solver, out_solver) }
     })
 }
 
 /// Replaces the contact geometry; `num_contacts` must equal the solver's. Allocates nothing.
 /// Keeps the warm start (active-set labels, multipliers); drops the held solution. On failure
 /// the solver is unchanged.
+///
+/// # Safety
+/// `solver` is NULL or a live handle; `contacts` is NULL or points to `num_contacts` readable
+/// `GfContact`s (read only when `num_contacts` equals the solver's).
 #[unsafe(no_mangle)]
-pub extern "C" fn gf_solver_set_contacts(
+pub unsafe extern "C" fn gf_solver_set_contacts(
     solver: *mut GfSolver,
     contacts: *const GfContact,
     num_contacts: usize,
 ) -> GfStatus {
     ffi_guard!(solver, {
         let h = try_handle!(solver);
-        if contacts.is_null() {
-            return fail(Some(&*h), &NullArgument("contacts"));
-        }
+        require!(Some(&*h), contacts);
         try_core!(Some(&*h), check_len_eq(num_contacts, h.solver.num_contacts()));
-        let cs = try_slice!(Some(&*h), contacts, num_contacts, "contacts");
+        // SAFETY: non-NULL, the solver's (bounded) count, readable (the contract).
+        let cs = unsafe { slice::from_raw_parts(contacts, num_contacts) };
         try_core!(
             Some(&*h),
             h.solver.update_contacts(num_contacts, |i| Contact::from(&cs[i]))
@@ -128,18 +167,15 @@ pub extern "C" fn gf_solver_set_contacts(
     })
 }
 
-fn check_len_eq(given: usize, expected: usize) -> Result<(), Error> {
-    if given == expected {
-        Ok(())
-    } else {
-        invalid(format!("num_contacts = {given}, the solver was created for {expected}"))
-    }
-}
-
 /// Replaces the grasp matrix (`6 x 3 num_contacts`, column-major) and the friction coefficients;
 /// `num_contacts` must equal the solver's. Same rules as `gf_solver_set_contacts`.
+///
+/// # Safety
+/// `solver` is NULL or a live handle; `grasp_matrix` is NULL or points to `18 num_contacts`
+/// readable doubles, `friction` NULL or to `num_contacts` (both read only when `num_contacts`
+/// equals the solver's).
 #[unsafe(no_mangle)]
-pub extern "C" fn gf_solver_set_grasp_matrix(
+pub unsafe extern "C" fn gf_solver_set_grasp_matrix(
     solver: *mut GfSolver,
     grasp_matrix: *const f64,
     num_contacts: usize,
@@ -147,9 +183,15 @@ pub extern "C" fn gf_solver_set_grasp_matrix(
 ) -> GfStatus {
     ffi_guard!(solver, {
         let h = try_handle!(solver);
+        require!(Some(&*h), grasp_matrix, friction);
         try_core!(Some(&*h), check_len_eq(num_contacts, h.solver.num_contacts()));
-        let g = try_slice!(Some(&*h), grasp_matrix, 18 * num_contacts, "grasp_matrix");
-        let mu = try_slice!(Some(&*h), friction, num_contacts, "friction");
+        // SAFETY: non-NULL, lengths of the solver's (bounded) count, readable (the contract).
+        let (g, mu) = unsafe {
+            (
+                slice::from_raw_parts(grasp_matrix, GRASP_VALUES_PER_CONTACT * num_contacts),
+                slice::from_raw_parts(friction, num_contacts),
+            )
+        };
         try_core!(Some(&*h), h.solver.set_grasp_matrix(g, mu));
         GfStatus::GfOk
     })
@@ -157,8 +199,12 @@ pub extern "C" fn gf_solver_set_grasp_matrix(
 
 /// Per-contact normal-force limits `min[i] <= fn_i <= max[i]` (`max[i]` may be `INFINITY`),
 /// replacing the options' uniform limits; `num_contacts` must equal the solver's.
+///
+/// # Safety
+/// `solver` is NULL or a live handle; `min` and `max` are each NULL or point to `num_contacts`
+/// readable doubles (read only when `num_contacts` equals the solver's).
 #[unsafe(no_mangle)]
-pub extern "C" fn gf_solver_set_normal_force_limits(
+pub unsafe extern "C" fn gf_solver_set_normal_force_limits(
     solver: *mut GfSolver,
     min: *const f64,
     max: *const f64,
@@ -166,9 +212,15 @@ pub extern "C" fn gf_solver_set_normal_force_limits(
 ) -> GfStatus {
     ffi_guard!(solver, {
         let h = try_handle!(solver);
+        require!(Some(&*h), min, max);
         try_core!(Some(&*h), check_len_eq(num_contacts, h.solver.num_contacts()));
-        let lo = try_slice!(Some(&*h), min, num_contacts, "min");
-        let hi = try_slice!(Some(&*h), max, num_contacts, "max");
+        // SAFETY: non-NULL, the solver's (bounded) count, readable (the contract).
+        let (lo, hi) = unsafe {
+            (
+                slice::from_raw_parts(min, num_contacts),
+                slice::from_raw_parts(max, num_contacts),
+            )
+        };
         try_core!(Some(&*h), h.solver.set_normal_force_limits(lo, hi));
         GfStatus::GfOk
     })
@@ -176,12 +228,16 @@ pub extern "C" fn gf_solver_set_normal_force_limits(
 
 /// Sets the external wrench `w = [fx fy fz tx ty tz]` (6 values) to balance: `G f = -w`.
 /// Allocates nothing; drops the held solution; on failure the solver is unchanged.
+///
+/// # Safety
+/// `solver` is NULL or a live handle; `wrench` is NULL or points to 6 readable doubles.
 #[unsafe(no_mangle)]
-pub extern "C" fn gf_solver_set_wrench(solver: *mut GfSolver, wrench: *const f64) -> GfStatus {
+pub unsafe extern "C" fn gf_solver_set_wrench(solver: *mut GfSolver, wrench: *const f64) -> GfStatus {
     ffi_guard!(solver, {
         let h = try_handle!(solver);
-        let w = try_slice!(Some(&*h), wrench, 6, "wrench");
-        let w: [f64; 6] = std::array::from_fn(|k| w[k]);
+        require!(Some(&*h), wrench);
+        // SAFETY: non-NULL, 6 readable values (the contract).
+        let w = unsafe { *wrench.cast::<[f64; 6]>() };
         try_core!(Some(&*h), h.solver.set_wrench(&w));
         GfStatus::GfOk
     })
@@ -190,12 +246,15 @@ pub extern "C" fn gf_solver_set_wrench(solver: *mut GfSolver, wrench: *const f64
 /// Solves for the current wrench, warm-started from this handle's previous solve. Allocates
 /// nothing. Returns the solve's status; `out_report` (may be NULL) receives the report of every
 /// solve that ran, whatever its status.
+///
+/// # Safety
+/// `solver` is NULL or a live handle; `out_report` is NULL or points to a writable `GfReport`.
 #[unsafe(no_mangle)]
-pub extern "C" fn gf_solver_solve(solver: *mut GfSolver, out_report: *mut GfReport) -> GfStatus {
+pub unsafe extern "C" fn gf_solver_solve(solver: *mut GfSolver, out_report: *mut GfReport) -> GfStatus {
     ffi_guard!(solver, {
         let h = try_handle!(solver);
         let report = h.solver.solve();
-        // SAFETY: NULL or a writable GfReport, as documented.
+        // SAFETY: NULL or writable (the contract).
         if let Some(out) = unsafe { out_report.as_mut() } {
             *out = GfReport::from(&report);
         }
@@ -208,22 +267,26 @@ pub extern "C" fn gf_solver_solve(solver: *mut GfSolver, out_report: *mut GfRepo
 
 /// Copies the report of the last solve into `out_report` (all zero with status `GF_NOT_SOLVED`
 /// before any solve).
+///
+/// # Safety
+/// `solver` is NULL or a live handle; `out_report` is NULL or points to a writable `GfReport`.
 #[unsafe(no_mangle)]
-pub extern "C" fn gf_solver_report(solver: *const GfSolver, out_report: *mut GfReport) -> GfStatus {
+pub unsafe extern "C" fn gf_solver_report(solver: *const GfSolver, out_report: *mut GfReport) -> GfStatus {
     ffi_guard!(solver, {
         let h = try_handle!(solver, as_ref);
-        // SAFETY: NULL or a writable GfReport, as documented.
-        match unsafe { out_report.as_mut() } {
-            Some(out) => *out = GfReport::from(h.solver.report()),
-            None => return fail(Some(h), &NullArgument("out_report")),
-        }
+        require!(Some(h), out_report);
+        // SAFETY: non-NULL, writable (the contract).
+        unsafe { *out_report = GfReport::from(h.solver.report()) };
         GfStatus::GfOk
     })
 }
 
 /// Forgets the warm start: the next solve starts from `lambda = 0` (`f = f_p`), as the report does.
+///
+/// # Safety
+/// `solver` is NULL or a live handle.
 #[unsafe(no_mangle)]
-pub extern "C" fn gf_solver_reset_warm_start(solver: *mut GfSolver) -> GfStatus {
+pub unsafe extern "C" fn gf_solver_reset_warm_start(solver: *mut GfSolver) -> GfStatus {
     ffi_guard!(solver, {
         let h = try_handle!(solver);
         h.solver.reset_warm_start();
@@ -231,18 +294,18 @@ pub extern "C" fn gf_solver_reset_warm_start(solver: *mut GfSolver) -> GfStatus 
     })
 }
 
-/// Writes the held forces into `out` with their status; the shared rule of the force readers.
-fn write_held(h: &GfSolver, out: *mut f64, len: usize, object_frame: bool) -> GfStatus {
-    let (f, status) = match h.solver.last_iterate() {
-        Ok(held) => held,
-        Err(e) => return fail(Some(h), &e),
-    };
-    if out.is_null() {
-        return fail(Some(h), &NullArgument("out_forces"));
-    }
-    try_core!(Some(h), check_len(len, f.len()));
-    // SAFETY: non-NULL and, as documented, writable for `len >= f.len()` values.
-    let out = unsafe { std::slice::from_raw_parts_mut(out, f.len()) };
+/// Writes the held forces into `out` with their status; the shared rule of the force readers
+/// (after the handle check: NULL `out`, then `len`, then the held solution).
+///
+/// # Safety
+/// `out` is NULL or writable for `len` doubles.
+unsafe fn write_held(h: &GfSolver, out_forces: *mut f64, len: usize, object_frame: bool) -> GfStatus {
+    require!(Some(h), out_forces);
+    let n = force_len(&h.solver);
+    try_core!(Some(h), check_len(len, n));
+    let (f, status) = try_core!(Some(h), h.solver.last_iterate());
+    // SAFETY: non-NULL and writable for `len >= n` values (the contract).
+    let out = unsafe { slice::from_raw_parts_mut(out_forces, n) };
     if object_frame {
         try_core!(Some(h), h.solver.object_forces(out));
     } else {
@@ -259,39 +322,63 @@ fn write_held(h: &GfSolver, out: *mut f64, len: usize, object_frame: bool) -> Gf
 /// that returned `GF_OK`. After `GF_MAX_ITERATIONS` or `GF_DIVERGED` writes the last iterate and
 /// returns that status. Otherwise (no solve, inputs changed since, other failure) writes nothing
 /// and returns `GF_NOT_SOLVED`. Allocates nothing.
+///
+/// # Safety
+/// `solver` is NULL or a live handle; `out_forces` is NULL or writable for `len` doubles.
 #[unsafe(no_mangle)]
-pub extern "C" fn gf_solver_forces(solver: *const GfSolver, out_forces: *mut f64, len: usize) -> GfStatus {
-    ffi_guard!(solver, write_held(try_handle!(solver, as_ref), out_forces, len, false))
+pub unsafe extern "C" fn gf_solver_forces(solver: *const GfSolver, out_forces: *mut f64, len: usize) -> GfStatus {
+    ffi_guard!(solver, {
+        let h = try_handle!(solver, as_ref);
+        // SAFETY: `out_forces` as the caller promises.
+        unsafe { write_held(h, out_forces, len, false) }
+    })
 }
 
 /// Reads the forces in the object frame (3 values per contact: the force each contact applies to
 /// the object). Same rules as `gf_solver_forces`.
+///
+/// # Safety
+/// `solver` is NULL or a live handle; `out_forces` is NULL or writable for `len` doubles.
 #[unsafe(no_mangle)]
-pub extern "C" fn gf_solver_object_forces(solver: *const GfSolver, out_forces: *mut f64, len: usize) -> GfStatus {
-    ffi_guard!(solver, write_held(try_handle!(solver, as_ref), out_forces, len, true))
+pub unsafe extern "C" fn gf_solver_object_forces(
+    solver: *const GfSolver,
+    out_forces: *mut f64,
+    len: usize,
+) -> GfStatus {
+    ffi_guard!(solver, {
+        let h = try_handle!(solver, as_ref);
+        // SAFETY: `out_forces` as the caller promises.
+        unsafe { write_held(h, out_forces, len, true) }
+    })
 }
 
 /// Reads the grasp matrix: `6 x 3 num_contacts` values, column-major, into `out` (`len` = its
 /// capacity in values).
+///
+/// # Safety
+/// `solver` is NULL or a live handle; `out` is NULL or writable for `len` doubles.
 #[unsafe(no_mangle)]
-pub extern "C" fn gf_solver_grasp_matrix(solver: *const GfSolver, out: *mut f64, len: usize) -> GfStatus {
+pub unsafe extern "C" fn gf_solver_grasp_matrix(solver: *const GfSolver, out: *mut f64, len: usize) -> GfStatus {
     ffi_guard!(solver, {
         let h = try_handle!(solver, as_ref);
+        require!(Some(h), out);
         let g = h.solver.grasp_matrix();
-        if out.is_null() {
-            return fail(Some(h), &NullArgument("out"));
-        }
         try_core!(Some(h), check_len(len, g.len()));
-        // SAFETY: non-NULL and writable for `len >= g.len()` values, as documented.
-        unsafe { std::slice::from_raw_parts_mut(out, g.len()) }.copy_from_slice(g);
+        // SAFETY: non-NULL and writable for `len >= g.len()` values (the contract).
+        unsafe { slice::from_raw_parts_mut(out, g.len()) }.copy_from_slice(g);
         GfStatus::GfOk
     })
 }
 
 /// Checks forces computed elsewhere (`3 num_contacts` local components in `forces`, `len` values)
 /// against this solver's grasp, wrench and friction model; writes the figures to `out_evaluation`.
+///
+/// # Safety
+/// `solver` is NULL or a live handle; `forces` is NULL or points to `len` readable doubles (read
+/// only when `len` is the expected count); `out_evaluation` is NULL or points to a writable
+/// `GfEvaluation`.
 #[unsafe(no_mangle)]
-pub extern "C" fn gf_solver_evaluate(
+pub unsafe extern "C" fn gf_solver_evaluate(
     solver: *const GfSolver,
     forces: *const f64,
     len: usize,
@@ -299,44 +386,48 @@ pub extern "C" fn gf_solver_evaluate(
 ) -> GfStatus {
     ffi_guard!(solver, {
         let h = try_handle!(solver, as_ref);
-        if out_evaluation.is_null() {
-            return fail(Some(h), &NullArgument("out_evaluation"));
-        }
-        let n = 3 * h.solver.num_contacts();
+        require!(Some(h), forces, out_evaluation);
+        let n = force_len(&h.solver);
         if len != n {
             return fail(
                 Some(h),
                 &Error::InvalidArgument(format!("len = {len}, {n} force values expected")),
             );
         }
-        let f = try_slice!(Some(h), forces, n, "forces");
+        // SAFETY: non-NULL, `len` (bounded by the solver) readable values (the contract).
+        let f = unsafe { slice::from_raw_parts(forces, n) };
         let e = try_core!(Some(h), h.solver.evaluate(f));
-        // SAFETY: checked non-NULL above; writable as documented.
+        // SAFETY: non-NULL, writable (the contract).
         unsafe { *out_evaluation = GfEvaluation::from(&e) };
         GfStatus::GfOk
     })
 }
 
 /// Writes the solver's contact count to `out_num_contacts`.
+///
+/// # Safety
+/// `solver` is NULL or a live handle; `out_num_contacts` is NULL or writable.
 #[unsafe(no_mangle)]
-pub extern "C" fn gf_solver_num_contacts(solver: *const GfSolver, out_num_contacts: *mut usize) -> GfStatus {
+pub unsafe extern "C" fn gf_solver_num_contacts(solver: *const GfSolver, out_num_contacts: *mut usize) -> GfStatus {
     ffi_guard!(solver, {
         let h = try_handle!(solver, as_ref);
-        // SAFETY: NULL or writable, as documented.
-        match unsafe { out_num_contacts.as_mut() } {
-            Some(out) => *out = h.solver.num_contacts(),
-            None => return fail(Some(h), &NullArgument("out_num_contacts")),
-        }
+        require!(Some(h), out_num_contacts);
+        // SAFETY: non-NULL, writable (the contract).
+        unsafe { *out_num_contacts = h.solver.num_contacts() };
         GfStatus::GfOk
     })
 }
 
 /// The message of the last failed call on `solver`, or, for `solver == NULL`, of the calling
-/// thread's last failed call that had no handle (creation, NULL handle). Empty if none. Owned by
-/// the library, valid until the next call on the same handle (or thread); never NULL.
+/// thread's last failed call that had no handle (creation, NULL handle). Empty if none. It names
+/// its kind once (e.g. "invalid argument: ..."), so callers print it as it is. Owned by the
+/// library, valid until the next call on the same handle (or thread); never NULL.
+///
+/// # Safety
+/// `solver` is NULL or a live handle.
 #[unsafe(no_mangle)]
-pub extern "C" fn gf_solver_last_error(solver: *const GfSolver) -> *const c_char {
-    // SAFETY: NULL or a live handle, as documented.
+pub unsafe extern "C" fn gf_solver_last_error(solver: *const GfSolver) -> *const c_char {
+    // SAFETY: NULL or a live handle (the contract).
     match unsafe { solver.as_ref() } {
         Some(h) => h.message.as_ptr(),
         None => thread_message(),
@@ -346,33 +437,59 @@ pub extern "C" fn gf_solver_last_error(solver: *const GfSolver) -> *const c_char
 /// A static, human-readable name for any status integer; unknown values give "unknown status".
 #[unsafe(no_mangle)]
 pub extern "C" fn gf_status_string(status: u32) -> *const c_char {
-    let s: &'static [u8] = match status {
-        0 => b"ok\0",
-        1 => b"infeasible: no forces of the friction model balance the wrench\0",
-        2 => b"iteration limit reached\0",
-        3 => b"invalid argument\0",
-        4 => b"null pointer\0",
-        5 => b"buffer too small\0",
-        6 => b"not solved\0",
-        7 => b"internal error (caught panic)\0",
-        8 => b"dual gradient diverged (step size too large)\0",
-        9 => b"numerical error: forces fail the acceptance test\0",
-        _ => b"unknown status\0",
-    };
-    s.as_ptr() as *const c_char
+    GfStatus::try_from(status)
+        .map_or(c"unknown status", GfStatus::name)
+        .as_ptr()
 }
 
-/// The library version, e.g. "0.1.0" (static string), equal to the header's `GF_VERSION`.
+/// The library version, e.g. "0.2.0" (static string), equal to the header's `GF_VERSION`.
 #[unsafe(no_mangle)]
 pub extern "C" fn gf_version() -> *const c_char {
     concat!(env!("CARGO_PKG_VERSION"), "\0").as_ptr() as *const c_char
 }
 
-/// Releases a solver. NULL is a no-op. The handle must not be used afterwards.
+/// The library version as one number, `major * 10000 + minor * 100 + patch` (0.2.0 is 200), equal
+/// to the header's `GF_VERSION_NUMBER`. A caller compiled against the header checks at run time
+/// that `gf_version_number() >= GF_VERSION_NUMBER` (the loaded library has everything the header
+/// declared; the soname guarantees the same major).
 #[unsafe(no_mangle)]
-pub extern "C" fn gf_solver_destroy(solver: *mut GfSolver) {
+pub extern "C" fn gf_version_number() -> u32 {
+    VERSION_NUMBER
+}
+
+/// `gf_version_number()`, from Cargo.toml's version; minor and patch must stay below 100.
+const VERSION_NUMBER: u32 = {
+    let (minor, patch) = (
+        decimal(env!("CARGO_PKG_VERSION_MINOR")),
+        decimal(env!("CARGO_PKG_VERSION_PATCH")),
+    );
+    assert!(
+        minor < 100 && patch < 100,
+        "the version number needs minor and patch below 100"
+    );
+    decimal(env!("CARGO_PKG_VERSION_MAJOR")) * 10000 + minor * 100 + patch
+};
+
+/// A decimal number of Cargo's version parts, at compile time.
+const fn decimal(digits: &str) -> u32 {
+    let (bytes, mut i, mut value) = (digits.as_bytes(), 0, 0);
+    while i < bytes.len() {
+        assert!(bytes[i].is_ascii_digit(), "version parts are decimal numbers");
+        value = value * 10 + (bytes[i] - b'0') as u32;
+        i += 1;
+    }
+    value
+}
+
+/// Releases a solver. NULL is a no-op. The handle must not be used afterwards.
+///
+/// # Safety
+/// `solver` is NULL or a live handle, not used by another thread during the call and never
+/// again after it (destroying a handle twice is undefined behaviour).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn gf_solver_destroy(solver: *mut GfSolver) {
     if !solver.is_null() {
-        // SAFETY: created by Box::into_raw in `publish`, released once, as documented.
+        // SAFETY: created by Box::into_raw in `publish`, released once (the contract).
         let owned = unsafe { Box::from_raw(solver) };
         let _ = std::panic::catch_unwind(std::panic::AssertUnwindSafe(move || drop(owned)));
     }

@@ -1,18 +1,45 @@
 //! C-visible types and their conversions to and from the core's.
 
 use super::Message;
-use crate::contact::Contact;
-use crate::error::{Error, invalid};
-use crate::report::{SolveReport, Status};
-use crate::settings::{FrictionModel, Method, Settings};
-use crate::solver::{Evaluation, Solver};
+use crate::error::invalid;
+use crate::{Contact, Error, Evaluation, FrictionModel, Method, Settings, SolveReport, Solver, Status};
+use std::ffi::CStr;
+
+/// The C enumerations' integers: `ALL` lists every variant in numeric order (the values are
+/// `0..ALL.len()`, a unit test checks it against the header), and `TryFrom<u32>` converts a C
+/// integer through them (unknown integers are the `Err`), never by transmuting; `From` gives the
+/// integer back.
+macro_rules! c_enum {
+    ($name:ident: $($variant:ident),+ $(,)?) => {
+        impl $name {
+            /// Every variant, in numeric order.
+            pub(crate) const ALL: &[$name] = &[$($name::$variant),+];
+        }
+
+        impl From<$name> for u32 {
+            fn from(v: $name) -> u32 {
+                v as u32
+            }
+        }
+
+        impl TryFrom<u32> for $name {
+            type Error = u32;
+
+            fn try_from(value: u32) -> Result<Self, u32> {
+                Self::ALL.iter().copied().find(|&v| u32::from(v) == value).ok_or(value)
+            }
+        }
+    };
+}
 
 /// Status of every fallible call. A 32-bit unsigned value; the numbers are stable and part of
-/// the ABI. Functions return it; report fields and `gf_status_string` take it as `uint32_t`.
+/// the ABI. Functions return it; report fields and `gf_status_string` take it as `uint32_t`
+/// (the library never reads a C integer as this type: new statuses may be added).
 /// cbindgen:prefix-with-name=false
 #[repr(u32)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[allow(clippy::enum_variant_names)]
+#[non_exhaustive]
 pub enum GfStatus {
     /// Success. After `gf_solver_solve`: the forces are optimal and meet equilibrium and the
     /// friction model within the documented tolerances.
@@ -47,9 +74,32 @@ pub enum GfStatus {
     GfNumericalError = 9,
 }
 
-/// Friction model integers of `GfOptions::friction_model`.
+c_enum!(GfStatus: GfOk, GfInfeasible, GfMaxIterations, GfInvalidArgument, GfNullPointer,
+    GfBufferTooSmall, GfNotSolved, GfInternalError, GfDiverged, GfNumericalError);
+
+impl GfStatus {
+    /// The static name `gf_status_string` returns.
+    pub(crate) fn name(self) -> &'static CStr {
+        match self {
+            GfStatus::GfOk => c"ok",
+            GfStatus::GfInfeasible => c"infeasible: no forces of the friction model balance the wrench",
+            GfStatus::GfMaxIterations => c"iteration limit reached",
+            GfStatus::GfInvalidArgument => c"invalid argument",
+            GfStatus::GfNullPointer => c"null pointer",
+            GfStatus::GfBufferTooSmall => c"buffer too small",
+            GfStatus::GfNotSolved => c"not solved",
+            GfStatus::GfInternalError => c"internal error (caught panic)",
+            GfStatus::GfDiverged => c"dual gradient diverged (step size too large)",
+            GfStatus::GfNumericalError => c"numerical error: forces fail the acceptance test",
+        }
+    }
+}
+
+/// Friction model integers of `GfOptions::friction_model` (read as `uint32_t` and range-checked;
+/// new models may be added).
 #[repr(u32)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum GfFrictionModel {
     /// The report's pyramid: faces tangent to the Coulomb cone (edges outside it by `1/cos(pi/m)`).
     OuterPyramid = 0,
@@ -60,15 +110,21 @@ pub enum GfFrictionModel {
     ExactCone = 2,
 }
 
-/// Method integers of `GfOptions::method`.
+c_enum!(GfFrictionModel: OuterPyramid, InnerPyramid, ExactCone);
+
+/// Method integers of `GfOptions::method` (read as `uint32_t` and range-checked; new methods may
+/// be added).
 #[repr(u32)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum GfMethod {
     /// Exact dual active-set method: finite termination at the optimum (default).
     Exact = 0,
     /// The report's projected gradient ascent on the dual.
     DualGradient = 1,
 }
+
+c_enum!(GfMethod: Exact, DualGradient);
 
 /// One point contact with friction, in the object frame.
 #[repr(C)]
@@ -155,10 +211,14 @@ pub struct GfEvaluation {
 /// Thread safety: a handle may move between threads but must be used by one thread at a time
 /// (every function, including those taking `const GfSolver *`, may update its error message).
 /// Distinct handles are fully independent and can be used in parallel.
+///
+/// Opaque: C sees only pointers to it (it is not `repr(C)` and never passed by value), so its
+/// contents are not part of the ABI.
 pub struct GfSolver {
     pub(crate) solver: Solver,
     pub(crate) message: Message,
     /// Set by [`inject_panic_for_tests`]: the next call on the handle panics inside its guard.
+    #[cfg(feature = "fault-injection")]
     fault: std::cell::Cell<bool>,
 }
 
@@ -167,11 +227,13 @@ impl GfSolver {
         GfSolver {
             solver,
             message: Message::new(),
+            #[cfg(feature = "fault-injection")]
             fault: std::cell::Cell::new(false),
         }
     }
 
     /// Panics if a test asked for it: proves the panic boundary on real entry points.
+    #[cfg(feature = "fault-injection")]
     pub(crate) fn check_fault(&self) {
         if self.fault.take() {
             panic!("fault injected by a test");
@@ -190,11 +252,17 @@ pub unsafe fn solver_of<'a>(solver: *const GfSolver) -> &'a Solver {
     unsafe { &(*solver).solver }
 }
 
-/// Test hook (Rust only, not part of the C ABI): the next call on `solver` panics inside its
-/// panic boundary, which must turn it into `GF_INTERNAL_ERROR` and keep the handle usable.
+/// Test hook (Rust only, not part of the C ABI; only with the `fault-injection` feature, which
+/// only this package's tests enable): the next call on `solver` panics inside its panic
+/// boundary, right after the handle check, which must turn it into `GF_INTERNAL_ERROR` and keep
+/// the handle usable.
+///
+/// # Safety
+/// `solver` must be NULL (a no-op) or a live handle not used by another thread during the call.
+#[cfg(feature = "fault-injection")]
 #[doc(hidden)]
-pub fn inject_panic_for_tests(solver: *mut GfSolver) {
-    // SAFETY: tests pass a live handle or NULL.
+pub unsafe fn inject_panic_for_tests(solver: *const GfSolver) {
+    // SAFETY: as the caller promises.
     if let Some(h) = unsafe { solver.as_ref() } {
         h.fault.set(true);
     }
@@ -234,16 +302,16 @@ impl GfOptions {
 
     /// Validated conversion: enumeration integers are checked, never transmuted.
     pub(crate) fn to_settings(self) -> Result<Settings, Error> {
-        let friction_model = match self.friction_model {
-            0 => FrictionModel::OuterPyramid,
-            1 => FrictionModel::InnerPyramid,
-            2 => FrictionModel::ExactCone,
-            other => return invalid(format!("friction_model = {other} (must be 0, 1 or 2)")),
+        let friction_model = match GfFrictionModel::try_from(self.friction_model) {
+            Ok(GfFrictionModel::OuterPyramid) => FrictionModel::OuterPyramid,
+            Ok(GfFrictionModel::InnerPyramid) => FrictionModel::InnerPyramid,
+            Ok(GfFrictionModel::ExactCone) => FrictionModel::ExactCone,
+            Err(other) => return out_of_range("friction_model", other, GfFrictionModel::ALL.len()),
         };
-        let method = match self.method {
-            0 => Method::Exact,
-            1 => Method::DualGradient,
-            other => return invalid(format!("method = {other} (must be 0 or 1)")),
+        let method = match GfMethod::try_from(self.method) {
+            Ok(GfMethod::Exact) => Method::Exact,
+            Ok(GfMethod::DualGradient) => Method::DualGradient,
+            Err(other) => return out_of_range("method", other, GfMethod::ALL.len()),
         };
         let s = Settings {
             friction_model,
@@ -258,6 +326,11 @@ impl GfOptions {
         s.validate()?;
         Ok(s)
     }
+}
+
+/// The argument error of an enumeration integer outside `0..count`.
+fn out_of_range<T>(field: &str, value: u32, count: usize) -> Result<T, Error> {
+    invalid(format!("{field} = {value} (must be 0..={})", count - 1))
 }
 
 /// The report of no solve (status `GF_NOT_SOLVED`, all figures zero), for callers that need an
@@ -312,11 +385,46 @@ pub const GF_MAX_MAGNITUDE: f64 = 1e100;
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+
     // cbindgen only exports literal constants: these must track the core's.
     #[test]
     fn c_constants_equal_core_constants() {
-        assert_eq!(super::GF_MAX_CONTACTS, crate::solver::MAX_CONTACTS);
-        assert_eq!(super::GF_MAX_PYRAMID_FACES, crate::settings::MAX_PYRAMID_FACES);
-        assert_eq!(super::GF_MAX_MAGNITUDE, crate::problem::MAX_MAGNITUDE);
+        assert_eq!(GF_MAX_CONTACTS, crate::MAX_CONTACTS);
+        assert_eq!(GF_MAX_PYRAMID_FACES, crate::MAX_PYRAMID_FACES);
+        assert_eq!(GF_MAX_MAGNITUDE, crate::MAX_MAGNITUDE);
+    }
+
+    /// The enumerators of `typedef enum { ... } name;` in the committed header, in order.
+    fn header_enumerators(name: &str) -> Vec<(String, u32)> {
+        let header = include_str!("../../include/graspforce.h");
+        let start = header.find(&format!("enum {name}\n")).expect("enum in the header");
+        let body = &header[start..start + header[start..].find("};").unwrap()];
+        body.lines()
+            .filter(|l| l.trim_start().starts_with("GF_"))
+            .filter_map(|l| l.trim().strip_suffix(',').and_then(|e| e.split_once(" = ")))
+            .map(|(n, v)| (n.to_string(), v.parse().unwrap()))
+            .collect()
+    }
+
+    /// `ALL` (hence `TryFrom<u32>`) holds exactly the header's enumerators, whose values are
+    /// `0..count`; every other integer is refused.
+    fn check_all<T: Copy + Into<u32> + TryFrom<u32, Error = u32> + PartialEq + std::fmt::Debug>(name: &str, all: &[T]) {
+        let c = header_enumerators(name);
+        assert_eq!(c.len(), all.len(), "{name}: {c:?}");
+        for (i, (&v, (enumerator, number))) in all.iter().zip(&c).enumerate() {
+            assert_eq!((v.into(), *number), (i as u32, i as u32), "{name}::{enumerator}");
+            assert_eq!(T::try_from(i as u32), Ok(v));
+        }
+        for bad in [all.len() as u32, 99, u32::MAX] {
+            assert_eq!(T::try_from(bad), Err(bad), "{name}");
+        }
+    }
+
+    #[test]
+    fn every_c_enumeration_converts_exactly_its_header_values() {
+        check_all("GfStatus", GfStatus::ALL);
+        check_all("GfFrictionModel", GfFrictionModel::ALL);
+        check_all("GfMethod", GfMethod::ALL);
     }
 }
