@@ -1,10 +1,15 @@
 /*
  * graspforce: minimum-force grasp solver (dual methods), C API.
  *
- * Conventions: the handle comes first, output parameters last and written only on success;
- * every buffer is followed by its length in values; handles are created by gf_solver_create*
- * and released by gf_solver_destroy (NULL is a no-op); strings returned are owned by the
- * library. One thread at a time per handle; distinct handles are independent.
+ * Conventions (docs/abi.md): the handle comes first, output parameters last and written only on
+ * success; every buffer is followed by its length in values; handles are created by
+ * gf_solver_create* and released by gf_solver_destroy (NULL is a no-op); strings returned are
+ * owned by the library. Arguments are checked in one order, and the first mistake decides the
+ * status: the handle, then NULL pointers in argument order, then counts and lengths, then values,
+ * then the handle's state. One thread at a time per handle; distinct handles are independent.
+ * Within one soname (libgraspforce.so.GF_VERSION_MAJOR) the ABI only grows: new functions and
+ * structs, never a changed layout or meaning; gf_version_number() >= GF_VERSION_NUMBER checks
+ * at run time that the loaded library has what this header declares.
  */
 
 #ifndef GRASPFORCE_H
@@ -93,8 +98,9 @@ enum GfStatus
      */
     GF_NOT_SOLVED = 6,
     /**
-     * A bug inside the library: a panic was caught at the boundary. The handle stays valid (its
-     * solution and warm start are dropped).
+     * A bug inside the library: a panic was caught at the boundary. The handle stays valid; a
+     * function taking `GfSolver *` dropped its solution and warm start, one taking
+     * `const GfSolver *` changed nothing but the message.
      */
     GF_INTERNAL_ERROR = 7,
     /**

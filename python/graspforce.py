@@ -8,6 +8,10 @@ Two layers:
     GfContact, GfOptions, GfReport, GfEvaluation mirroring the C structs field for field;
   * `Solver`, a small Pythonic owner of one handle: usage errors raise GraspforceError, solve()
     returns the GfReport whatever its status (as the C++ wrapper does).
+
+Every array a `Solver` method or `contact()` passes to C has its length checked first: a wrong
+length raises ValueError naming the argument, and C never reads past a Python buffer. (The raw
+`lib` functions check nothing: they are the C functions, with C's pointer contract.)
 """
 
 import ctypes
@@ -121,6 +125,7 @@ _SIGNATURES = {
     "gf_solver_last_error": (ctypes.c_char_p, [_Handle]),
     "gf_status_string": (ctypes.c_char_p, [ctypes.c_uint32]),
     "gf_version": (ctypes.c_char_p, []),
+    "gf_version_number": (ctypes.c_uint32, []),
     "gf_solver_destroy": (None, [_Handle]),
 }
 
@@ -138,6 +143,11 @@ def version():
     return lib.gf_version().decode()
 
 
+def version_number():
+    """major * 10000 + minor * 100 + patch of the loaded library (0.2.0 is 200)."""
+    return lib.gf_version_number()
+
+
 def options(**fields):
     """gf_options_default() with the given fields changed."""
     o = lib.gf_options_default()
@@ -149,19 +159,33 @@ def options(**fields):
 
 
 def contact(position, normal, tangent=(0.0, 0.0, 0.0), friction=0.5):
-    return GfContact(_Vec3(*position), _Vec3(*normal), _Vec3(*tangent), friction)
+    return GfContact(
+        _doubles(position, 3, "position"), _doubles(normal, 3, "normal"), _doubles(tangent, 3, "tangent"), friction
+    )
 
 
 class GraspforceError(Exception):
-    """A failed call: `status` (a GF_* value) and the library's message."""
+    """A failed call: `status` (a GF_* value) and the library's message, which names its kind
+    ("invalid argument: ..."); the status name stands in only when the message is empty."""
 
     def __init__(self, status, message):
-        super().__init__(f"{status_string(status)}: {message}")
+        super().__init__(message or status_string(status))
         self.status = status
 
 
-def _doubles(values):
-    return (ctypes.c_double * len(values))(*values)
+def _doubles(values, count, what):
+    """A C array of exactly `count` doubles, or ValueError naming `what`."""
+    values = list(values)
+    if len(values) != count:
+        raise ValueError(f"{what}: {count} values expected, {len(values)} given")
+    return (ctypes.c_double * count)(*values)
+
+
+def _contacts(contacts, count):
+    contacts = list(contacts)
+    if len(contacts) != count:
+        raise ValueError(f"contacts: {count} expected, {len(contacts)} given")
+    return (GfContact * count)(*contacts)
 
 
 class Solver:
@@ -173,19 +197,16 @@ class Solver:
 
     @classmethod
     def from_contacts(cls, contacts, opts=None):
-        array = (GfContact * len(contacts))(*contacts)
-        return cls._create(
-            lambda out: lib.gf_solver_create(array, len(contacts), _opt_ref(opts), out), len(contacts)
-        )
+        n = len(contacts)
+        array = _contacts(contacts, n)
+        return cls._create(lambda out: lib.gf_solver_create(array, n, _opt_ref(opts), out), n)
 
     @classmethod
     def from_grasp_matrix(cls, grasp_matrix, friction, opts=None):
-        """grasp_matrix: 6 x 3n values, column-major."""
-        g, mu = _doubles(grasp_matrix), _doubles(friction)
-        return cls._create(
-            lambda out: lib.gf_solver_create_from_grasp_matrix(g, len(friction), mu, _opt_ref(opts), out),
-            len(friction),
-        )
+        """grasp_matrix: 6 x 3n values, column-major; friction: n coefficients."""
+        n = len(friction)
+        g, mu = _doubles(grasp_matrix, 18 * n, "grasp_matrix"), _doubles(friction, n, "friction")
+        return cls._create(lambda out: lib.gf_solver_create_from_grasp_matrix(g, n, mu, _opt_ref(opts), out), n)
 
     @classmethod
     def _create(cls, create, num_contacts):
@@ -214,7 +235,25 @@ class Solver:
             raise GraspforceError(status, lib.gf_solver_last_error(self._handle).decode())
 
     def set_wrench(self, wrench):
-        self._check(lib.gf_solver_set_wrench(self._handle, _doubles(wrench)))
+        """wrench: [fx, fy, fz, tx, ty, tz]."""
+        self._check(lib.gf_solver_set_wrench(self._handle, _doubles(wrench, 6, "wrench")))
+
+    def set_contacts(self, contacts):
+        """New geometry for the same number of contacts."""
+        array = _contacts(contacts, self.num_contacts)
+        self._check(lib.gf_solver_set_contacts(self._handle, array, self.num_contacts))
+
+    def set_grasp_matrix(self, grasp_matrix, friction):
+        """grasp_matrix: 6 x 3n values, column-major; friction: n coefficients."""
+        n = self.num_contacts
+        g, mu = _doubles(grasp_matrix, 18 * n, "grasp_matrix"), _doubles(friction, n, "friction")
+        self._check(lib.gf_solver_set_grasp_matrix(self._handle, g, n, mu))
+
+    def set_normal_force_limits(self, min_forces, max_forces):
+        """Per-contact limits min_forces[i] <= fn_i <= max_forces[i] (max may be math.inf)."""
+        n = self.num_contacts
+        lo, hi = _doubles(min_forces, n, "min"), _doubles(max_forces, n, "max")
+        self._check(lib.gf_solver_set_normal_force_limits(self._handle, lo, hi, n))
 
     def solve(self):
         """The GfReport of the solve, whatever its status (see report.status)."""
@@ -238,7 +277,8 @@ class Solver:
     def evaluate(self, forces):
         """Figures (GfEvaluation) of forces computed elsewhere against this grasp and wrench."""
         out = GfEvaluation()
-        self._check(lib.gf_solver_evaluate(self._handle, _doubles(forces), len(forces), ctypes.byref(out)))
+        f = _doubles(forces, 3 * self.num_contacts, "forces")
+        self._check(lib.gf_solver_evaluate(self._handle, f, len(f), ctypes.byref(out)))
         return out
 
 

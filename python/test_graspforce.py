@@ -6,12 +6,14 @@ layouts, and the shared test vectors. Standard library only:
 
 import ctypes
 import math
+import re
 import unittest
 from pathlib import Path
 
 import graspforce as gf
 
-VECTORS = Path(__file__).resolve().parent.parent / "tests" / "data" / "vectors.txt"
+ROOT = Path(__file__).resolve().parent.parent
+VECTORS = ROOT / "tests" / "data" / "vectors.txt"
 S3 = math.sqrt(3.0)
 EX1 = [0.0, 0.0, -1.0, 0.0, 0.0, 0.0]
 EX2 = [1.0, -2.0, 5.0, -4.0, 1.0, 2.0]
@@ -86,7 +88,73 @@ class Errors(unittest.TestCase):
         for unknown in (10, 1000, 2**32 - 1):
             self.assertEqual(gf.status_string(unknown), "unknown status")
         self.assertEqual(gf.status_string(gf.GF_OK), "ok")
-        self.assertEqual(gf.version(), "0.1.0")
+        manifest = (ROOT / "Cargo.toml").read_text()
+        package = manifest[manifest.index("[package]") :]
+        version = re.search(r'^version = "(\d+)\.(\d+)\.(\d+)"', package, re.M)
+        self.assertEqual(gf.version(), ".".join(version.groups()))
+        major, minor, patch = (int(x) for x in version.groups())
+        self.assertEqual(gf.version_number(), major * 10000 + minor * 100 + patch)
+
+    def test_messages_name_their_kind_once(self):
+        solver = gf.Solver.from_contacts(report_contacts())
+        cases = (
+            (lambda: solver.set_wrench([math.nan] * 6), "invalid argument"),
+            (lambda: gf.Solver.from_contacts(report_contacts(), gf.options(method=9)), "invalid argument"),
+            (solver.forces, "no solution available"),
+        )
+        for call, kind in cases:
+            with self.assertRaises(gf.GraspforceError) as caught:
+                call()
+            text = str(caught.exception)
+            self.assertTrue(text.startswith(kind + ": "), text)
+            self.assertEqual(text.count(kind), 1, text)
+        # The C message the binding shows is the library's own, unchanged.
+        with self.assertRaises(gf.GraspforceError) as caught:
+            solver.set_wrench([math.inf] * 6)
+        self.assertEqual(str(caught.exception), gf.lib.gf_solver_last_error(solver._handle).decode())
+
+
+class Lengths(unittest.TestCase):
+    """Every array the binding hands to C has its length checked first (ValueError naming it):
+    C never reads past a Python buffer. The handle is untouched and keeps solving."""
+
+    def test_every_array_argument_has_its_length_checked(self):
+        n = 3
+        solver, _ = solved(EX1)
+        g = solver.grasp_matrix()
+        mu = [0.3] * n
+        calls = (
+            ("wrench", lambda: solver.set_wrench([0.0, 0.0, -1.0])),
+            ("wrench", lambda: solver.set_wrench(EX1 + [0.0])),
+            ("contacts", lambda: solver.set_contacts(report_contacts()[:2])),
+            ("grasp_matrix", lambda: solver.set_grasp_matrix(g[:-1], mu)),
+            ("friction", lambda: solver.set_grasp_matrix(g, mu[:2])),
+            ("min", lambda: solver.set_normal_force_limits([0.0] * 2, [math.inf] * n)),
+            ("max", lambda: solver.set_normal_force_limits([0.0] * n, [math.inf] * 4)),
+            ("forces", lambda: solver.evaluate([0.0] * 8)),
+            ("grasp_matrix", lambda: gf.Solver.from_grasp_matrix(g[:18], mu)),
+            ("friction", lambda: gf.Solver.from_grasp_matrix(g, mu + [0.3])),
+            ("position", lambda: gf.contact((0.0, 1.0), (1.0, 0.0, 0.0))),
+            ("normal", lambda: gf.contact((0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0))),
+            ("tangent", lambda: gf.contact((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0))),
+        )
+        before = solver.forces()
+        for name, call in calls:
+            with self.subTest(name):
+                with self.assertRaises(ValueError) as caught:
+                    call()
+                text = str(caught.exception)
+                self.assertTrue(text.startswith(name + ": ") and "expected" in text, text)
+                self.assertEqual(solver.forces(), before, "nothing reached the handle")
+
+    def test_right_lengths_are_accepted(self):
+        solver, _ = solved(EX1)
+        solver.set_contacts(report_contacts())
+        solver.set_grasp_matrix(solver.grasp_matrix(), [0.3] * 3)
+        solver.set_normal_force_limits([0.0] * 3, [math.inf] * 3)
+        solver.set_wrench(EX1)
+        self.assertEqual(solver.solve().status, gf.GF_OK)
+        self.assertLessEqual(solver.evaluate(solver.forces()).equilibrium_residual, 1e-12)
 
 
 class Layout(unittest.TestCase):

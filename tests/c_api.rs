@@ -1,6 +1,7 @@
 //! The C ABI as a C compiler sees it: `include/graspforce.h` compiled with
 //! `-Wall -Wextra -Wpedantic -Werror` as C99 and as C++17, alone and included twice, and a C
-//! program (`tests/c/smoke.c`) linked against the cdylib cargo built for these tests and run.
+//! program (`tests/c/smoke.c`) linked against the cdylib cargo built for these tests and run;
+//! that cdylib, built as users build it, has no test hook.
 //! Linux only: it relies on the soname that build.rs sets.
 #![cfg(target_os = "linux")]
 
@@ -109,4 +110,18 @@ fn c_program_links_against_the_cdylib_and_solves_example_1() {
     let out = run(smoke);
     assert!(!out.contains("FAILED"), "{out}");
     assert!(out.contains("ex1 norm 2.4872326232"), "{out}");
+}
+
+/// `cargo build --lib` never enables the `fault-injection` feature (only this package's tests,
+/// through the self dev-dependency, do), so the shipped library has neither the hook function nor
+/// the panic it injects, and the handle check runs nothing extra.
+#[test]
+fn the_built_cdylib_has_no_panic_injection_hook() {
+    let library = std::fs::read(cdylib()).unwrap();
+    let holds = |needle: &[u8]| library.windows(needle.len()).any(|w| w == needle);
+    // A build with the feature holds the last two (the panic message; `check_fault` in the debug information).
+    assert!(holds(b"gf_solver_solve"), "not the library");
+    for needle in [&b"inject_panic_for_tests"[..], b"fault injected by a test", b"check_fault"] {
+        assert!(!holds(needle), "{} in the cdylib", String::from_utf8_lossy(needle));
+    }
 }

@@ -779,3 +779,248 @@ fn nan_inf_and_1e308_in_every_double_field_get_their_documented_status() {
         assert_eq!(checked, 4 * (10 + 6 + 4));
     }
 }
+
+/// Where a failure's message goes: the handle's slot, or the thread's (creation, NULL handle).
+#[derive(Clone, Copy, Debug)]
+enum Slot {
+    Handle,
+    Thread,
+}
+
+type OrderCase = (
+    &'static str,
+    GfStatus,
+    Slot,
+    &'static str,
+    Box<dyn Fn(*mut GfSolver) -> GfStatus>,
+);
+
+/// Calls with two or more mistakes at once: the status and the message name the first mistake in
+/// the documented order (the handle, then NULL pointers in argument order, then counts and
+/// lengths, then values, then the handle's state).
+fn order_cases() -> Vec<OrderCase> {
+    let g = report_grasp_matrix;
+    let nan3 = [f64::NAN; 3];
+    let bad_options = GfOptions {
+        friction_model: 7,
+        ..gf_options_default()
+    };
+    // SAFETY: every pointer is NULL or a buffer at least as long as the length passed with it;
+    // the handles are the live one of the test or NULL.
+    unsafe {
+        vec![
+            (
+                "NULL handle before NULL buffer",
+                NULL,
+                Slot::Thread,
+                "`solver`",
+                Box::new(|_| gf_solver_set_wrench(null_mut(), null())),
+            ),
+            (
+                "NULL handle before NULL buffer and length (reader)",
+                NULL,
+                Slot::Thread,
+                "`solver`",
+                Box::new(|_| gf_solver_forces(null(), null_mut(), 0)),
+            ),
+            (
+                "NULL handle before a wrong count",
+                NULL,
+                Slot::Thread,
+                "`solver`",
+                Box::new(move |_| gf_solver_set_normal_force_limits(null_mut(), nan3.as_ptr(), null(), 7)),
+            ),
+            (
+                "NULL pointers in argument order (limits)",
+                NULL,
+                Slot::Handle,
+                "`min`",
+                Box::new(|h| gf_solver_set_normal_force_limits(h, null(), null(), 3)),
+            ),
+            (
+                "NULL buffer before a wrong count (limits)",
+                NULL,
+                Slot::Handle,
+                "`max`",
+                Box::new(move |h| gf_solver_set_normal_force_limits(h, nan3.as_ptr(), null(), 2)),
+            ),
+            (
+                "wrong count before NaN values (limits)",
+                INVALID,
+                Slot::Handle,
+                "num_contacts = 2",
+                Box::new(move |h| gf_solver_set_normal_force_limits(h, nan3.as_ptr(), nan3.as_ptr(), 2)),
+            ),
+            (
+                "NULL matrix before a wrong count",
+                NULL,
+                Slot::Handle,
+                "`grasp_matrix`",
+                Box::new(|h| gf_solver_set_grasp_matrix(h, null(), 2, null())),
+            ),
+            (
+                "NULL friction before a wrong count",
+                NULL,
+                Slot::Handle,
+                "`friction`",
+                Box::new(move |h| gf_solver_set_grasp_matrix(h, g().as_ptr(), 2, null())),
+            ),
+            (
+                "NULL contacts before count 0",
+                NULL,
+                Slot::Handle,
+                "`contacts`",
+                Box::new(|h| gf_solver_set_contacts(h, null(), 0)),
+            ),
+            (
+                "create: NULL contacts before NULL out_solver, count, options",
+                NULL,
+                Slot::Thread,
+                "`contacts`",
+                Box::new(move |_| gf_solver_create(null(), 0, &bad_options, null_mut())),
+            ),
+            (
+                "create: NULL out_solver before count and options",
+                NULL,
+                Slot::Thread,
+                "`out_solver`",
+                Box::new(move |_| gf_solver_create(report_contacts_c().as_ptr(), 0, &bad_options, null_mut())),
+            ),
+            (
+                "create: count before options",
+                INVALID,
+                Slot::Thread,
+                "num_contacts = 0",
+                Box::new(move |_| gf_solver_create(report_contacts_c().as_ptr(), 0, &bad_options, &mut null_mut())),
+            ),
+            (
+                "create: options before contact values",
+                INVALID,
+                Slot::Thread,
+                "friction_model = 7",
+                Box::new(move |_| {
+                    let mut c = report_contacts_c();
+                    c[0].friction = f64::NAN;
+                    gf_solver_create(c.as_ptr(), 3, &bad_options, &mut null_mut())
+                }),
+            ),
+            (
+                "create from matrix: NULL friction before NULL out_solver",
+                NULL,
+                Slot::Thread,
+                "`friction`",
+                Box::new(move |_| gf_solver_create_from_grasp_matrix(g().as_ptr(), 0, null(), null(), null_mut())),
+            ),
+            (
+                "create from matrix: count before values",
+                INVALID,
+                Slot::Thread,
+                "num_contacts = 300",
+                Box::new(move |_| {
+                    gf_solver_create_from_grasp_matrix(g().as_ptr(), 300, nan3.as_ptr(), &bad_options, &mut null_mut())
+                }),
+            ),
+            (
+                "reader: NULL buffer before length and state",
+                NULL,
+                Slot::Handle,
+                "`out_forces`",
+                Box::new(|h| gf_solver_forces(h, null_mut(), 0)),
+            ),
+            (
+                "reader: length before state",
+                GfStatus::GfBufferTooSmall,
+                Slot::Handle,
+                "9 values needed, 8 given",
+                Box::new(|h| gf_solver_forces(h, [0.0; 9].as_mut_ptr(), 8)),
+            ),
+            (
+                "object frame reader: length before state",
+                GfStatus::GfBufferTooSmall,
+                Slot::Handle,
+                "9 values needed, 8 given",
+                Box::new(|h| gf_solver_object_forces(h, [0.0; 9].as_mut_ptr(), 8)),
+            ),
+            (
+                "grasp_matrix: NULL buffer before length",
+                NULL,
+                Slot::Handle,
+                "`out`",
+                Box::new(|h| gf_solver_grasp_matrix(h, null_mut(), 0)),
+            ),
+            (
+                "evaluate: NULL pointers in argument order",
+                NULL,
+                Slot::Handle,
+                "`forces`",
+                Box::new(|h| gf_solver_evaluate(h, null(), 8, null_mut())),
+            ),
+            (
+                "evaluate: NULL output before length",
+                NULL,
+                Slot::Handle,
+                "`out_evaluation`",
+                Box::new(|h| gf_solver_evaluate(h, [f64::NAN; 9].as_ptr(), 8, null_mut())),
+            ),
+            (
+                "evaluate: length before values",
+                INVALID,
+                Slot::Handle,
+                "len = 8",
+                Box::new(|h| {
+                    gf_solver_evaluate(
+                        h,
+                        [f64::NAN; 9].as_ptr(),
+                        8,
+                        std::mem::MaybeUninit::<GfEvaluation>::zeroed().as_mut_ptr(),
+                    )
+                }),
+            ),
+            (
+                "limits: values once the count is right",
+                INVALID,
+                Slot::Handle,
+                "NaN",
+                Box::new(move |h| gf_solver_set_normal_force_limits(h, nan3.as_ptr(), nan3.as_ptr(), 3)),
+            ),
+            (
+                "report: NULL handle before NULL output",
+                NULL,
+                Slot::Thread,
+                "`solver`",
+                Box::new(|_| gf_solver_report(null(), null_mut())),
+            ),
+            (
+                "num_contacts: NULL handle before NULL output",
+                NULL,
+                Slot::Thread,
+                "`solver`",
+                Box::new(|_| gf_solver_num_contacts(null(), null_mut())),
+            ),
+        ]
+    }
+}
+
+#[test]
+fn the_first_mistake_in_the_documented_order_decides_status_and_message() {
+    let (s, h) = create(&report_contacts_c(), &gf_options_default());
+    assert_eq!(s, OK);
+    for (name, want, slot, names, call) in order_cases() {
+        // A fresh handle state without a held solution: the state check comes last.
+        // SAFETY: the live handle of the test, 6 values.
+        assert_eq!(unsafe { gf_solver_set_wrench(h, EX1.as_ptr()) }, OK);
+        let got = call(h);
+        let msg = match slot {
+            Slot::Handle => message(h),
+            Slot::Thread => message(null()),
+        };
+        assert_eq!(got, want, "{name}: {msg}");
+        assert!(
+            msg.contains(names),
+            "{name}: the {slot:?} message {msg:?} does not name {names:?}"
+        );
+        assert_still_solves(h);
+    }
+    // SAFETY: the live handle of the test, destroyed once.
+    unsafe { gf_solver_destroy(h) };
+}

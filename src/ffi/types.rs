@@ -63,8 +63,9 @@ pub enum GfStatus {
     /// No forces are held: no solve yet, the contacts, limits or wrench changed since, or the
     /// last solve failed with a status other than `GF_MAX_ITERATIONS` / `GF_DIVERGED`.
     GfNotSolved = 6,
-    /// A bug inside the library: a panic was caught at the boundary. The handle stays valid (its
-    /// solution and warm start are dropped).
+    /// A bug inside the library: a panic was caught at the boundary. The handle stays valid; a
+    /// function taking `GfSolver *` dropped its solution and warm start, one taking
+    /// `const GfSolver *` changed nothing but the message.
     GfInternalError = 7,
     /// The dual gradient's iterates grow without bound: `step_size` is too large (it must be below
     /// `4 / ||R||_2^2`). `gf_solver_forces` writes the last iterate and returns this status again.

@@ -23,6 +23,10 @@ int main(void) {
   GfReport report;
   GfSolver *solver = NULL;
   int ok = check(strcmp(gf_version(), GF_VERSION) == 0, "version") &&
+           check(gf_version_number() >= GF_VERSION_NUMBER &&
+                     gf_version_number() / 10000 == GF_VERSION_MAJOR,
+                 "run-time version check") &&
+           check(gf_version_number() == GF_VERSION_NUMBER, "version number") &&
            check(gf_solver_create(contacts, 3, NULL, &solver) == GF_OK, "create") &&
            check(gf_solver_forces(solver, forces, 9) == GF_NOT_SOLVED, "forces before solve") &&
            check(gf_solver_set_wrench(solver, weight) == GF_OK, "set_wrench") &&
