@@ -257,6 +257,17 @@ TEST(CApiStatus, StringsForEveryIntegerAndTheVersion) {
   EXPECT_STREQ(gf_version(), GF_VERSION);
 }
 
+// The numeric version is the header's, by the documented formula, and usable in #if.
+TEST(CApiVersion, NumberIsTheHeadersByTheDocumentedFormula) {
+#if GF_VERSION_NUMBER != GF_VERSION_MAJOR * 10000 + GF_VERSION_MINOR * 100 + GF_VERSION_PATCH
+#error "GF_VERSION_NUMBER is not major * 10000 + minor * 100 + patch"
+#endif
+  EXPECT_EQ(gf_version_number(), static_cast<uint32_t>(GF_VERSION_NUMBER));
+  const std::string dotted = std::to_string(GF_VERSION_MAJOR) + "." + std::to_string(GF_VERSION_MINOR) + "." +
+                             std::to_string(GF_VERSION_PATCH);
+  EXPECT_EQ(dotted, GF_VERSION);
+}
+
 TEST(CApiSolve, InfeasibleSolveReportsAndHoldsNothing) {
   const std::array<GfContact, 3> c = report_contacts();
   GfOptions options = gf_options_default();

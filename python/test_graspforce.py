@@ -133,7 +133,8 @@ class Lengths(unittest.TestCase):
             ("max", lambda: solver.set_normal_force_limits([0.0] * n, [math.inf] * 4)),
             ("forces", lambda: solver.evaluate([0.0] * 8)),
             ("grasp_matrix", lambda: gf.Solver.from_grasp_matrix(g[:18], mu)),
-            ("friction", lambda: gf.Solver.from_grasp_matrix(g, mu + [0.3])),
+            # from_grasp_matrix takes the contact count from `friction`.
+            ("grasp_matrix", lambda: gf.Solver.from_grasp_matrix(g, mu + [0.3])),
             ("position", lambda: gf.contact((0.0, 1.0), (1.0, 0.0, 0.0))),
             ("normal", lambda: gf.contact((0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0))),
             ("tangent", lambda: gf.contact((0.0, 0.0, 0.0), (1.0, 0.0, 0.0), (0.0, 1.0))),
