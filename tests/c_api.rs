@@ -119,9 +119,14 @@ fn c_program_links_against_the_cdylib_and_solves_example_1() {
 fn the_built_cdylib_has_no_panic_injection_hook() {
     let library = std::fs::read(cdylib()).unwrap();
     let holds = |needle: &[u8]| library.windows(needle.len()).any(|w| w == needle);
-    // A build with the feature holds the last two (the panic message; `check_fault` in the debug information).
+    // A build with the feature holds the last two: the panic message, and `check_fault` in the
+    // debug information.
     assert!(holds(b"gf_solver_solve"), "not the library");
-    for needle in [&b"inject_panic_for_tests"[..], b"fault injected by a test", b"check_fault"] {
+    for needle in [
+        &b"inject_panic_for_tests"[..],
+        b"fault injected by a test",
+        b"check_fault",
+    ] {
         assert!(!holds(needle), "{} in the cdylib", String::from_utf8_lossy(needle));
     }
 }
