@@ -1,145 +1,309 @@
-//! The shared test vectors (`tests/data/vectors.txt`, written by `tests/data/make_vectors.py`)
-//! through the Rust API: every verdict, every expected norm, and the acceptance figures of every
-//! success. The C++ and Python suites read the same file.
+//! The shared test vectors (`tests/data/vectors.json`, grasp format of docs/grasp-format.md,
+//! written by `tests/data/make_vectors.py`) through the Rust API: every verdict, every expected
+//! norm and force, and the acceptance figures of every success. The C++ and Python suites read the
+//! same file and assert the same counts.
 
+mod common;
+use common::{S3, report_contacts, report_grasp_matrix};
 use graspforce::{Contact, FrictionModel, Method, Settings, SolveReport, Solver, Status};
+use serde::Deserialize;
 use std::path::PathBuf;
 
-enum Grasp {
-    Contacts(Vec<Contact>),
-    /// Column-major 6 x 3n grasp matrix and the friction coefficients.
-    Matrix(Vec<f64>, Vec<f64>),
+/// What the file holds; a regenerated file with other counts must update these (and the C++ and
+/// Python readers' copies), so a file that parses to less fails.
+const GRASPS: usize = 46;
+const CASES: usize = 64;
+const INFEASIBLE_CASES: usize = 6;
+const CASES_WITH_NORM: usize = 11;
+const CASES_WITH_FORCES: usize = 9;
+const MATRIX_GRASPS: usize = 2;
+const MATRIX_CASES: usize = 12;
+const LIMITED_GRASPS: usize = 21;
+const PER_CONTACT_LIMITED_GRASPS: usize = 6;
+const CONE_CASES: usize = 13;
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct File {
+    format: String,
+    version: u32,
+    #[serde(default)]
+    description: String,
+    grasps: Vec<Grasp>,
 }
 
-struct Case {
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Grasp {
     name: String,
-    grasp: Grasp,
-    settings: Settings,
-    wrench: [f64; 6],
-    feasible: bool,
-    /// Expected `||f||` and its absolute tolerance.
-    norm: Option<(f64, f64)>,
+    contacts: Option<Vec<ContactSpec>>,
+    /// Columns of `G` (6 numbers each): the column-major 6 x columns matrix.
+    grasp_matrix: Option<Vec<[f64; 6]>>,
+    friction: Option<Vec<f64>>,
+    models: Option<Vec<Model>>,
+    normal_force_limits: Option<Limits>,
+    #[serde(default)]
+    options: Options,
+    cases: Vec<Case>,
 }
 
-fn number(token: &str) -> f64 {
-    token.parse().unwrap_or_else(|_| panic!("bad number {token:?}"))
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ContactSpec {
+    position: [f64; 3],
+    normal: [f64; 3],
+    #[serde(default)]
+    tangent: [f64; 3],
+    friction: Option<f64>,
+    #[serde(default)]
+    model: Model,
 }
 
-fn numbers(tokens: &[&str]) -> Vec<f64> {
-    tokens.iter().map(|t| number(t)).collect()
+/// A contact's force model. Only `Hard` is solved by this version of the library: the others are
+/// read (so the format is pinned) and refused with a message.
+#[derive(Deserialize, Debug, PartialEq)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+enum Model {
+    // Struct variants, so that `deny_unknown_fields` refuses e.g. a torsion on a hard contact.
+    Hard {},
+    Soft {
+        torsion: f64,
+    },
+    Frictionless {},
 }
 
-/// The non-comment lines of the file, split into blank-separated tokens.
-fn token_lines(text: &str) -> impl Iterator<Item = Vec<&str>> {
-    text.lines()
-        .map(|l| l.split_whitespace().collect::<Vec<_>>())
-        .filter(|t| !t.is_empty() && !t[0].starts_with('#'))
-}
-
-fn read_contact(tokens: &[&str]) -> Contact {
-    let v = numbers(tokens);
-    assert_eq!(v.len(), 10, "contact line {tokens:?}");
-    Contact {
-        position: [v[0], v[1], v[2]],
-        normal: [v[3], v[4], v[5]],
-        tangent: [v[6], v[7], v[8]],
-        friction: v[9],
+/// A contact without `model` is hard.
+impl Default for Model {
+    fn default() -> Self {
+        Model::Hard {}
     }
 }
 
-/// Row-major rows of the file to the column-major matrix of the API.
-fn column_major(rows: &[Vec<f64>]) -> Vec<f64> {
-    let cols = rows[0].len();
-    (0..cols).flat_map(|c| rows.iter().map(move |r| r[c])).collect()
+/// One value for every contact, or one per contact.
+#[derive(Deserialize, Clone)]
+#[serde(untagged)]
+enum PerContact<T> {
+    Uniform(T),
+    Each(Vec<T>),
 }
 
-fn options(tokens: &[&str]) -> Settings {
-    Settings {
-        friction_model: match tokens[0] {
-            "0" => FrictionModel::OuterPyramid,
-            "1" => FrictionModel::InnerPyramid,
-            "2" => FrictionModel::ExactCone,
-            other => panic!("friction model {other}"),
-        },
-        pyramid_faces: tokens[1].parse().unwrap(),
-        method: match tokens[2] {
-            "0" => Method::Exact,
-            "1" => Method::DualGradient,
-            other => panic!("method {other}"),
-        },
-        ..Settings::default()
-    }
-}
-
-fn read_case<'a>(name: &str, lines: &mut impl Iterator<Item = Vec<&'a str>>) -> Case {
-    let mut case = Case {
-        name: name.to_string(),
-        grasp: Grasp::Contacts(vec![]),
-        settings: Settings::default(),
-        wrench: [0.0; 6],
-        feasible: true,
-        norm: None,
-    };
-    while let Some(t) = lines.next() {
-        match t[0] {
-            "contacts" => {
-                let n: usize = t[1].parse().unwrap();
-                case.grasp = Grasp::Contacts((0..n).map(|_| read_contact(&lines.next().unwrap())).collect());
+impl<T: Clone> PerContact<T> {
+    fn expand(&self, n: usize) -> Vec<T> {
+        match self {
+            PerContact::Uniform(v) => vec![v.clone(); n],
+            PerContact::Each(v) => {
+                assert_eq!(v.len(), n, "one limit per contact");
+                v.clone()
             }
-            "grasp_matrix" => {
-                let rows: Vec<Vec<f64>> = (0..6).map(|_| numbers(&lines.next().unwrap())).collect();
-                let friction = lines.next().unwrap();
-                assert_eq!(friction[0], "friction");
-                case.grasp = Grasp::Matrix(column_major(&rows), numbers(&friction[1..]));
-            }
-            "options" => case.settings = options(&t[1..]),
-            "normal_limits" => {
-                case.settings.min_normal_force = number(t[1]);
-                case.settings.max_normal_force = number(t[2]);
-            }
-            "wrench" => case.wrench = numbers(&t[1..]).try_into().unwrap(),
-            "expect" => case.feasible = t[1] == "feasible",
-            "expect_norm" if t[1] == "-" => case.norm = None,
-            "expect_norm" => case.norm = Some((number(t[1]), number(t[2]))),
-            "end" => return case,
-            other => panic!("case {name}: unknown keyword {other}"),
         }
     }
-    panic!("case {name}: no `end`")
+
+    fn is_each(&self) -> bool {
+        matches!(self, PerContact::Each(_))
+    }
 }
 
-fn load() -> Vec<Case> {
-    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/vectors.txt");
-    let text = std::fs::read_to_string(&path).unwrap();
-    let mut lines = token_lines(&text);
-    let mut cases = vec![];
-    while let Some(t) = lines.next() {
-        assert_eq!(t[0], "case", "expected `case`, found {t:?}");
-        cases.push(read_case(t[1], &mut lines));
-    }
-    cases
+/// `max: null` is an unbounded maximum (JSON has no infinity).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Limits {
+    min: Option<PerContact<f64>>,
+    max: Option<PerContact<Option<f64>>>,
 }
 
-fn solve(case: &Case) -> (Solver, SolveReport) {
-    let mut solver = match &case.grasp {
-        Grasp::Contacts(c) => Solver::new(c, &case.settings),
-        Grasp::Matrix(g, mu) => Solver::from_grasp_matrix(g, mu, &case.settings),
+impl Limits {
+    /// `(min, max)` of each of `n` contacts; a missing or null maximum is infinite.
+    fn per_contact(&self, n: usize) -> (Vec<f64>, Vec<f64>) {
+        let min = self.min.as_ref().map_or(vec![0.0; n], |m| m.expand(n));
+        let max = self.max.as_ref().map_or(vec![None; n], |m| m.expand(n));
+        (min, max.into_iter().map(|x| x.unwrap_or(f64::INFINITY)).collect())
     }
-    .unwrap_or_else(|e| panic!("{}: {e}", case.name));
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "snake_case")]
+enum FrictionName {
+    OuterPyramid,
+    InnerPyramid,
+    ExactCone,
+}
+
+#[derive(Deserialize, Clone, Copy)]
+#[serde(rename_all = "snake_case")]
+enum MethodName {
+    Exact,
+    DualGradient,
+}
+
+/// Omitted fields take the library's defaults.
+#[derive(Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct Options {
+    friction_model: Option<FrictionName>,
+    pyramid_faces: Option<u32>,
+    method: Option<MethodName>,
+    step_size: Option<f64>,
+    tolerance: Option<f64>,
+    max_iterations: Option<u32>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Case {
+    name: String,
+    wrench: [f64; 6],
+    expect: Expect,
+}
+
+#[derive(Deserialize, Clone, Copy, PartialEq, Debug)]
+#[serde(rename_all = "snake_case")]
+enum Verdict {
+    Optimal,
+    Infeasible,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Expect {
+    status: Verdict,
+    force_norm: Option<f64>,
+    forces: Option<Vec<f64>>,
+    /// Absolute, on `force_norm` and on every component of `forces`.
+    tolerance: Option<f64>,
+}
+
+fn load() -> File {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/vectors.json");
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    let file: File = serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert_eq!(file.format, "graspforce-grasps");
+    assert_eq!(file.version, 1);
+    file
+}
+
+impl Grasp {
+    fn num_contacts(&self) -> usize {
+        match (&self.contacts, &self.friction) {
+            (Some(c), None) => c.len(),
+            (None, Some(mu)) => mu.len(),
+            _ => panic!("{}: either contacts or grasp_matrix with friction", self.name),
+        }
+    }
+
+    /// Refuses the models this version does not solve (issue 14 adds them).
+    fn check_models(&self) {
+        let models: Vec<&Model> = match (&self.contacts, &self.models) {
+            (Some(c), None) => c.iter().map(|c| &c.model).collect(),
+            (None, Some(m)) => m.iter().collect(),
+            (None, None) => vec![],
+            (Some(_), Some(_)) => panic!("{}: models belong to the contacts", self.name),
+        };
+        for m in models {
+            assert_eq!(*m, Model::Hard {}, "{}: contact model {m:?} is not supported yet", self.name);
+        }
+    }
+
+    fn settings(&self) -> Settings {
+        let d = Settings::default();
+        let o = &self.options;
+        let mut s = Settings {
+            friction_model: match o.friction_model {
+                None => d.friction_model,
+                Some(FrictionName::OuterPyramid) => FrictionModel::OuterPyramid,
+                Some(FrictionName::InnerPyramid) => FrictionModel::InnerPyramid,
+                Some(FrictionName::ExactCone) => FrictionModel::ExactCone,
+            },
+            pyramid_faces: o.pyramid_faces.unwrap_or(d.pyramid_faces),
+            method: match o.method {
+                None => d.method,
+                Some(MethodName::Exact) => Method::Exact,
+                Some(MethodName::DualGradient) => Method::DualGradient,
+            },
+            step_size: o.step_size.unwrap_or(d.step_size),
+            tolerance: o.tolerance.unwrap_or(d.tolerance),
+            max_iterations: o.max_iterations.unwrap_or(d.max_iterations),
+            ..d
+        };
+        if let Some((min, max)) = self.uniform_limits() {
+            s.min_normal_force = min;
+            s.max_normal_force = max;
+        }
+        s
+    }
+
+    fn per_contact_limits(&self) -> bool {
+        self.normal_force_limits.as_ref().is_some_and(|l| {
+            l.min.as_ref().is_some_and(PerContact::is_each) || l.max.as_ref().is_some_and(PerContact::is_each)
+        })
+    }
+
+    /// Per-contact `(min, max)`, unbounded maxima as infinity.
+    fn limits(&self) -> (Vec<f64>, Vec<f64>) {
+        let n = self.num_contacts();
+        match &self.normal_force_limits {
+            Some(l) => l.per_contact(n),
+            None => (vec![0.0; n], vec![f64::INFINITY; n]),
+        }
+    }
+
+    fn uniform_limits(&self) -> Option<(f64, f64)> {
+        if self.normal_force_limits.is_none() || self.per_contact_limits() {
+            return None;
+        }
+        let (min, max) = self.limits();
+        Some((min[0], max[0]))
+    }
+
+    fn contacts(&self) -> Option<Vec<Contact>> {
+        self.contacts.as_ref().map(|cs| {
+            cs.iter()
+                .map(|c| Contact {
+                    position: c.position,
+                    normal: c.normal,
+                    tangent: c.tangent,
+                    friction: c.friction.unwrap_or_else(|| panic!("{}: a hard contact needs friction", self.name)),
+                })
+                .collect()
+        })
+    }
+
+    fn column_major(&self) -> Option<Vec<f64>> {
+        self.grasp_matrix.as_ref().map(|cols| {
+            assert_eq!(cols.len(), 3 * self.num_contacts(), "{}: 3 columns per hard contact", self.name);
+            cols.iter().flatten().copied().collect()
+        })
+    }
+
+    fn solver(&self) -> Solver {
+        self.check_models();
+        let settings = self.settings();
+        let mut solver = match (self.contacts(), self.column_major()) {
+            (Some(c), None) => Solver::new(&c, &settings),
+            (None, Some(g)) => Solver::from_grasp_matrix(&g, self.friction.as_ref().unwrap(), &settings),
+            _ => panic!("{}: either contacts or grasp_matrix", self.name),
+        }
+        .unwrap_or_else(|e| panic!("{}: {e}", self.name));
+        if self.per_contact_limits() {
+            let (min, max) = self.limits();
+            solver.set_normal_force_limits(&min, &max).unwrap();
+        }
+        solver
+    }
+}
+
+fn solve(solver: &mut Solver, case: &Case) -> SolveReport {
     solver.set_wrench(&case.wrench).unwrap();
-    let report = solver.solve();
-    (solver, report)
+    solver.solve()
 }
 
-fn check(case: &Case) {
-    let (solver, r) = solve(case);
-    let name = &case.name;
-    if !case.feasible {
+fn check(grasp: &Grasp, solver: &mut Solver, case: &Case) {
+    let r = solve(solver, case);
+    let name = format!("{}/{}", grasp.name, case.name);
+    let e = &case.expect;
+    if e.status == Verdict::Infeasible {
         assert!(matches!(r.status, Status::Infeasible(_)), "{name}: {r:?}");
-        assert!(
-            solver.forces().is_err(),
-            "{name}: forces held after an infeasible solve"
-        );
+        assert!(solver.forces().is_err(), "{name}: forces held after an infeasible solve");
+        assert!(e.force_norm.is_none() && e.forces.is_none(), "{name}: figures of an infeasible case");
         return;
     }
     assert_eq!(r.status, Status::Optimal, "{name}: {r:?}");
@@ -149,36 +313,144 @@ fn check(case: &Case) {
     let w_norm = case.wrench.iter().map(|x| x * x).sum::<f64>().sqrt();
     assert!(r.equilibrium_residual <= 1e-9 * (w_norm + norm), "{name}: {r:?}");
     assert!(r.model_violation <= 1e-9 * norm, "{name}: {r:?}");
-    if let Some((want, tol)) = case.norm {
+    let tol = || e.tolerance.unwrap_or_else(|| panic!("{name}: expected figures need a tolerance"));
+    if let Some(want) = e.force_norm {
         assert!(
-            (r.force_norm - want).abs() <= tol,
-            "{name}: ||f|| = {} (want {want} +- {tol})",
-            r.force_norm
+            (r.force_norm - want).abs() <= tol(),
+            "{name}: ||f|| = {} (want {want} +- {})",
+            r.force_norm,
+            tol()
         );
+    }
+    if let Some(want) = &e.forces {
+        let diff = common::max_abs_diff(f, want);
+        assert!(diff <= tol(), "{name}: forces {f:?} differ from {want:?} by {diff:e}");
     }
 }
 
-#[test]
-fn every_vector_gets_its_verdict_and_norm() {
-    let cases = load();
-    assert!(cases.len() >= 40, "only {} cases", cases.len());
-    for case in &cases {
-        check(case);
+/// Counts of what the file holds, by kind.
+#[derive(Debug, Default, PartialEq)]
+struct Counts {
+    grasps: usize,
+    cases: usize,
+    infeasible: usize,
+    with_norm: usize,
+    with_forces: usize,
+    matrix_grasps: usize,
+    matrix_cases: usize,
+    limited: usize,
+    per_contact_limited: usize,
+    cone_cases: usize,
+}
+
+impl Counts {
+    fn add(&mut self, g: &Grasp) {
+        let cases = g.cases.len();
+        self.grasps += 1;
+        self.cases += cases;
+        self.infeasible += g.cases.iter().filter(|c| c.expect.status == Verdict::Infeasible).count();
+        self.with_norm += g.cases.iter().filter(|c| c.expect.force_norm.is_some()).count();
+        self.with_forces += g.cases.iter().filter(|c| c.expect.forces.is_some()).count();
+        if g.grasp_matrix.is_some() {
+            self.matrix_grasps += 1;
+            self.matrix_cases += cases;
+        }
+        self.limited += usize::from(g.normal_force_limits.is_some());
+        self.per_contact_limited += usize::from(g.per_contact_limits());
+        if matches!(g.options.friction_model, Some(FrictionName::ExactCone)) {
+            self.cone_cases += cases;
+        }
     }
-    let infeasible = cases.iter().filter(|c| !c.feasible).count();
-    let with_norm = cases.iter().filter(|c| c.norm.is_some()).count();
-    println!(
-        "{} vectors: {infeasible} infeasible, {with_norm} with expected norms",
-        cases.len()
-    );
-    assert!(infeasible >= 5 && with_norm >= 7);
+}
+
+const EXPECTED: Counts = Counts {
+    grasps: GRASPS,
+    cases: CASES,
+    infeasible: INFEASIBLE_CASES,
+    with_norm: CASES_WITH_NORM,
+    with_forces: CASES_WITH_FORCES,
+    matrix_grasps: MATRIX_GRASPS,
+    matrix_cases: MATRIX_CASES,
+    limited: LIMITED_GRASPS,
+    per_contact_limited: PER_CONTACT_LIMITED_GRASPS,
+    cone_cases: CONE_CASES,
+};
+
+#[test]
+fn every_vector_gets_its_verdict_norm_and_forces() {
+    let file = load();
+    let mut checked = Counts::default();
+    for grasp in &file.grasps {
+        assert!(!grasp.cases.is_empty(), "{}: a grasp without cases", grasp.name);
+        // One solver per grasp: its cases run in order on it, warm started as a user would.
+        let mut solver = grasp.solver();
+        for case in &grasp.cases {
+            check(grasp, &mut solver, case);
+        }
+        checked.add(grasp);
+    }
+    println!("vectors.json ({}): {checked:?}", file.description);
+    assert_eq!(checked, EXPECTED);
 }
 
 #[test]
 fn grasp_matrix_cases_load_the_matrix_verbatim() {
-    for case in load() {
-        if let Grasp::Matrix(g, _) = &case.grasp {
-            assert_eq!(solve(&case).0.grasp_matrix(), &g[..], "{}", case.name);
+    let mut matrices = 0;
+    for grasp in load().grasps {
+        if let Some(g) = grasp.column_major() {
+            assert_eq!(grasp.solver().grasp_matrix(), &g[..], "{}", grasp.name);
+            matrices += 1;
         }
     }
+    assert_eq!(matrices, MATRIX_GRASPS);
+}
+
+/// The file's 17-digit numbers read back to the very doubles they were written from: the
+/// report's grasp as computed here from `sqrt(3)`.
+#[test]
+fn numbers_round_trip_exactly() {
+    let file = load();
+    let find = |name: &str| file.grasps.iter().find(|g| g.name == name).unwrap();
+    assert_eq!(find("report_grasp_matrix").column_major().unwrap(), report_grasp_matrix());
+    assert_eq!(find("report_contacts").contacts().unwrap(), report_contacts());
+    let half_s3 = find("report_grasp_matrix").grasp_matrix.as_ref().unwrap()[0][0];
+    assert_eq!(half_s3.to_bits(), (-S3 / 2.0).to_bits());
+}
+
+#[test]
+fn the_format_refuses_what_it_does_not_define() {
+    let grasp = |extra: &str| {
+        format!(
+            r#"{{"format": "graspforce-grasps", "version": 1, "grasps": [{{"name": "g",
+            "contacts": [{{"position": [0, 0, 0], "normal": [0, 0, 1], "friction": 0.5{extra}}}],
+            "cases": []}}]}}"#
+        )
+    };
+    let parsed = |extra: &str| serde_json::from_str::<File>(&grasp(extra));
+    let file = parsed("").unwrap();
+    assert_eq!(file.grasps[0].contacts.as_ref().unwrap()[0].model, Model::Hard {});
+    assert_eq!(
+        parsed(r#", "model": {"kind": "soft", "torsion": 0.01}"#).unwrap().grasps[0].contacts.as_ref().unwrap()[0].model,
+        Model::Soft { torsion: 0.01 }
+    );
+    assert!(parsed(r#", "model": {"kind": "frictionless"}"#).is_ok());
+    for bad in [
+        r#", "model": {"kind": "sticky"}"#,
+        r#", "model": {"kind": "hard", "torsion": 0.1}"#,
+        r#", "frixion": 0.5"#,
+        r#", "position": [0, 0]"#,
+    ] {
+        assert!(parsed(bad).is_err(), "accepted {bad}");
+    }
+    // An unbounded maximum is null; a number spelled as a string is refused.
+    let limits = |l: &str| serde_json::from_str::<Limits>(l).map(|l| l.per_contact(2));
+    let inf = f64::INFINITY;
+    assert_eq!(limits(r#"{"min": 0.5, "max": null}"#).unwrap(), (vec![0.5; 2], vec![inf; 2]));
+    assert_eq!(limits(r#"{"max": 3}"#).unwrap(), (vec![0.0; 2], vec![3.0; 2]));
+    assert_eq!(
+        limits(r#"{"min": [0.5, 1], "max": [2, null]}"#).unwrap(),
+        (vec![0.5, 1.0], vec![2.0, inf])
+    );
+    assert!(limits(r#"{"max": "inf"}"#).is_err());
+    assert!(limits(r#"{"min": 0, "maximum": 1}"#).is_err());
 }
