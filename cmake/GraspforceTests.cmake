@@ -9,6 +9,10 @@ if(Python3_FOUND)
            COMMAND ${Python3_EXECUTABLE} -m unittest -v test_graspforce
            WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}/python")
   set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${_python_env}")
+  add_test(NAME python_vectors
+           COMMAND ${Python3_EXECUTABLE} -m unittest -v test_vectors
+           WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}/python")
+  set_tests_properties(python_vectors PROPERTIES ENVIRONMENT "${_python_env}")
   if(GRASPFORCE_BUILD_EXAMPLES)
     add_test(NAME python_paper_examples
              COMMAND ${Python3_EXECUTABLE} "${PROJECT_SOURCE_DIR}/examples/paper_examples.py")

@@ -1,14 +1,16 @@
 # The C++/Eigen harness (GoogleTest) and the header compile checks.
 find_package(GTest REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3 REQUIRED)
 include(GoogleTest)
 
 add_executable(graspforce_cpp_tests
   vectors.cpp reference.cpp harness.cpp
   test_cross_check.cpp test_c_api.cpp test_wrapper.cpp)
-target_link_libraries(graspforce_cpp_tests PRIVATE graspforce::graspforce Eigen3::Eigen GTest::gtest GTest::gtest_main)
+target_link_libraries(graspforce_cpp_tests PRIVATE graspforce::graspforce Eigen3::Eigen GTest::gtest GTest::gtest_main
+  nlohmann_json::nlohmann_json)
 target_compile_definitions(graspforce_cpp_tests PRIVATE
-  GRASPFORCE_VECTORS="${PROJECT_SOURCE_DIR}/tests/data/vectors.txt")
+  GRASPFORCE_VECTORS="${PROJECT_SOURCE_DIR}/tests/data/vectors.json")
 # Listing the tests runs the executable, which reads the vectors to name its cases.
 gtest_discover_tests(graspforce_cpp_tests NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60)
 

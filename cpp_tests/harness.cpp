@@ -114,7 +114,8 @@ Problem reference_problem(const Vector& v) {
   p.w = Eigen::Map<const Wrench>(v.wrench.data());
   p.friction = v.friction;
   p.options = v.options;
-  p.con = friction_constraints(v.friction, v.options);
+  const auto [min_normal_force, max_normal_force] = normal_force_limits(v);
+  p.con = friction_constraints(v.friction, v.options, min_normal_force, max_normal_force);
   p.red = reduce(p.g, p.w);
   p.in_range = in_range(p.g, p.w, p.red);
   return p;
@@ -125,6 +126,11 @@ graspforce::Solver library_solver(const Vector& v) {
       v.contacts.empty()
           ? graspforce::Solver::from_grasp_matrix(v.grasp_matrix.data(), v.num_contacts, v.friction.data(), v.options)
           : graspforce::Solver(v.contacts, v.options);
+  if (!v.min_normal_force.empty()) {
+    const GfStatus set = gf_solver_set_normal_force_limits(solver.handle(), v.min_normal_force.data(),
+                                                           v.max_normal_force.data(), v.num_contacts);
+    EXPECT_EQ(set, GF_OK) << "per-contact normal-force limits";
+  }
   solver.set_wrench(v.wrench);
   return solver;
 }
@@ -168,6 +174,10 @@ void check_case(const Vector& v, std::optional<bool> feasible) {
   }
   if (v.norm) {
     EXPECT_NEAR(norm, v.norm->first, v.norm->second) << "expected norm";
+  }
+  if (v.forces) {
+    const Vec want = Eigen::Map<const Vec>(v.forces->data(), static_cast<Eigen::Index>(v.forces->size()));
+    EXPECT_LE((*s.forces - want).cwiseAbs().maxCoeff(), v.tolerance) << "expected forces";
   }
 }
 

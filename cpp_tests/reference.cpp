@@ -111,29 +111,33 @@ Grasp grasp_matrix(const std::vector<GfContact>& contacts) {
   return g;
 }
 
-Constraints friction_constraints(const std::vector<double>& friction, const GfOptions& options) {
+Constraints friction_constraints(const std::vector<double>& friction, const GfOptions& options,
+                                 const std::vector<double>& min_normal_force,
+                                 const std::vector<double>& max_normal_force) {
   const auto n = static_cast<Eigen::Index>(friction.size());
   const Eigen::Index m = is_cone(options) ? 0 : options.pyramid_faces;
-  const bool has_min = options.min_normal_force > 0.0;
-  const bool has_max = std::isfinite(options.max_normal_force);
-  const Eigen::Index per_contact = m + (has_min ? 1 : 0) + (has_max ? 1 : 0);
+  Eigen::Index rows = n * m;
+  for (std::size_t i = 0; i < friction.size(); ++i) {
+    rows += (min_normal_force[i] > 0.0 ? 1 : 0) + (std::isfinite(max_normal_force[i]) ? 1 : 0);
+  }
   const double shrink =
       options.friction_model == GF_FRICTION_MODEL_INNER_PYRAMID ? std::cos(kPi / static_cast<double>(m)) : 1.0;
-  Constraints con{Matrix::Zero(n * per_contact, 3 * n), Vec::Zero(n * per_contact)};
+  Constraints con{Matrix::Zero(rows, 3 * n), Vec::Zero(rows)};
+  Eigen::Index row = 0;
   for (Eigen::Index i = 0; i < n; ++i) {
-    Eigen::Index row = i * per_contact;
-    const double mu = shrink * friction[static_cast<std::size_t>(i)];
+    const auto ci = static_cast<std::size_t>(i);
+    const double mu = shrink * friction[ci];
     for (Eigen::Index k = 0; k < m; ++k, ++row) {
       const double theta = 2.0 * kPi * static_cast<double>(k) / static_cast<double>(m);
       con.a.block<1, 3>(row, 3 * i) << -mu, std::cos(theta), std::sin(theta);
     }
-    if (has_min) {  // fn >= fmin
+    if (min_normal_force[ci] > 0.0) {  // fn >= fmin
       con.a(row, 3 * i) = -1.0;
-      con.c[row++] = -options.min_normal_force;
+      con.c[row++] = -min_normal_force[ci];
     }
-    if (has_max) {  // fn <= fmax
+    if (std::isfinite(max_normal_force[ci])) {  // fn <= fmax
       con.a(row, 3 * i) = 1.0;
-      con.c[row] = options.max_normal_force;
+      con.c[row++] = max_normal_force[ci];
     }
   }
   return con;

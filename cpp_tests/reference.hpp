@@ -40,8 +40,13 @@ struct Constraints {
   Vec c;
 };
 
-/** Pyramid rows (outer: mu, inner: mu cos(pi/m)) and the options' normal-force limits. */
-Constraints friction_constraints(const std::vector<double>& friction, const GfOptions& options);
+/**
+ * Pyramid rows (outer: mu, inner: mu cos(pi/m)) and each contact's normal-force limits (a row
+ * where min > 0, a row where max is finite).
+ */
+Constraints friction_constraints(const std::vector<double>& friction, const GfOptions& options,
+                                 const std::vector<double>& min_normal_force,
+                                 const std::vector<double>& max_normal_force);
 
 /** Whether the options choose the exact (nonlinear) Coulomb cone. */
 bool is_cone(const GfOptions& options);

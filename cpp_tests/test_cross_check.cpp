@@ -24,13 +24,21 @@ TEST_P(SharedVector, AgreesWithEigenModelAndEnumeration) { check_case(GetParam()
 INSTANTIATE_TEST_SUITE_P(Vectors, SharedVector, ::testing::ValuesIn(shared_vectors()),
                          [](const ::testing::TestParamInfo<Vector>& info) { return info.param.name; });
 
+// Exactly what the file holds (the counts of tests/vectors.rs and python/test_vectors.py): a file
+// that parses to fewer cases fails here, and every case loaded is one SharedVector test above.
 TEST(SharedVectors, CoverTheTestPlan) {
-  const std::vector<Vector>& all = shared_vectors();
-  const auto count = [&](auto predicate) { return std::count_if(all.begin(), all.end(), predicate); };
-  EXPECT_GE(all.size(), 40u);
-  EXPECT_GE(count([](const Vector& v) { return !v.feasible; }), 5);
-  EXPECT_GE(count([](const Vector& v) { return v.norm.has_value(); }), 7);
-  EXPECT_GE(count([](const Vector& v) { return v.contacts.empty(); }), 8);
+  const VectorCounts n = count_vectors(shared_vectors());
+  const VectorCounts& want = kSharedVectorCounts;
+  EXPECT_EQ(n.grasps, want.grasps);
+  EXPECT_EQ(n.cases, want.cases);
+  EXPECT_EQ(n.infeasible, want.infeasible);
+  EXPECT_EQ(n.with_norm, want.with_norm);
+  EXPECT_EQ(n.with_forces, want.with_forces);
+  EXPECT_EQ(n.matrix_grasps, want.matrix_grasps);
+  EXPECT_EQ(n.matrix_cases, want.matrix_cases);
+  EXPECT_EQ(n.limited_grasps, want.limited_grasps);
+  EXPECT_EQ(n.per_contact_limited_grasps, want.per_contact_limited_grasps);
+  EXPECT_EQ(n.cone_cases, want.cone_cases);
 }
 
 Eigen::Vector3d random_unit(std::mt19937_64& rng) {

@@ -1,4 +1,5 @@
-// The shared test vectors (tests/data/vectors.txt; format in its header) as C API inputs.
+// The shared test vectors (tests/data/vectors.json, grasp format of docs/grasp-format.md) as C API
+// inputs: one Vector per case of each grasp.
 #ifndef GRASPFORCE_CPP_TESTS_VECTORS_HPP
 #define GRASPFORCE_CPP_TESTS_VECTORS_HPP
 
@@ -14,7 +15,10 @@
 namespace gftest {
 
 struct Vector {
+  /** "<grasp>_<case>", a valid test name. */
   std::string name;
+  /** The grasp the case belongs to. */
+  std::string grasp;
   std::size_t num_contacts = 0;
   /** Geometry, when the case gives contacts; empty when it gives a grasp matrix. */
   std::vector<GfContact> contacts;
@@ -22,18 +26,49 @@ struct Vector {
   std::vector<double> grasp_matrix;
   /** Friction coefficient of each contact (both forms). */
   std::vector<double> friction;
+  /** Uniform normal-force limits live in options; these hold per-contact ones (else empty). */
+  std::vector<double> min_normal_force;
+  std::vector<double> max_normal_force;
   GfOptions options = gf_options_default();
   std::array<double, 6> wrench{};
   bool feasible = true;
-  /** Expected ||f|| and its absolute tolerance. */
+  /** Expected ||f|| and the case's absolute tolerance. */
   std::optional<std::pair<double, double>> norm;
+  /** Expected local forces, within `tolerance` each. */
+  std::optional<std::vector<double>> forces;
+  double tolerance = 0.0;
 };
 
-/** Every case of the file; throws std::runtime_error on a malformed file. */
+/** Per-contact (min, max) normal-force limits of a case, from either form. */
+std::pair<std::vector<double>, std::vector<double>> normal_force_limits(const Vector& v);
+
+/** Every case of the file; throws std::runtime_error (or nlohmann's exceptions) on a malformed file. */
 std::vector<Vector> load_vectors(const std::string& path);
 
 /** The cases of the file named by the GRASPFORCE_VECTORS compile definition (loaded once). */
 const std::vector<Vector>& shared_vectors();
+
+/** What a list of cases holds, by kind (grasps counted once however many cases they have). */
+struct VectorCounts {
+  std::size_t grasps = 0;
+  std::size_t cases = 0;
+  std::size_t infeasible = 0;
+  std::size_t with_norm = 0;
+  std::size_t with_forces = 0;
+  std::size_t matrix_grasps = 0;
+  std::size_t matrix_cases = 0;
+  std::size_t limited_grasps = 0;
+  std::size_t per_contact_limited_grasps = 0;
+  std::size_t cone_cases = 0;
+};
+
+VectorCounts count_vectors(const std::vector<Vector>& vectors);
+
+/**
+ * What tests/data/vectors.json holds: the same numbers as tests/vectors.rs and
+ * python/test_vectors.py (update all three when the file changes).
+ */
+constexpr VectorCounts kSharedVectorCounts{46, 64, 6, 11, 9, 2, 12, 21, 6, 13};
 
 }  // namespace gftest
 

@@ -1,5 +1,5 @@
-"""The C API through ctypes (python/graspforce.py): the report's examples, error statuses, struct
-layouts, and the shared test vectors. Standard library only:
+"""The C API through ctypes (python/graspforce.py): the report's examples, error statuses and struct
+layouts (the shared test vectors are test_vectors.py). Standard library only:
 
     GRASPFORCE_LIB=build/lib/libgraspforce.so python3 -m unittest -v test_graspforce   (in python/)
 """
@@ -7,11 +7,9 @@ layouts, and the shared test vectors. Standard library only:
 import ctypes
 import math
 import unittest
-from pathlib import Path
 
 import graspforce as gf
 
-VECTORS = Path(__file__).resolve().parent.parent / "tests" / "data" / "vectors.txt"
 S3 = math.sqrt(3.0)
 EX1 = [0.0, 0.0, -1.0, 0.0, 0.0, 0.0]
 EX2 = [1.0, -2.0, 5.0, -4.0, 1.0, 2.0]
@@ -108,77 +106,6 @@ class Layout(unittest.TestCase):
         self.assertEqual((o.friction_model, o.pyramid_faces, o.method), (0, 12, 0))
         self.assertEqual((o.tolerance, o.max_iterations), (1e-4, 100000))
         self.assertTrue(math.isinf(o.max_normal_force))
-
-
-def load_vectors(path=VECTORS):
-    """The shared vectors as dicts (format in the file's header)."""
-    lines = [l.split() for l in path.read_text().splitlines()]
-    lines = iter([t for t in lines if t and not t[0].startswith("#")])
-    cases = []
-    for tokens in lines:
-        case = {"name": tokens[1], "limits": None, "norm": None}
-        for t in lines:
-            key = t[0]
-            if key == "contacts":
-                case["contacts"] = [[float(x) for x in next(lines)] for _ in range(int(t[1]))]
-            elif key == "grasp_matrix":
-                rows = [[float(x) for x in next(lines)] for _ in range(6)]
-                case["grasp_matrix"] = [rows[r][c] for c in range(len(rows[0])) for r in range(6)]
-                case["friction"] = [float(x) for x in next(lines)[1:]]
-            elif key == "options":
-                case["options"] = [int(x) for x in t[1:]]
-            elif key == "normal_limits":
-                case["limits"] = [float(x) for x in t[1:]]
-            elif key == "wrench":
-                case["wrench"] = [float(x) for x in t[1:]]
-            elif key == "expect":
-                case["feasible"] = t[1] == "feasible"
-            elif key == "expect_norm" and t[1] != "-":
-                case["norm"] = (float(t[1]), float(t[2]))
-            elif key == "end":
-                break
-        cases.append(case)
-    return cases
-
-
-def vector_solver(case):
-    model, faces, method = case["options"]
-    opts = gf.options(friction_model=model, pyramid_faces=faces, method=method)
-    if case["limits"]:
-        opts.min_normal_force, opts.max_normal_force = case["limits"]
-    if "contacts" in case:
-        contacts = [gf.contact(c[0:3], c[3:6], c[6:9], c[9]) for c in case["contacts"]]
-        return gf.Solver.from_contacts(contacts, opts)
-    return gf.Solver.from_grasp_matrix(case["grasp_matrix"], case["friction"], opts)
-
-
-class SharedVectors(unittest.TestCase):
-    def test_every_vector_gets_its_verdict_norm_and_equilibrium(self):
-        cases = load_vectors()
-        self.assertGreaterEqual(len(cases), 40)
-        for case in cases:
-            with self.subTest(case["name"]):
-                with vector_solver(case) as solver:
-                    solver.set_wrench(case["wrench"])
-                    report = solver.solve()
-                    if not case["feasible"]:
-                        self.assertEqual(report.status, gf.GF_INFEASIBLE)
-                        continue
-                    self.assertEqual(report.status, gf.GF_OK, gf.status_string(report.status))
-                    self.check_solution(case, solver, report)
-
-    def check_solution(self, case, solver, report):
-        f = solver.forces()
-        g = solver.grasp_matrix()
-        cols = len(f)
-        residual = [sum(g[r + 6 * c] * f[c] for c in range(cols)) + case["wrench"][r] for r in range(6)]
-        w_norm = math.sqrt(sum(x * x for x in case["wrench"]))
-        self.assertLessEqual(math.sqrt(sum(x * x for x in residual)), 1e-9 * (w_norm + report.force_norm))
-        evaluation = solver.evaluate(f)
-        self.assertLessEqual(evaluation.model_violation, 1e-9 * report.force_norm)
-        if case["norm"]:
-            want, tolerance = case["norm"]
-            self.assertAlmostEqual(report.force_norm, want, delta=tolerance)
 
 
 if __name__ == "__main__":
