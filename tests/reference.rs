@@ -6,8 +6,7 @@
 //! Run with `cargo test --release --test reference -- --nocapture` to see the summary line.
 
 mod common;
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use common::clarabel::{Friction, Reference, tolerances};
 use common::*;
 use graspforce::{Contact, FrictionModel, Settings, Solver, Status};
 
@@ -218,76 +217,10 @@ fn base_case(
     }
 }
 
-/// What clarabel says about a problem.
-#[derive(Clone, Debug)]
-enum Reference {
-    /// Solved: the optimal objective `||f||^2` and the forces.
-    Feasible(f64, Vec<f64>),
-    Infeasible,
-    /// Anything else (reduced accuracy, numerical trouble): the case is regenerated.
-    Unclear(SolverStatus),
-}
-
-/// Solves the force-space problem with clarabel. The data are first scaled (forces by `1/s`,
-/// torque rows by `1/L`), which changes neither the verdict nor the minimiser up to the scale.
+/// Clarabel on the pyramid problem at tolerances 1e-12 (certificates 1e-10).
 fn clarabel(g: &[f64], w: &[f64; 6], models: &[ContactModel], faces: u32, length: f64) -> Reference {
-    let cols = g.len() / 6;
-    let s = norm(w).max(1e-300);
-    let row_scale = |r: usize| if r < 3 { 1.0 } else { 1.0 / length };
-    let (mut ri, mut ci, mut vi) = (vec![], vec![], vec![]);
-    let mut b = vec![];
-    for r in 0..6 {
-        for c in 0..cols {
-            let v = g[r + 6 * c] * row_scale(r);
-            if v != 0.0 {
-                ri.push(r);
-                ci.push(c);
-                vi.push(v);
-            }
-        }
-        b.push(-w[r] * row_scale(r) / s);
-    }
-    let mut rows = 6;
-    for (i, cm) in models.iter().enumerate() {
-        for (a, rhs) in model_rows(cm, faces) {
-            for (k, &ak) in a.iter().enumerate() {
-                if ak != 0.0 {
-                    ri.push(rows);
-                    ci.push(3 * i + k);
-                    vi.push(ak);
-                }
-            }
-            b.push(rhs / s);
-            rows += 1;
-        }
-    }
-    let a = CscMatrix::new_from_triplets(rows, cols, ri, ci, vi);
-    let mut p = CscMatrix::identity(cols);
-    p.nzval.iter_mut().for_each(|x| *x = 2.0);
-    let q = vec![0.0; cols];
-    let cones = [SupportedConeT::ZeroConeT(6), SupportedConeT::NonnegativeConeT(rows - 6)];
-    let settings = DefaultSettings {
-        verbose: false,
-        max_iter: 400,
-        tol_gap_abs: 1e-12,
-        tol_gap_rel: 1e-12,
-        tol_feas: 1e-12,
-        tol_infeas_abs: 1e-10,
-        tol_infeas_rel: 1e-10,
-        tol_ktratio: 1e-10,
-        ..DefaultSettings::default()
-    };
-    let mut solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).expect("clarabel setup");
-    solver.solve();
-    let sol = &solver.solution;
-    match sol.status {
-        SolverStatus::Solved => {
-            let x: Vec<f64> = sol.x.iter().map(|v| v * s).collect();
-            Reference::Feasible(sol.obj_val * s * s, x)
-        }
-        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => Reference::Infeasible,
-        other => Reference::Unclear(other),
-    }
+    let settings = tolerances(1e-12, 1e-10, Some(1e-10));
+    common::clarabel::clarabel(g, w, models, Friction::Pyramid(faces), length, settings)
 }
 
 /// The verdict of clarabel on the case with every friction coefficient and limit moved by the

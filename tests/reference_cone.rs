@@ -4,87 +4,16 @@
 //! Newton polish (small ones).
 
 mod common;
-use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use common::clarabel::{Friction, Reference, clarabel, tolerances};
 use common::*;
 use graspforce::{FrictionModel, Settings, Solver, Status};
 
 const CASES: usize = 300;
 
-/// Clarabel's verdict.
-#[derive(Debug)]
-enum Reference {
-    Feasible(f64),
-    Infeasible,
-    /// Clarabel stopped without a verdict (it does at tight tolerances now and then).
-    Unclear,
-}
-
+/// Clarabel's SOCP at tolerance `tol` (uniform limits, every contact's own `mu`).
 fn clarabel_socp(g: &[f64], w: &[f64; 6], mu: &[f64], fmin: f64, fmax: f64, tol: f64) -> Reference {
-    let cols = g.len() / 6;
-    let scale = norm(w).max(1e-300);
-    let (mut ri, mut ci, mut vi, mut b) = (vec![], vec![], vec![], vec![]);
-    for r in 0..6 {
-        for c in 0..cols {
-            if g[r + 6 * c] != 0.0 {
-                ri.push(r);
-                ci.push(c);
-                vi.push(g[r + 6 * c]);
-            }
-        }
-        b.push(-w[r] / scale);
-    }
-    let mut row = 6;
-    let mut push = |ri: &mut Vec<usize>, ci: &mut Vec<usize>, vi: &mut Vec<f64>, col: usize, v: f64| {
-        ri.push(row);
-        ci.push(col);
-        vi.push(v);
-        row += 1;
-    };
-    let mut limits = 0;
-    for i in 0..cols / 3 {
-        if fmin > 0.0 {
-            push(&mut ri, &mut ci, &mut vi, 3 * i, -1.0);
-            b.push(-fmin / scale);
-            limits += 1;
-        }
-        if fmax.is_finite() {
-            push(&mut ri, &mut ci, &mut vi, 3 * i, 1.0);
-            b.push(fmax / scale);
-            limits += 1;
-        }
-    }
-    let mut cones = vec![SupportedConeT::ZeroConeT(6)];
-    if limits > 0 {
-        cones.push(SupportedConeT::NonnegativeConeT(limits));
-    }
-    for (i, &m) in mu.iter().enumerate() {
-        // s = -A f = (mu fn, ft1, ft2) in the second-order cone.
-        push(&mut ri, &mut ci, &mut vi, 3 * i, -m);
-        push(&mut ri, &mut ci, &mut vi, 3 * i + 1, -1.0);
-        push(&mut ri, &mut ci, &mut vi, 3 * i + 2, -1.0);
-        b.extend([0.0; 3]);
-        cones.push(SupportedConeT::SecondOrderConeT(3));
-    }
-    let a = CscMatrix::new_from_triplets(row, cols, ri, ci, vi);
-    let mut p = CscMatrix::identity(cols);
-    p.nzval.iter_mut().for_each(|x| *x = 2.0);
-    let settings = DefaultSettings {
-        verbose: false,
-        max_iter: 400,
-        tol_gap_abs: tol,
-        tol_gap_rel: tol,
-        tol_feas: tol,
-        tol_ktratio: 100.0 * tol,
-        ..DefaultSettings::default()
-    };
-    let mut solver = DefaultSolver::new(&p, &vec![0.0; cols], &a, &b, &cones, settings).expect("clarabel setup");
-    solver.solve();
-    match solver.solution.status {
-        SolverStatus::Solved => Reference::Feasible(solver.solution.obj_val * scale * scale),
-        SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => Reference::Infeasible,
-        _ => Reference::Unclear,
-    }
+    let models: Vec<ContactModel> = mu.iter().map(|&mu_face| ContactModel { mu_face, fmin, fmax }).collect();
+    clarabel(g, w, &models, Friction::Cone, 1.0, tolerances(tol, 100.0 * tol, None))
 }
 
 #[test]
@@ -125,12 +54,12 @@ fn exact_cone_agrees_with_clarabel_socp_on_random_grasps() {
         // Clarabel now and then stalls at 1e-11; it is then asked again at 1e-8, with a gap
         // allowance to match.
         let (mut reference, mut allowed) = (clarabel_socp(s.grasp_matrix(), &w, &mu, fmin, fmax, 1e-11), 1e-7);
-        if matches!(reference, Reference::Unclear) {
+        if matches!(reference, Reference::Unclear(_)) {
             (reference, allowed) = (clarabel_socp(s.grasp_matrix(), &w, &mu, fmin, fmax, 1e-8), 1e-5);
             loose += 1;
         }
         match (reference, r.status) {
-            (Reference::Feasible(obj), Status::Optimal) => {
+            (Reference::Feasible(obj, _), Status::Optimal) => {
                 let ours = r.force_norm * r.force_norm;
                 let gap = (ours - obj) / obj.max(1e-300);
                 assert!(
@@ -144,7 +73,7 @@ fn exact_cone_agrees_with_clarabel_socp_on_random_grasps() {
                 feasible += 1;
             }
             (Reference::Infeasible, Status::Infeasible(_)) => infeasible += 1,
-            (Reference::Unclear, _) => unclear += 1,
+            (Reference::Unclear(_), _) => unclear += 1,
             (reference, _) => panic!("case {case} (n {n}): clarabel {reference:?}, graspforce {r:?}"),
         }
     }

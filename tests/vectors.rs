@@ -66,9 +66,7 @@ struct ContactSpec {
 enum Model {
     // Struct variants, so that `deny_unknown_fields` refuses e.g. a torsion on a hard contact.
     Hard {},
-    Soft {
-        torsion: f64,
-    },
+    Soft { torsion: f64 },
     Frictionless {},
 }
 
@@ -199,7 +197,12 @@ impl Grasp {
             (Some(_), Some(_)) => panic!("{}: models belong to the contacts", self.name),
         };
         for m in models {
-            assert_eq!(*m, Model::Hard {}, "{}: contact model {m:?} is not supported yet", self.name);
+            assert_eq!(
+                *m,
+                Model::Hard {},
+                "{}: contact model {m:?} is not supported yet",
+                self.name
+            );
         }
     }
 
@@ -261,7 +264,9 @@ impl Grasp {
                     position: c.position,
                     normal: c.normal,
                     tangent: c.tangent,
-                    friction: c.friction.unwrap_or_else(|| panic!("{}: a hard contact needs friction", self.name)),
+                    friction: c
+                        .friction
+                        .unwrap_or_else(|| panic!("{}: a hard contact needs friction", self.name)),
                 })
                 .collect()
         })
@@ -269,7 +274,12 @@ impl Grasp {
 
     fn column_major(&self) -> Option<Vec<f64>> {
         self.grasp_matrix.as_ref().map(|cols| {
-            assert_eq!(cols.len(), 3 * self.num_contacts(), "{}: 3 columns per hard contact", self.name);
+            assert_eq!(
+                cols.len(),
+                3 * self.num_contacts(),
+                "{}: 3 columns per hard contact",
+                self.name
+            );
             cols.iter().flatten().copied().collect()
         })
     }
@@ -302,8 +312,14 @@ fn check(grasp: &Grasp, solver: &mut Solver, case: &Case) {
     let e = &case.expect;
     if e.status == Verdict::Infeasible {
         assert!(matches!(r.status, Status::Infeasible(_)), "{name}: {r:?}");
-        assert!(solver.forces().is_err(), "{name}: forces held after an infeasible solve");
-        assert!(e.force_norm.is_none() && e.forces.is_none(), "{name}: figures of an infeasible case");
+        assert!(
+            solver.forces().is_err(),
+            "{name}: forces held after an infeasible solve"
+        );
+        assert!(
+            e.force_norm.is_none() && e.forces.is_none(),
+            "{name}: figures of an infeasible case"
+        );
         return;
     }
     assert_eq!(r.status, Status::Optimal, "{name}: {r:?}");
@@ -313,7 +329,10 @@ fn check(grasp: &Grasp, solver: &mut Solver, case: &Case) {
     let w_norm = case.wrench.iter().map(|x| x * x).sum::<f64>().sqrt();
     assert!(r.equilibrium_residual <= 1e-9 * (w_norm + norm), "{name}: {r:?}");
     assert!(r.model_violation <= 1e-9 * norm, "{name}: {r:?}");
-    let tol = || e.tolerance.unwrap_or_else(|| panic!("{name}: expected figures need a tolerance"));
+    let tol = || {
+        e.tolerance
+            .unwrap_or_else(|| panic!("{name}: expected figures need a tolerance"))
+    };
     if let Some(want) = e.force_norm {
         assert!(
             (r.force_norm - want).abs() <= tol(),
@@ -348,7 +367,11 @@ impl Counts {
         let cases = g.cases.len();
         self.grasps += 1;
         self.cases += cases;
-        self.infeasible += g.cases.iter().filter(|c| c.expect.status == Verdict::Infeasible).count();
+        self.infeasible += g
+            .cases
+            .iter()
+            .filter(|c| c.expect.status == Verdict::Infeasible)
+            .count();
         self.with_norm += g.cases.iter().filter(|c| c.expect.force_norm.is_some()).count();
         self.with_forces += g.cases.iter().filter(|c| c.expect.forces.is_some()).count();
         if g.grasp_matrix.is_some() {
@@ -411,7 +434,10 @@ fn grasp_matrix_cases_load_the_matrix_verbatim() {
 fn numbers_round_trip_exactly() {
     let file = load();
     let find = |name: &str| file.grasps.iter().find(|g| g.name == name).unwrap();
-    assert_eq!(find("report_grasp_matrix").column_major().unwrap(), report_grasp_matrix());
+    assert_eq!(
+        find("report_grasp_matrix").column_major().unwrap(),
+        report_grasp_matrix()
+    );
     assert_eq!(find("report_contacts").contacts().unwrap(), report_contacts());
     let half_s3 = find("report_grasp_matrix").grasp_matrix.as_ref().unwrap()[0][0];
     assert_eq!(half_s3.to_bits(), (-S3 / 2.0).to_bits());
@@ -430,7 +456,13 @@ fn the_format_refuses_what_it_does_not_define() {
     let file = parsed("").unwrap();
     assert_eq!(file.grasps[0].contacts.as_ref().unwrap()[0].model, Model::Hard {});
     assert_eq!(
-        parsed(r#", "model": {"kind": "soft", "torsion": 0.01}"#).unwrap().grasps[0].contacts.as_ref().unwrap()[0].model,
+        parsed(r#", "model": {"kind": "soft", "torsion": 0.01}"#)
+            .unwrap()
+            .grasps[0]
+            .contacts
+            .as_ref()
+            .unwrap()[0]
+            .model,
         Model::Soft { torsion: 0.01 }
     );
     assert!(parsed(r#", "model": {"kind": "frictionless"}"#).is_ok());
@@ -445,7 +477,10 @@ fn the_format_refuses_what_it_does_not_define() {
     // An unbounded maximum is null; a number spelled as a string is refused.
     let limits = |l: &str| serde_json::from_str::<Limits>(l).map(|l| l.per_contact(2));
     let inf = f64::INFINITY;
-    assert_eq!(limits(r#"{"min": 0.5, "max": null}"#).unwrap(), (vec![0.5; 2], vec![inf; 2]));
+    assert_eq!(
+        limits(r#"{"min": 0.5, "max": null}"#).unwrap(),
+        (vec![0.5; 2], vec![inf; 2])
+    );
     assert_eq!(limits(r#"{"max": 3}"#).unwrap(), (vec![0.0; 2], vec![3.0; 2]));
     assert_eq!(
         limits(r#"{"min": [0.5, 1], "max": [2, null]}"#).unwrap(),

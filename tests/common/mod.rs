@@ -3,6 +3,9 @@
 
 use graspforce::{Contact, Settings, Solver};
 
+pub mod clarabel;
+pub mod kkt;
+
 pub const S3: f64 = 1.7320508075688772;
 
 /// The report's grasp matrix with exact entries, column-major 6 x 9 (contact 3's frame is the
