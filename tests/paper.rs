@@ -59,24 +59,9 @@ fn example2_dual_gradient_reproduces_report() {
     println!("Example 2: {} iterations (report: 888)", r.iterations);
 }
 
-/// The rotation of Example 3: 100 wrenches `(cos a, sin a, 0, 0, 0, 0)`, warm started.
-fn rotation(settings: &Settings) -> (Vec<Vec<f64>>, Vec<graspforce::SolveReport>) {
-    let mut s = report_solver(settings);
-    let (mut forces, mut reports) = (vec![], vec![]);
-    for k in 0..100 {
-        let a = 2.0 * std::f64::consts::PI * k as f64 / 100.0;
-        s.set_wrench(&[a.cos(), a.sin(), 0.0, 0.0, 0.0, 0.0]).unwrap();
-        let r = s.solve();
-        assert_eq!(r.status, Status::Optimal, "step {k}: {r:?}");
-        forces.push(s.forces().unwrap().to_vec());
-        reports.push(r);
-    }
-    (forces, reports)
-}
-
 #[test]
 fn example3_dual_gradient_matches_table1() {
-    let (forces, reports) = rotation(&Settings::report());
+    let (forces, reports) = example3_rotation(&Settings::report());
     for (k, printed, norm) in TABLE1 {
         assert!(max_abs_diff(&forces[k], &printed) < 1.5e-3, "step {k}: {:?}", forces[k]);
         assert!((reports[k].force_norm - norm).abs() < 1.5e-3);
@@ -109,26 +94,15 @@ fn exact_method_finds_true_pyramid_optimum() {
     }
 }
 
+/// Warm started along the rotation (its equality with cold solves and its cost are in
+/// `warm_start.rs`).
 #[test]
-fn exact_method_on_example3_matches_reference_and_warm_start_is_cheaper() {
-    let (forces, reports) = rotation(&Settings::default());
+fn exact_method_on_example3_matches_reference() {
+    let (forces, reports) = example3_rotation(&Settings::default());
     assert!((reports[0].force_norm - 0.7265971404).abs() < 1e-9);
     for (k, printed, _) in TABLE1 {
         assert!(max_abs_diff(&forces[k], &printed) < 1.5e-3);
     }
-    let warm: u32 = reports.iter().map(|r| r.iterations).sum();
-    let mut cold_total = 0;
-    for k in 0..100 {
-        let a = 2.0 * std::f64::consts::PI * k as f64 / 100.0;
-        let mut s = report_solver(&Settings::default());
-        s.set_wrench(&[a.cos(), a.sin(), 0.0, 0.0, 0.0, 0.0]).unwrap();
-        let r = s.solve();
-        assert!((r.force_norm - reports[k].force_norm).abs() <= 1e-12 * r.force_norm);
-        assert!(max_abs_diff(s.forces().unwrap(), &forces[k]) < 1e-10);
-        cold_total += r.iterations;
-    }
-    println!("Example 3 exact: {warm} active-set changes warm, {cold_total} cold");
-    assert!(warm < cold_total);
 }
 
 #[test]

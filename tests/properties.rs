@@ -1,140 +1,13 @@
-//! Property tests on random grasps (3..8 contacts, 4..16 faces): the reduction's identities,
-//! equilibrium, optimality conditions, agreement of the two methods, and warm starts that change
-//! nothing but the work done.
+//! Property tests on random grasps (3..8 contacts, 4..16 faces, and the exact cone): the
+//! reduction's identities, equilibrium, optimality conditions and agreement of the two methods.
+//! Warm starts are in `warm_start.rs`.
 
 mod common;
+use common::clarabel::{Friction, Reference, clarabel, tolerances};
+use common::property::{config, grasp, pyramid, solve};
 use common::*;
-use graspforce::{Contact, FrictionModel, Method, Settings, SolveReport, Solver, Status};
+use graspforce::{FrictionModel, Method, Settings, Status};
 use proptest::prelude::*;
-use proptest::test_runner::RngSeed;
-
-/// A random grasp with the test's own copies of its model and grasp matrix.
-#[derive(Clone, Debug)]
-struct Grasp {
-    contacts: Vec<Contact>,
-    settings: Settings,
-    models: Vec<ContactModel>,
-    g: Vec<f64>,
-    scale: f64,
-    magnitude: f64,
-    rng: SplitMix,
-}
-
-/// `n` contacts on a random object, `m` faces. `limits`: a uniform `fmin` and `fmax` in the
-/// settings. `tame`: a near-spherical object and moderate friction, for the dual gradient.
-fn grasp(n: usize, m: u32, seed: u64, inner: bool, limits: bool, tame: bool) -> Grasp {
-    let mut rng = SplitMix::new(seed);
-    let mut object = Object::random(&mut rng);
-    let mu = if tame {
-        let r = object.scale;
-        object.shape = Shape::Superellipsoid {
-            axes: [0; 3].map(|_| r * rng.range(0.8, 1.0)),
-            p: 2.0,
-        };
-        (0.4, 1.0)
-    } else {
-        (0.05, 1.5)
-    };
-    let contacts = random_contacts(&mut rng, &object, n, mu);
-    let magnitude = rng.log_range(-1.0, 1.0);
-    let mut settings = Settings {
-        friction_model: if inner {
-            FrictionModel::InnerPyramid
-        } else {
-            FrictionModel::OuterPyramid
-        },
-        pyramid_faces: m,
-        ..Settings::default()
-    };
-    if limits {
-        settings.min_normal_force = magnitude * rng.range(0.0, 0.3);
-        settings.max_normal_force = magnitude * rng.range(2.0, 4.0);
-    }
-    let models = contacts
-        .iter()
-        .map(|c| ContactModel {
-            mu_face: face_mu(settings.friction_model, c.friction, m),
-            fmin: settings.min_normal_force,
-            fmax: settings.max_normal_force,
-        })
-        .collect();
-    let g = grasp_matrix_of(&contacts);
-    Grasp {
-        contacts,
-        settings,
-        models,
-        g,
-        scale: object.scale,
-        magnitude,
-        rng,
-    }
-}
-
-impl Grasp {
-    /// A feasible wrench `-G f0` with `f0` strictly inside the model, and `f0`.
-    fn feasible_wrench(&mut self) -> ([f64; 6], Vec<f64>) {
-        let f0 = interior_forces(&mut self.rng, &self.models, self.magnitude);
-        (wrench_balanced_by(&self.g, &f0), f0)
-    }
-
-    /// A wrench whose force is three times what the contacts can produce under `fmax`.
-    fn too_heavy_wrench(&mut self) -> [f64; 6] {
-        let m = self.settings.pyramid_faces as f64;
-        let bound: f64 = self
-            .models
-            .iter()
-            .map(|cm| cm.fmax * (1.0 + (cm.mu_face / (std::f64::consts::PI / m).cos()).powi(2)).sqrt())
-            .sum();
-        let dir = self.rng.unit3();
-        let t = self.rng.unit3();
-        let s = self.magnitude * self.scale;
-        [
-            3.0 * bound * dir[0],
-            3.0 * bound * dir[1],
-            3.0 * bound * dir[2],
-            s * t[0],
-            s * t[1],
-            s * t[2],
-        ]
-    }
-
-    fn solver(&self, settings: &Settings) -> Solver {
-        Solver::new(&self.contacts, settings).unwrap()
-    }
-
-    /// The same grasp with every contact moved by about `1e-3` of the object size and its normal
-    /// tilted by about `1e-3` rad.
-    fn moved(&mut self) -> Vec<Contact> {
-        let (s, contacts) = (self.scale, self.contacts.clone());
-        contacts
-            .iter()
-            .map(|c| {
-                let dp = self.rng.unit3();
-                let dn = self.rng.unit3();
-                Contact {
-                    position: std::array::from_fn(|k| c.position[k] + 1e-3 * s * dp[k]),
-                    normal: std::array::from_fn(|k| c.normal[k] + 1e-3 * dn[k]),
-                    ..*c
-                }
-            })
-            .collect()
-    }
-}
-
-fn config() -> ProptestConfig {
-    ProptestConfig {
-        cases: 256,
-        // Deterministic: the same grasps on every run and machine.
-        rng_seed: RngSeed::Fixed(0x7072_6f70_6572_7479),
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    }
-}
-
-fn solve(solver: &mut Solver, w: &[f64; 6]) -> SolveReport {
-    solver.set_wrench(w).unwrap();
-    solver.solve()
-}
 
 proptest! {
     #![proptest_config(config())]
@@ -145,7 +18,7 @@ proptest! {
     fn reduction_identities_and_equilibrium(
         n in 3usize..=8, m in 4u32..=16, seed in any::<u64>(), inner in any::<bool>(), limits in any::<bool>()
     ) {
-        let mut gr = grasp(n, m, seed, inner, limits, false);
+        let mut gr = grasp(n, m, seed, pyramid(inner), limits, false);
         let (w, _) = gr.feasible_wrench();
         let mut solver = gr.solver(&gr.settings);
         let report = solve(&mut solver, &w);
@@ -190,7 +63,7 @@ proptest! {
     fn exact_result_satisfies_kkt_and_the_model(
         n in 3usize..=8, m in 4u32..=16, seed in any::<u64>(), inner in any::<bool>(), limits in any::<bool>()
     ) {
-        let mut gr = grasp(n, m, seed, inner, limits, false);
+        let mut gr = grasp(n, m, seed, pyramid(inner), limits, false);
         let (w, f0) = gr.feasible_wrench();
         let mut solver = gr.solver(&gr.settings);
         let report = solve(&mut solver, &w);
@@ -213,7 +86,7 @@ proptest! {
     fn dual_gradient_converges_to_exact_forces(
         n in 3usize..=6, m in 4u32..=16, seed in any::<u64>(), inner in any::<bool>()
     ) {
-        let mut gr = grasp(n, m, seed, inner, false, true);
+        let mut gr = grasp(n, m, seed, pyramid(inner), false, true);
         let (w, _) = gr.feasible_wrench();
         let mut exact = gr.solver(&gr.settings);
         let re = solve(&mut exact, &w);
@@ -235,49 +108,37 @@ proptest! {
         prop_assert!(diff <= 1e-6, "dual gradient {:e} from exact after {} steps", diff, rd.iterations);
     }
 
-    /// (e) Warm starts change nothing but the work: a solver that solves a sequence of wrenches
-    /// (some infeasible) gives, on each, the verdict and forces of a fresh solver and of one
-    /// reset with `reset_warm_start`; and so again after `set_contacts` moved the contacts.
+    /// (e) The exact cone (2..8 contacts): a wrench balanced by forces strictly inside the cones
+    /// and limits is solved; the forces balance it (recomputed here), lie in every cone and
+    /// limit (checked here), are no longer than those forces, are optimal by the test's own KKT
+    /// certificate, and have clarabel's SOCP optimum wherever clarabel gives a verdict.
     #[test]
-    fn warm_and_cold_starts_agree(
-        n in 3usize..=8, m in 4u32..=16, seed in any::<u64>(), inner in any::<bool>()
+    fn exact_cone_result_is_in_equilibrium_inside_the_cones_and_optimal(
+        n in 2usize..=8, seed in any::<u64>(), limits in any::<bool>()
     ) {
-        let mut gr = grasp(n, m, seed, inner, true, false);
-        let wrenches: Vec<[f64; 6]> = (0..10)
-            .map(|_| if gr.rng.chance(0.2) { gr.too_heavy_wrench() } else { gr.feasible_wrench().0 })
-            .collect();
-        let moved = gr.moved();
-        let mut warm = gr.solver(&gr.settings);
-        let mut reset = gr.solver(&gr.settings);
-        for (stage, contacts) in [gr.contacts.clone(), moved].iter().enumerate() {
-            if stage == 1 {
-                warm.set_contacts(contacts).unwrap();
-                reset.set_contacts(contacts).unwrap();
+        let mut gr = grasp(n, 12, seed, FrictionModel::ExactCone, limits, false);
+        let (w, f0) = gr.feasible_wrench();
+        let mut solver = gr.solver(&gr.settings);
+        let report = solve(&mut solver, &w);
+        prop_assert_eq!(report.status, Status::Optimal, "{:?}", report);
+        let f = solver.forces().unwrap().to_vec();
+        let fnorm = norm(&f);
+        let eq = equilibrium_residual(&gr.g, &f, &w);
+        prop_assert!(eq <= 1e-9 * (norm(&w) + norm(&gr.g) * fnorm), "||G f + w|| = {:e}", eq);
+        let viol = cone_violation(&f, &gr.models);
+        prop_assert!(viol <= 1e-9 * fnorm, "cone or limit violated by {:e}, ||f|| = {:e}", viol, fnorm);
+        prop_assert!(dot(&f, &f) <= dot(&f0, &f0) * (1.0 + 1e-12), "optimum longer than a feasible point");
+        let kkt = kkt::stationarity(&gr.g, &f, &gr.models, kkt::Model::Cone);
+        prop_assert!(kkt <= 1e-8, "KKT residual {:e}: {:?}", kkt, report);
+        let settings = tolerances(1e-11, 1e-9, None);
+        match clarabel(&gr.g, &w, &gr.models, Friction::Cone, gr.scale, settings) {
+            Reference::Feasible(obj, _) => {
+                let gap = (dot(&f, &f) - obj).abs() / obj;
+                prop_assert!(gap <= 1e-7, "||f||^2 = {:e} vs clarabel {:e}", dot(&f, &f), obj);
             }
-            for (k, w) in wrenches.iter().enumerate() {
-                let rw = solve(&mut warm, w);
-                reset.reset_warm_start();
-                let rr = solve(&mut reset, w);
-                let mut fresh = Solver::new(contacts, &gr.settings).unwrap();
-                let rf = solve(&mut fresh, w);
-                prop_assert!(
-                    matches!(rf.status, Status::Optimal | Status::Infeasible(_)),
-                    "stage {} wrench {}: {:?}", stage, k, rf
-                );
-                for (name, r) in [("warm", &rw), ("reset", &rr)] {
-                    prop_assert_eq!(
-                        std::mem::discriminant(&r.status), std::mem::discriminant(&rf.status),
-                        "stage {} wrench {}: {} {:?} vs fresh {:?}", stage, k, name, r, rf
-                    );
-                }
-                if rf.status == Status::Optimal {
-                    let ff = fresh.forces().unwrap();
-                    for (name, s) in [("warm", &warm), ("reset", &reset)] {
-                        let diff = rel_diff(s.forces().unwrap(), ff);
-                        prop_assert!(diff <= 1e-9, "stage {} wrench {}: {} differs by {:e}", stage, k, name, diff);
-                    }
-                }
-            }
+            Reference::Infeasible => prop_assert!(false, "clarabel calls a feasible wrench infeasible"),
+            // Clarabel stalls now and then at this tolerance; the KKT certificate above stands.
+            Reference::Unclear(_) => {}
         }
     }
 }

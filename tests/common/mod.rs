@@ -5,6 +5,7 @@ use graspforce::{Contact, Settings, Solver};
 
 pub mod clarabel;
 pub mod kkt;
+pub mod property;
 
 pub const S3: f64 = 1.7320508075688772;
 
@@ -51,6 +52,22 @@ pub const EX2: [f64; 6] = [1.0, -2.0, 5.0, -4.0, 1.0, 2.0];
 
 pub fn report_solver(settings: &Settings) -> Solver {
     Solver::from_grasp_matrix(&report_grasp_matrix(), &[0.3; 3], settings).unwrap()
+}
+
+/// The rotation of Example 3 on the report's grasp: 100 wrenches `(cos a, sin a, 0, 0, 0, 0)`,
+/// warm started, each optimal: the forces and reports.
+pub fn example3_rotation(settings: &Settings) -> (Vec<Vec<f64>>, Vec<graspforce::SolveReport>) {
+    let mut s = report_solver(settings);
+    let (mut forces, mut reports) = (vec![], vec![]);
+    for k in 0..100 {
+        let a = 2.0 * std::f64::consts::PI * k as f64 / 100.0;
+        s.set_wrench(&[a.cos(), a.sin(), 0.0, 0.0, 0.0, 0.0]).unwrap();
+        let r = s.solve();
+        assert_eq!(r.status, graspforce::Status::Optimal, "step {k}: {r:?}");
+        forces.push(s.forces().unwrap().to_vec());
+        reports.push(r);
+    }
+    (forces, reports)
 }
 
 pub fn max_abs_diff(a: &[f64], b: &[f64]) -> f64 {
@@ -316,6 +333,16 @@ pub fn model_violation(f: &[f64], models: &[ContactModel], faces: u32) -> f64 {
         for (a, rhs) in model_rows(cm, faces) {
             worst = worst.max(dot(&a, fi) - rhs);
         }
+    }
+    worst
+}
+
+/// Largest `||(ft1, ft2)|| - mu fn` (`mu` = `mu_face`) and limit violation over every contact, 0
+/// if all hold.
+pub fn cone_violation(f: &[f64], models: &[ContactModel]) -> f64 {
+    let mut worst = model_violation(f, models, 0);
+    for (i, cm) in models.iter().enumerate() {
+        worst = worst.max(f[3 * i + 1].hypot(f[3 * i + 2]) - cm.mu_face * f[3 * i]);
     }
     worst
 }
