@@ -4,10 +4,23 @@
 
 mod common;
 use common::clarabel::{Friction, Reference, clarabel, tolerances};
-use common::property::{config, grasp, pyramid, solve};
+use common::property::{Grasp, config, grasp, pyramid, solve};
 use common::*;
-use graspforce::{FrictionModel, Method, Settings, Status};
+use graspforce::{FrictionModel, Method, Settings, SolveReport, Solver, Status};
 use proptest::prelude::*;
+
+/// Solves a feasible wrench of the grasp, which must succeed: the solver, the wrench, the
+/// interior forces it was built from, the report and the optimal forces.
+type Solved = (Solver, [f64; 6], Vec<f64>, SolveReport, Vec<f64>);
+
+fn solve_feasible(gr: &mut Grasp) -> Result<Solved, TestCaseError> {
+    let (w, f0) = gr.feasible_wrench();
+    let mut solver = gr.solver(&gr.settings);
+    let report = solve(&mut solver, &w);
+    prop_assert_eq!(report.status, Status::Optimal, "{:?}", report);
+    let f = solver.forces().unwrap().to_vec();
+    Ok((solver, w, f0, report, f))
+}
 
 proptest! {
     #![proptest_config(config())]
@@ -19,11 +32,7 @@ proptest! {
         n in 3usize..=8, m in 4u32..=16, seed in any::<u64>(), inner in any::<bool>(), limits in any::<bool>()
     ) {
         let mut gr = grasp(n, m, seed, pyramid(inner), limits, false);
-        let (w, _) = gr.feasible_wrench();
-        let mut solver = gr.solver(&gr.settings);
-        let report = solve(&mut solver, &w);
-        prop_assert_eq!(report.status, Status::Optimal, "{:?}", report);
-        let f = solver.forces().unwrap().to_vec();
+        let (mut solver, w, _, report, f) = solve_feasible(&mut gr)?;
         let fp = solver.particular_forces().to_vec();
         let (nt, d) = solver.null_space_transpose();
         let cols = 3 * n;
@@ -64,11 +73,7 @@ proptest! {
         n in 3usize..=8, m in 4u32..=16, seed in any::<u64>(), inner in any::<bool>(), limits in any::<bool>()
     ) {
         let mut gr = grasp(n, m, seed, pyramid(inner), limits, false);
-        let (w, f0) = gr.feasible_wrench();
-        let mut solver = gr.solver(&gr.settings);
-        let report = solve(&mut solver, &w);
-        prop_assert_eq!(report.status, Status::Optimal, "{:?}", report);
-        let f = solver.forces().unwrap().to_vec();
+        let (_, _, f0, report, f) = solve_feasible(&mut gr)?;
         let fnorm = norm(&f);
         prop_assert!(
             report.kkt_residual <= 1e-9 * (fnorm + fnorm * fnorm),
@@ -117,11 +122,7 @@ proptest! {
         n in 2usize..=8, seed in any::<u64>(), limits in any::<bool>()
     ) {
         let mut gr = grasp(n, 12, seed, FrictionModel::ExactCone, limits, false);
-        let (w, f0) = gr.feasible_wrench();
-        let mut solver = gr.solver(&gr.settings);
-        let report = solve(&mut solver, &w);
-        prop_assert_eq!(report.status, Status::Optimal, "{:?}", report);
-        let f = solver.forces().unwrap().to_vec();
+        let (_, w, f0, report, f) = solve_feasible(&mut gr)?;
         let fnorm = norm(&f);
         let eq = equilibrium_residual(&gr.g, &f, &w);
         prop_assert!(eq <= 1e-9 * (norm(&w) + norm(&gr.g) * fnorm), "||G f + w|| = {:e}", eq);

@@ -70,12 +70,7 @@ fn warm_started_sequence_with_exact_zeros_matches_cold_solves() {
 #[test]
 fn warm_start_drops_stay_within_the_iteration_limit() {
     let big = 1560729980.46875;
-    let c = |position, normal, tangent, friction| Contact {
-        position,
-        normal,
-        tangent,
-        friction,
-    };
+    let c = contact;
     let contacts = [
         c(
             [-0.32159423828125; 3],
@@ -126,12 +121,7 @@ fn warm_start_drops_stay_within_the_iteration_limit() {
 /// A non-finite warm start now gives way to a cold one.
 #[test]
 fn a_singular_warm_start_falls_back_to_a_cold_start() {
-    let c = |position, normal, tangent, friction| Contact {
-        position,
-        normal,
-        tangent,
-        friction,
-    };
+    let c = contact;
     let z = [0.0; 3];
     let contacts = [
         c(

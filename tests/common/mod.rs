@@ -50,6 +50,16 @@ pub fn report_contacts() -> [Contact; 3] {
 pub const EX1: [f64; 6] = [0.0, 0.0, -1.0, 0.0, 0.0, 0.0];
 pub const EX2: [f64; 6] = [1.0, -2.0, 5.0, -4.0, 1.0, 2.0];
 
+/// A contact from its four fields, in order.
+pub fn contact(position: [f64; 3], normal: [f64; 3], tangent: [f64; 3], friction: f64) -> Contact {
+    Contact {
+        position,
+        normal,
+        tangent,
+        friction,
+    }
+}
+
 pub fn report_solver(settings: &Settings) -> Solver {
     Solver::from_grasp_matrix(&report_grasp_matrix(), &[0.3; 3], settings).unwrap()
 }
