@@ -10,10 +10,21 @@ use graspforce::{FrictionModel, Settings, Solver, Status};
 
 const CASES: usize = 300;
 
-/// Clarabel's SOCP at tolerance `tol` (uniform limits, every contact's own `mu`).
+/// Every contact's own `mu` with uniform limits.
+fn cone_models(mu: &[f64], fmin: f64, fmax: f64) -> Vec<ContactModel> {
+    mu.iter().map(|&mu_face| ContactModel { mu_face, fmin, fmax }).collect()
+}
+
+/// Clarabel's SOCP at tolerance `tol`.
 fn clarabel_socp(g: &[f64], w: &[f64; 6], mu: &[f64], fmin: f64, fmax: f64, tol: f64) -> Reference {
-    let models: Vec<ContactModel> = mu.iter().map(|&mu_face| ContactModel { mu_face, fmin, fmax }).collect();
-    clarabel(g, w, &models, Friction::Cone, 1.0, tolerances(tol, 100.0 * tol, None))
+    clarabel(
+        g,
+        w,
+        &cone_models(mu, fmin, fmax),
+        Friction::Cone,
+        1.0,
+        tolerances(tol, 100.0 * tol, None),
+    )
 }
 
 #[test]
@@ -73,7 +84,20 @@ fn exact_cone_agrees_with_clarabel_socp_on_random_grasps() {
                 feasible += 1;
             }
             (Reference::Infeasible, Status::Infeasible(_)) => infeasible += 1,
-            (Reference::Unclear(_), _) => unclear += 1,
+            // Without clarabel's verdict the wrench still gets one, and an optimum is proven by
+            // the test's own KKT certificate.
+            (Reference::Unclear(_), status) => {
+                assert!(
+                    matches!(status, Status::Optimal | Status::Infeasible(_)),
+                    "case {case}: {r:?}"
+                );
+                if status == Status::Optimal {
+                    let models = cone_models(&mu, fmin, fmax);
+                    let kkt = kkt::stationarity(s.grasp_matrix(), s.forces().unwrap(), &models, kkt::Model::Cone);
+                    assert!(kkt <= 1e-8, "case {case}: KKT residual {kkt:e}");
+                }
+                unclear += 1;
+            }
             (reference, _) => panic!("case {case} (n {n}): clarabel {reference:?}, graspforce {r:?}"),
         }
     }

@@ -258,7 +258,8 @@ fn single_contact_can_hold_a_push_along_its_normal_only() {
 }
 
 /// Regression (found by the fuzzer): the cone's Newton steps count as iterations and must stay
-/// within the limit.
+/// within the limit. A solve stopped by the limit used all of it; one that finished has the
+/// unlimited optimum; and every method finishes both examples within the largest limit.
 #[test]
 fn every_method_stays_within_its_iteration_limit() {
     for model in [
@@ -266,17 +267,37 @@ fn every_method_stays_within_its_iteration_limit() {
         FrictionModel::InnerPyramid,
         FrictionModel::ExactCone,
     ] {
+        let settings = Settings {
+            friction_model: model,
+            ..Settings::default()
+        };
+        let mut unlimited = report_solver(&settings);
+        let optima = [EX1, EX2].map(|w| {
+            unlimited.set_wrench(&w).unwrap();
+            let r = unlimited.solve();
+            assert_eq!(r.status, Status::Optimal, "{model:?}: {r:?}");
+            r.force_norm
+        });
         for limit in 1..40 {
             let mut s = report_solver(&Settings {
-                friction_model: model,
                 max_iterations: limit,
-                ..Settings::default()
+                ..settings
             });
-            for w in [EX1, EX2] {
+            for (w, optimum) in [EX1, EX2].into_iter().zip(optima) {
                 s.set_wrench(&w).unwrap();
                 let r = s.solve();
                 assert!(r.iterations <= limit, "{model:?} limit {limit}: {r:?}");
-                assert!(matches!(r.status, Status::Optimal | Status::MaxIterations), "{r:?}");
+                match r.status {
+                    Status::MaxIterations => {
+                        assert_eq!(r.iterations, limit, "{model:?}: {r:?}");
+                        assert!(limit < 39, "{model:?}: not solved within {limit}: {r:?}");
+                    }
+                    Status::Optimal => assert!(
+                        (r.force_norm - optimum).abs() <= 1e-12 * optimum,
+                        "{model:?} limit {limit}: {r:?} vs {optimum}"
+                    ),
+                    other => panic!("{model:?} limit {limit}: {other:?}"),
+                }
             }
         }
     }
