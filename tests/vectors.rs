@@ -101,18 +101,26 @@ impl<T: Clone> PerContact<T> {
     }
 }
 
-/// `max: null` is an unbounded maximum (JSON has no infinity).
+/// `max: null` is an unbounded maximum (JSON has no infinity); `min` is a number (0 when
+/// omitted), never null.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Limits {
-    min: Option<PerContact<f64>>,
+    #[serde(default)]
+    min: PerContact<f64>,
     max: Option<PerContact<Option<f64>>>,
+}
+
+impl<T: Default> Default for PerContact<T> {
+    fn default() -> Self {
+        PerContact::Uniform(T::default())
+    }
 }
 
 impl Limits {
     /// `(min, max)` of each of `n` contacts; a missing or null maximum is infinite.
     fn per_contact(&self, n: usize) -> (Vec<f64>, Vec<f64>) {
-        let min = self.min.as_ref().map_or(vec![0.0; n], |m| m.expand(n));
+        let min = self.min.expand(n);
         let max = self.max.as_ref().map_or(vec![None; n], |m| m.expand(n));
         (min, max.into_iter().map(|x| x.unwrap_or(f64::INFINITY)).collect())
     }
@@ -235,9 +243,9 @@ impl Grasp {
     }
 
     fn per_contact_limits(&self) -> bool {
-        self.normal_force_limits.as_ref().is_some_and(|l| {
-            l.min.as_ref().is_some_and(PerContact::is_each) || l.max.as_ref().is_some_and(PerContact::is_each)
-        })
+        self.normal_force_limits
+            .as_ref()
+            .is_some_and(|l| l.min.is_each() || l.max.as_ref().is_some_and(PerContact::is_each))
     }
 
     /// Per-contact `(min, max)`, unbounded maxima as infinity.
@@ -488,4 +496,5 @@ fn the_format_refuses_what_it_does_not_define() {
     );
     assert!(limits(r#"{"max": "inf"}"#).is_err());
     assert!(limits(r#"{"min": 0, "maximum": 1}"#).is_err());
+    assert!(limits(r#"{"min": null}"#).is_err());
 }
