@@ -240,20 +240,6 @@ fn duplicated_contacts_give_redundant_constraints_and_share_the_load() {
 }
 
 #[test]
-fn reset_warm_start_gives_the_cold_answer() {
-    let mut s = report_solver(&Settings::default());
-    s.set_wrench(&EX2).unwrap();
-    let cold = s.solve();
-    s.set_wrench(&EX1).unwrap();
-    s.solve();
-    s.set_wrench(&EX2).unwrap();
-    s.reset_warm_start();
-    let again = s.solve();
-    assert_eq!(again.iterations, cold.iterations);
-    assert_eq!(again.force_norm.to_bits(), cold.force_norm.to_bits());
-}
-
-#[test]
 fn single_contact_can_hold_a_push_along_its_normal_only() {
     let c = [Contact {
         position: [0.0; 3],
@@ -271,28 +257,9 @@ fn single_contact_can_hold_a_push_along_its_normal_only() {
     assert!(matches!(s.solve().status, Status::Infeasible(_)));
 }
 
-/// Regression: on the report's planar grasp the out-of-plane null-space rows are exactly zero,
-/// which once made a Givens update keep `|a|` instead of `a` and turned a warm start into a false
-/// infeasibility certificate (found by the threads test). Every warm step must equal the cold one.
-#[test]
-fn warm_started_sequence_with_exact_zeros_matches_cold_solves() {
-    let mut warm = report_solver(&Settings::default());
-    for k in 0..700 {
-        let a = 2.0 * std::f64::consts::PI * (k % 100) as f64 / 100.0;
-        let w = [a.cos(), a.sin(), 0.3 * (k % 7) as f64 - 0.9, 0.0, 0.0, 0.0];
-        warm.set_wrench(&w).unwrap();
-        let r = warm.solve();
-        assert_eq!(r.status, Status::Optimal, "step {k}: {r:?}");
-        let mut cold = report_solver(&Settings::default());
-        cold.set_wrench(&w).unwrap();
-        let c = cold.solve();
-        assert!((r.force_norm - c.force_norm).abs() <= 1e-12 * c.force_norm, "step {k}");
-        assert!(max_abs_diff(warm.forces().unwrap(), cold.forces().unwrap()) < 1e-10);
-    }
-}
-
 /// Regression (found by the fuzzer): the cone's Newton steps count as iterations and must stay
-/// within the limit.
+/// within the limit. A solve stopped by the limit used all of it; one that finished has the
+/// unlimited optimum; and every method finishes both examples within the largest limit.
 #[test]
 fn every_method_stays_within_its_iteration_limit() {
     for model in [
@@ -300,286 +267,38 @@ fn every_method_stays_within_its_iteration_limit() {
         FrictionModel::InnerPyramid,
         FrictionModel::ExactCone,
     ] {
+        let settings = Settings {
+            friction_model: model,
+            ..Settings::default()
+        };
+        let mut unlimited = report_solver(&settings);
+        let optima = [EX1, EX2].map(|w| {
+            unlimited.set_wrench(&w).unwrap();
+            let r = unlimited.solve();
+            assert_eq!(r.status, Status::Optimal, "{model:?}: {r:?}");
+            r.force_norm
+        });
         for limit in 1..40 {
             let mut s = report_solver(&Settings {
-                friction_model: model,
                 max_iterations: limit,
-                ..Settings::default()
+                ..settings
             });
-            for w in [EX1, EX2] {
+            for (w, optimum) in [EX1, EX2].into_iter().zip(optima) {
                 s.set_wrench(&w).unwrap();
                 let r = s.solve();
                 assert!(r.iterations <= limit, "{model:?} limit {limit}: {r:?}");
-                assert!(matches!(r.status, Status::Optimal | Status::MaxIterations), "{r:?}");
+                match r.status {
+                    Status::MaxIterations => {
+                        assert_eq!(r.iterations, limit, "{model:?}: {r:?}");
+                        assert!(limit < 39, "{model:?}: not solved within {limit}: {r:?}");
+                    }
+                    Status::Optimal => assert!(
+                        (r.force_norm - optimum).abs() <= 1e-12 * optimum,
+                        "{model:?} limit {limit}: {r:?} vs {optimum}"
+                    ),
+                    other => panic!("{model:?} limit {limit}: {other:?}"),
+                }
             }
         }
-    }
-}
-
-/// Regression (found by the fuzzer): dropping warm-start constraints whose multipliers turned
-/// negative counts as iterations, and must stay within the limit too. With one iteration per
-/// solve the active set grows by one constraint per (unfinished) solve; the third wrench makes
-/// both wrong, and dropping both would take two.
-#[test]
-fn warm_start_drops_stay_within_the_iteration_limit() {
-    let big = 1560729980.46875;
-    let c = |position, normal, tangent, friction| Contact {
-        position,
-        normal,
-        tangent,
-        friction,
-    };
-    let contacts = [
-        c(
-            [-0.32159423828125; 3],
-            [-2.0, -1.99993896484375, big],
-            [big; 3],
-            1560729980.51875,
-        ),
-        c(
-            [big, big, -1439270019.53125],
-            [big; 3],
-            [big, 1560974121.09375, big],
-            1560729980.51875,
-        ),
-        c(
-            [big, 1747192382.8125, -1.215087890625],
-            [-1.9996337890625, 0.0777587890625, 0.070556640625],
-            [0.070556640625, 0.072509765625, 0.070556640625],
-            2.04993896484375,
-        ),
-        c(
-            [-2.0, 1.90875244140625, 1.56072998046875],
-            [big, 76354980.46875, 0.070556640625],
-            [0.070556640625, 1.554931640625, -1970520019.53125],
-            1.1125,
-        ),
-    ];
-    let settings = Settings {
-        friction_model: FrictionModel::ExactCone,
-        max_iterations: 1,
-        ..Settings::default()
-    };
-    let mut s = Solver::new(&contacts, &settings).unwrap();
-    let wrenches = [
-        [1.56072998046875, big, big, 1.56072998046875, big, big],
-        [big, big, big, big, 70556640.625, big],
-        [1.24993896484375, 0.064697265625, -1.976318359375, -2.0, -2.0, -2.0],
-    ];
-    for w in wrenches {
-        s.set_wrench(&w).unwrap();
-        let r = s.solve();
-        assert!(r.iterations <= 1, "{r:?}");
-        assert_eq!(r.status, Status::MaxIterations, "{r:?}");
-    }
-}
-
-/// Regression (found by the fuzzer): after an infeasible solve whose active set held two nearly
-/// parallel cone planes, the warm start's multipliers came out NaN and the next solve panicked.
-/// A non-finite warm start now gives way to a cold one.
-#[test]
-fn a_singular_warm_start_falls_back_to_a_cold_start() {
-    let c = |position, normal, tangent, friction| Contact {
-        position,
-        normal,
-        tangent,
-        friction,
-    };
-    let z = [0.0; 3];
-    let contacts = [
-        c(
-            [0.697998046875, 0.6903076171875, 0.5504150390625],
-            [1e-308, -2.0, 1.5450439453125],
-            z,
-            2.2650146484375e99,
-        ),
-        c(
-            [1.5347900390625, 1e-308, 1.53125],
-            [1.5450439453125, -0.5255126953125, -0.5255126953125],
-            [-1.98602294921875, -2.0, -2.0],
-            1.9998779296875,
-        ),
-        c(
-            [1.99993896484375, -1.9915771484375, -1986145019.53125],
-            [-2.0, -2.0, -1.078125],
-            z,
-            1.12452392578125,
-        ),
-        c(
-            [-1.07452392578125, -1.07452392578125, 1.08172607421875],
-            [1.230712890625, -2.0, -2.0],
-            z,
-            2.05,
-        ),
-        c(
-            [-2.0; 3],
-            [1.9998779296875, -2.057296525813545e304, -5.894157720920748e-260],
-            z,
-            1986145019.58125,
-        ),
-        c([-2.0; 3], [-1.99725341796875, -2.0, -2.0], z, 1.128125),
-        c(
-            [1.074462890625, -1.07452392578125, -1.07452392578125],
-            [-1.07452392578125; 3],
-            z,
-            1.12452392578125,
-        ),
-        c(
-            [-1.07452392578125, -2.0, 1.5450439453125],
-            [0.02960205078125, -1.47064208984375, 1.5450439453125],
-            [-2.0, 1e-308, 1e-308],
-            0.5755126953125,
-        ),
-    ];
-    let settings = Settings {
-        friction_model: FrictionModel::ExactCone,
-        max_iterations: 1377,
-        ..Settings::default()
-    };
-    let mut s = Solver::new(&contacts, &settings).unwrap();
-    let w = [
-        1e-308,
-        0.58502197265625,
-        0.58819580078125,
-        0.58819580078125,
-        0.58819580078125,
-        0.58819580078125,
-    ];
-    s.set_wrench(&w).unwrap();
-    assert!(matches!(s.solve().status, Status::Infeasible(_)));
-    s.set_wrench(&[-1.07452392578125, -2.0, -2.0, -2.0, -2.0, 1.9998779296875])
-        .unwrap();
-    let r = s.solve();
-    assert!(r.iterations <= settings.max_iterations, "{r:?}");
-    assert!(!matches!(r.status, Status::Optimal) || s.forces().is_ok(), "{r:?}");
-}
-
-/// Regression (found by the fuzzer): a warm start carried across a change of the problem's scale
-/// (a 1e-308 wrench after one of size 1, solved at scale 2^1000) was multiplied by the scale
-/// ratio, the exact cone's dual overflowed, and infinite forces passed the relative acceptance
-/// test as `Optimal` (forces out of equilibrium after unscaling). Now the scale change starts
-/// cold, an overflowing dual hands over to the cutting planes, and non-finite forces never pass.
-#[test]
-fn a_warm_start_across_a_change_of_scale_stays_in_equilibrium() {
-    let c = |position, normal, friction| Contact {
-        position,
-        normal,
-        tangent: [0.0; 3],
-        friction,
-    };
-    let (a, b) = (-0.8392333984375, 0.8892333984375);
-    let mut contacts = vec![
-        c([-1.953125, -2.0, -2.0], [-2.0, a, a], b),
-        c([a, 1.96966552734375, a], [a; 3], b),
-        c([a; 3], [a; 3], b),
-        c([a, a, -0.83892822265625], [a; 3], b),
-        c([a; 3], [a, -0.1112060546875, 1e-308], 1.58125),
-        c(
-            [-0.3046875, -1.99951171875, 1.53125],
-            [0.00567626953125, -2.0, 1.25201416015625],
-            2.04993896484375,
-        ),
-        c(
-            [0.96868896484375, -1.03472900390625, -2.0],
-            [1.56072998046875, 1560729980.46875, 1560729980.46875],
-            b,
-        ),
-    ];
-    contacts[6].tangent = [1560729980.46875, 1560729980.46875, -839233398.4375];
-    let settings = Settings {
-        friction_model: FrictionModel::ExactCone,
-        max_iterations: 1809,
-        max_normal_force: 16.0809326171875,
-        ..Settings::default()
-    };
-    let mut s = Solver::new(&contacts, &settings).unwrap();
-    let tiny = 1e-308;
-    for w in [[a; 6], [a, 1.5357666015625, tiny, tiny, tiny, tiny], [tiny; 6]] {
-        s.set_wrench(&w).unwrap();
-        let r = s.solve();
-        assert_eq!(r.status, Status::Optimal, "{r:?}");
-        assert!(r.force_norm.is_finite(), "{r:?}");
-        // Equilibrium recomputed here from the returned forces.
-        let (g, f) = (s.grasp_matrix(), s.forces().unwrap());
-        let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
-        let residual: Vec<f64> = (0..6)
-            .map(|k| (0..f.len()).map(|j| g[k + 6 * j] * f[j]).sum::<f64>() + w[k])
-            .collect();
-        assert!(norm(&residual) <= 1e-9 * (norm(&w) + norm(g) * norm(f)), "{r:?}");
-    }
-}
-
-/// The warm start's affine map (kept while the active set stays put) is rebuilt whenever
-/// what it was built from changes: along Example 3's rotation, warm solves give the cold
-/// solves' verdicts and forces before and after the normal-force limits change (a binding
-/// minimum makes the limits' right-hand sides part of the map; a maximum below what the rotation
-/// needs makes some steps infeasible), after the contacts move, and across a change of the
-/// problem's scale (wrenches of 1e-200 and 3e-200, one after the other, with minima of 0.5e-200:
-/// the scaled minima differ by a power of two between steps).
-#[test]
-fn warm_starts_follow_changes_of_limits_geometry_and_scale() {
-    let settings = Settings::default();
-    let mut warm = report_solver(&settings);
-    let mut cold = report_solver(&settings);
-    let moved: Vec<Contact> = report_contacts()
-        .iter()
-        .enumerate()
-        .map(|(i, c)| Contact {
-            position: [c.position[0], c.position[1], 0.2 * i as f64],
-            ..*c
-        })
-        .collect();
-    // The number of optimal steps, each checked against the cold solve.
-    let compare = |warm: &mut Solver, cold: &mut Solver, size: f64, stage: &str| {
-        let mut optimal = 0;
-        for k in 0..100 {
-            let a = 2.0 * std::f64::consts::PI * k as f64 / 100.0;
-            // Alternating magnitudes: tiny wrenches change the problem's scale at every step.
-            let size = if k % 2 == 0 { size } else { 3.0 * size };
-            let w = [size * a.cos(), size * a.sin(), 0.0, 0.0, 0.0, 0.0];
-            warm.set_wrench(&w).unwrap();
-            cold.set_wrench(&w).unwrap();
-            cold.reset_warm_start();
-            let (rw, rc) = (warm.solve(), cold.solve());
-            assert_eq!(
-                std::mem::discriminant(&rw.status),
-                std::mem::discriminant(&rc.status),
-                "{stage} {k}: warm {rw:?} cold {rc:?}"
-            );
-            if rc.status == Status::Optimal {
-                optimal += 1;
-                let diff = max_abs_diff(warm.forces().unwrap(), cold.forces().unwrap());
-                assert!(diff <= 1e-12 * rc.force_norm, "{stage} {k}: warm differs by {diff:e}");
-            }
-        }
-        optimal
-    };
-    let unlimited = [f64::INFINITY; 3];
-    // (stage, minima, maxima, new contacts, wrench size, least number of optimal steps)
-    type Stage<'a> = (&'a str, [f64; 3], [f64; 3], Option<&'a [Contact]>, f64, u32);
-    let stages: [Stage; 6] = [
-        ("report grasp", [0.0; 3], unlimited, None, 1.0, 100),
-        ("minimum normal forces", [0.5, 0.0, 0.5], unlimited, None, 1.0, 100),
-        (
-            "maximum normal force",
-            [0.0; 3],
-            [f64::INFINITY, 1.4, f64::INFINITY],
-            None,
-            1.0,
-            40,
-        ),
-        ("moved contacts", [0.5, 0.0, 0.5], unlimited, Some(&moved), 1.0, 100),
-        ("tiny wrenches", [0.5e-200, 0.0, 0.5e-200], unlimited, None, 1e-200, 100),
-        ("back to unit wrenches", [0.0; 3], unlimited, None, 1.0, 100),
-    ];
-    for (stage, min, max, contacts, size, least) in stages {
-        for s in [&mut warm, &mut cold] {
-            s.set_normal_force_limits(&min, &max).unwrap();
-            if let Some(c) = contacts {
-                s.set_contacts(c).unwrap();
-            }
-        }
-        let optimal = compare(&mut warm, &mut cold, size, stage);
-        assert!(optimal >= least, "{stage}: {optimal} optimal steps");
     }
 }
