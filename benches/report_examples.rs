@@ -26,7 +26,7 @@ use std::hint::black_box;
 fn graspforce_cases() -> [(&'static str, Settings); 4] {
     [
         ("gf_exact", Model::Pyramid(12).settings()),
-        ("gf_dual_report", Settings::report()),
+        ("gf_dual_report", Settings::paper()),
         (
             "gf_dual_auto",
             Settings {

@@ -65,7 +65,7 @@ fn main() {
     let grasp = Grasp::report("ex3", traj[0]);
     let mut records = Vec::new();
     let mut group = c.benchmark_group("trajectory_ex3");
-    for (method, settings) in [("exact", Settings::default()), ("dual_report", Settings::report())] {
+    for (method, settings) in [("exact", Settings::default()), ("dual_report", Settings::paper())] {
         let modes = [("warm", true), ("cold", false)];
         let mut solvers = modes.map(|_| grasp.solver(&settings));
         let mut lap_time = 0.0;

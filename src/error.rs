@@ -6,7 +6,9 @@ use std::fmt;
 ///
 /// Argument errors leave the solver exactly as it was; solve failures leave it usable, with the
 /// report of the failed solve available.
+/// New kinds may be added: match with a wildcard arm.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum Error {
     /// An input was out of its documented domain (non-finite value, zero normal, `mu <= 0`, ...).
     InvalidArgument(String),

@@ -2,8 +2,9 @@
 
 use crate::error::Error;
 
-/// Outcome of a solve.
+/// Outcome of a solve. New outcomes may be added: match with a wildcard arm.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Status {
     /// No solve has run since the solver was created or its inputs changed.
     NotSolved,

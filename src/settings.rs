@@ -3,8 +3,10 @@
 use crate::domain::{MAX_MAGNITUDE, MAX_PYRAMID_FACES};
 use crate::error::{Error, invalid};
 
-/// Which set of contact forces counts as "not slipping".
+/// Which set of contact forces counts as "not slipping". New models may be added: match with a
+/// wildcard arm.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum FrictionModel {
     /// The paper's pyramid: `m` faces tangent to the Coulomb cone, edges outside it by
     /// `1/cos(pi/m)`. Reproduces the paper's numbers.
@@ -17,8 +19,10 @@ pub enum FrictionModel {
     ExactCone,
 }
 
-/// How the reduced problem `min ||h||^2 s.t. R h + b <= 0` is solved.
+/// How the reduced problem `min ||h||^2 s.t. R h + b <= 0` is solved. New methods may be added:
+/// match with a wildcard arm.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
 pub enum Method {
     /// Dual active-set method (Goldfarb–Idnani family): finite termination at the exact optimum,
     /// Farkas certificate for infeasible wrenches.
@@ -72,12 +76,19 @@ impl Default for Settings {
 
 impl Settings {
     /// The paper's settings: outer pyramid, `m = 12`, dual gradient, `alpha = 0.7`, `eps = 1e-4`.
-    pub fn report() -> Self {
+    pub fn paper() -> Self {
         Settings {
             method: Method::DualGradient,
             step_size: 0.7,
             ..Settings::default()
         }
+    }
+
+    /// The paper's settings ([`Settings::paper`]), under the name that also meant the solve
+    /// report.
+    #[deprecated(since = "0.2.0", note = "renamed `Settings::paper`")]
+    pub fn report() -> Self {
+        Settings::paper()
     }
 
     /// Checks every field against its documented domain.
@@ -131,7 +142,7 @@ mod tests {
         assert_eq!(s.pyramid_faces, 12);
         assert_eq!(s.method, Method::Exact);
         assert_eq!(s.max_normal_force, f64::INFINITY);
-        Settings::report().validate().unwrap();
+        Settings::paper().validate().unwrap();
     }
 
     #[test]

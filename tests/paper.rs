@@ -44,7 +44,7 @@ fn solved(settings: &Settings, w: &[f64; 6]) -> (Solver, graspforce::SolveReport
 
 #[test]
 fn example1_dual_gradient_reproduces_report() {
-    let (s, r) = solved(&Settings::report(), &EX1);
+    let (s, r) = solved(&Settings::paper(), &EX1);
     let f = s.forces().unwrap();
     assert!(max_abs_diff(f, &EX1_PRINTED) < 1e-4, "{f:?}");
     assert!(r.iterations.abs_diff(730) <= 5, "iterations {}", r.iterations);
@@ -53,7 +53,7 @@ fn example1_dual_gradient_reproduces_report() {
 
 #[test]
 fn example2_dual_gradient_reproduces_report() {
-    let (s, r) = solved(&Settings::report(), &EX2);
+    let (s, r) = solved(&Settings::paper(), &EX2);
     assert!(max_abs_diff(s.forces().unwrap(), &EX2_PRINTED) < 1.5e-3);
     assert!((r.force_norm - 12.5725).abs() < 1.5e-3);
     println!("Example 2: {} iterations (report: 888)", r.iterations);
@@ -61,7 +61,7 @@ fn example2_dual_gradient_reproduces_report() {
 
 #[test]
 fn example3_dual_gradient_matches_table1() {
-    let (forces, reports) = example3_rotation(&Settings::report());
+    let (forces, reports) = example3_rotation(&Settings::paper());
     for (k, printed, norm) in TABLE1 {
         assert!(max_abs_diff(&forces[k], &printed) < 1.5e-3, "step {k}: {:?}", forces[k]);
         assert!((reports[k].force_norm - norm).abs() < 1.5e-3);

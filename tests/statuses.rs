@@ -106,7 +106,7 @@ fn far_oversized_step_that_only_oscillates_is_also_diverged() {
     // 25 times the stability limit: the projection keeps the iterates bounded, they never settle.
     let mut s = report_solver(&Settings {
         step_size: 100.0,
-        ..Settings::report()
+        ..Settings::paper()
     });
     s.set_wrench(&EX1).unwrap();
     let r = s.solve();
@@ -118,7 +118,7 @@ fn far_oversized_step_that_only_oscillates_is_also_diverged() {
 fn oversized_step_diverges_with_a_clear_status() {
     let mut s = report_solver(&Settings {
         step_size: 5.0,
-        ..Settings::report()
+        ..Settings::paper()
     });
     s.set_wrench(&EX2).unwrap();
     let r = s.solve();
@@ -134,7 +134,7 @@ fn oversized_step_diverges_with_a_clear_status() {
 fn iteration_limits_stop_both_methods_and_keep_the_last_iterate() {
     let mut g = report_solver(&Settings {
         max_iterations: 10,
-        ..Settings::report()
+        ..Settings::paper()
     });
     g.set_wrench(&EX1).unwrap();
     let r = g.solve();

@@ -135,6 +135,7 @@ pub fn check(solver: &Solver, w: &[f64; 6], mu: &[f64], report: &graspforce::Sol
     let allowed = match s.method {
         Method::Exact => 1.01e-9 * norm(f),
         Method::DualGradient => 1.01 * s.tolerance / solver.dual_gradient_step().0,
+        other => panic!("no acceptance tolerance known for {other:?}"),
     };
     // Below f64::MIN_POSITIVE this recomputation itself runs in subnormal arithmetic, whose
     // absolute round-off (and the underflow of `norm`) no relative bound covers.

@@ -305,7 +305,7 @@ pub fn face_mu(model: FrictionModel, mu: f64, faces: u32) -> f64 {
     match model {
         FrictionModel::OuterPyramid => mu,
         FrictionModel::InnerPyramid => mu * (PI / faces as f64).cos(),
-        FrictionModel::ExactCone => panic!("the exact cone has no faces"),
+        other => panic!("{other:?} has no faces"),
     }
 }
 
