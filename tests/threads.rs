@@ -112,16 +112,19 @@ fn a_shared_handle_behind_a_mutex_stays_correct() {
                     let mut g = [0.0; 9];
                     for k in 0..500 {
                         let w = wrench(7 * k + t);
+                        // Every call must succeed: a failure on both handles would otherwise
+                        // leave two equal, untouched buffers.
                         {
                             let h = shared.lock().unwrap();
-                            gf_solver_set_wrench(h.0, w.as_ptr());
+                            assert_eq!(gf_solver_set_wrench(h.0, w.as_ptr()), GfStatus::GfOk);
                             assert_eq!(gf_solver_solve(h.0, null_mut()), GfStatus::GfOk);
-                            gf_solver_forces(h.0, f.as_mut_ptr(), 9);
+                            assert_eq!(gf_solver_forces(h.0, f.as_mut_ptr(), 9), GfStatus::GfOk);
                         }
-                        gf_solver_set_wrench(private.0, w.as_ptr());
-                        gf_solver_reset_warm_start(private.0);
-                        gf_solver_solve(private.0, null_mut());
-                        gf_solver_forces(private.0, g.as_mut_ptr(), 9);
+                        assert_eq!(gf_solver_set_wrench(private.0, w.as_ptr()), GfStatus::GfOk);
+                        assert_eq!(gf_solver_reset_warm_start(private.0), GfStatus::GfOk);
+                        assert_eq!(gf_solver_solve(private.0, null_mut()), GfStatus::GfOk);
+                        assert_eq!(gf_solver_forces(private.0, g.as_mut_ptr(), 9), GfStatus::GfOk);
+                        assert!(f.iter().any(|&x| x != 0.0), "{w:?}: forces written");
                         assert!(max_abs_diff(&f, &g) < 1e-10, "{f:?} {g:?}");
                     }
                     gf_solver_destroy(private.0);
