@@ -10,8 +10,8 @@ pub(crate) fn norm(a: &[f64]) -> f64 {
 }
 
 /// The larger of a running maximum `m` (never NaN) and `x`; a NaN `x` is skipped, as by
-/// `f64::max`, whose handling of a NaN `m` costs four more instructions per call on the per-solve
-/// path.
+/// `f64::max`, without the handling of a NaN `m` that `f64::max` pays for on every call of the
+/// per-solve path.
 pub(crate) fn max(m: f64, x: f64) -> f64 {
     if x > m { x } else { m }
 }
@@ -56,7 +56,8 @@ pub(crate) fn axpy6(alpha: f64, x: &[f64; 6], y: &mut [f64; 6]) {
 }
 
 /// `m += coef x x^T` on the six equilibrium rows (the Newton systems' rank-one terms).
-// Inlined: as a call it cost the exact cone's Example 1 2.5% more instructions (12.1k vs 11.8k).
+// Inlined: it runs per contact inside the Newton systems' assembly, where a call costs more than
+// its arithmetic.
 #[inline(always)]
 pub(crate) fn add_outer6(coef: f64, x: &[f64; 6], m: &mut [[f64; 6]; 6]) {
     for (row, &xa) in m.iter_mut().zip(x) {

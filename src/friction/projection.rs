@@ -50,9 +50,8 @@ impl Piece {
 /// Coulomb cone `||ft|| <= mu fn` cut by the normal-force limits `fmin <= fn <= fmax`, a solid of
 /// revolution about the normal. So it is the projection of `(vn, ||vt||)` onto a trapezoid in a
 /// plane, in closed form, with one square root and at most one division.
-// Inlined: returning its force and piece through memory cost far more than its arithmetic
-// (measured, Example 1 exact cone: 2.23 -> 1.60 us per solve for 2% fewer instructions, so the
-// time went to the round trip through memory, not to work).
+// Inlined: as a call, returning its force and piece through memory costs more time than its
+// arithmetic.
 #[inline(always)]
 pub(crate) fn project_onto_cone(lim: &FrictionSet, v: &[f64; 3]) -> ([f64; 3], Piece) {
     let (mu, vn, rho) = (lim.mu, v[0], tangential_norm(v));

@@ -17,8 +17,8 @@ pub const RANK_TOLERANCE: f64 = 1e-10;
 /// relative to the acceptance test's scale (below `1e-12` of it above this ratio, `1e-6` at the
 /// rank cut). Through the factors, the round-off of each singular direction stays in that
 /// direction, where `G` scales it back by its `sigma_j`: the residual stays at round-off
-/// (backward stable). The factored product costs more (a cold solve of the paper's Example 1
-/// would take 4% more instructions), so well-conditioned grasps keep the explicit one.
+/// (backward stable). The factored product costs more, so well-conditioned grasps keep the
+/// explicit one.
 const FACTORED_BELOW: f64 = 1e-4;
 
 /// SVD-based reduction of one grasp matrix, in buffers sized once for `cols = 3n` columns.

@@ -21,8 +21,7 @@
 //! contact across it (into its cone, or across a narrow cone to the far side) is taken with the
 //! piecewise model in which the contact's force follows `v` along the row beyond the plane, for
 //! the first plane the step reaches: a rank-one change of the same factorisation
-//! ([`ConeDual::cross`]). It halved the trials of the paper's Example 1 (10 evaluations in 6
-//! steps to 5 in 4) and saves 12% of the steps over random grasps (mean 5.97 to 5.28).
+//! ([`ConeDual::cross`]), which spares the rejected trials that such steps would cost.
 //!
 //! A dual that grows without bound means the wrench cannot be held; this method does not try to
 //! prove it. When it does not converge within its step limit (infeasible wrenches, degenerate
@@ -36,9 +35,8 @@ use crate::geometry::layout::Layout;
 use crate::linalg::{add_outer6, axpy6, dot3, dot6, ldl, ldl_solve};
 use crate::problem::Problem;
 
-/// Newton steps at most; from `f_p` the paper's Examples 1 and 2 need 4 and 8, 537 feasible
-/// random grasps of 3 to 20 contacts 3 to 7 (90% of them; median 5, mean 5.3), and those that
-/// take more than 20 are the few whose dual method stalls first and whose cutting planes finish.
+/// Newton steps at most: well above what converging solves take from `f_p` (a handful), so a
+/// solve that needs more is one whose dual stalls, and the cutting planes finish it.
 const MAX_STEPS: u32 = 20;
 
 /// Increases of the damping at most per Newton step (each by `LM_UP`, after one or two rejected
@@ -56,18 +54,14 @@ const CONVERGED: f64 = 1e-13;
 const REGULARISATION: f64 = 1e-12;
 
 /// Abandoned when `WINDOW` steps have not halved the relative residual: the dual of a wrench no
-/// grasp can hold grows without bound while the residual levels off (measured: a steady value
-/// after 4 to 6 steps), whereas converging solves halve it faster (measured before the crossing
-/// step: a window of 3 abandoned 24 of 296 feasible random grasps still in their global phase,
-/// 5 abandons 4).
+/// grasp can hold grows without bound while the residual levels off, whereas converging solves
+/// halve it faster; a shorter window would abandon feasible solves still in their global phase.
 const STALLED: f64 = 0.5;
 const WINDOW: usize = 5;
 
 /// Levenberg–Marquardt damping per unit relative residual (see [`ConeDual::step`]): its start,
-/// bounds and factors. Starts measured with the crossing step on 600 random grasps of 3 to 20
-/// contacts: 0.01 (3704 iterations in all, the infeasible grasps' cutting planes included)
-/// beats 0.001 (3718), 0.003 (3710), 0.03 (3789), 0.1 (3892) and 0.3 (4204); Example 1 takes
-/// 4 steps for every start from 0.001 to 0.03.
+/// bounds and factors. The start is light (a Newton step from `f_p` is usually good), and the
+/// step count changes little for starts within a factor of three of it.
 const LM_START: f64 = 0.01;
 const LM_MIN: f64 = 1e-6;
 const LM_MAX: f64 = 1e12;
@@ -342,10 +336,10 @@ impl ConeDual {
     /// a rank-one change of the first solve, whose `lambda'` stays negative: it is the first
     /// step's divided by `1 + scale x . (M + damping D)^{-1} x`. Where that divisor exceeds
     /// `cancellation` the rank-one update would cancel most of the first step's digits, and the
-    /// changed matrix is factored instead. Measured on the paper's Example 1: the undamped step
-    /// moved the middle contact's `v` 36 force units inward, across a cone whose plane was 1.2
-    /// away (the rejected trials that followed were a third of the solve). Pieces with two rows
-    /// (a rim) or none (the apex, the inside) are left as they are.
+    /// changed matrix is factored instead. Without it, an undamped step can carry a contact's
+    /// `v` far across a narrow cone whose plane is near, and the damping then has to undo that
+    /// trial by trial. Pieces with two rows (a rim) or none (the apex, the inside) are left as
+    /// they are.
     fn cross(
         &self,
         damped: &[[f64; 6]; 6],

@@ -63,8 +63,8 @@ impl WarmMap {
     /// whose product with the wrench would leave errors of `eps ||P|| ||w||` in the equilibrium
     /// and in the active rows alike, whereas the general start works from `f_p` (computed
     /// through the SVD's factors there) and moves only within the null space.
-    // Inlined into the active set's solve: one frame less on every warm step (measured: 65 fewer
-    // instructions, 167 -> 162 ns per Example 3 step together with `finish`).
+    // Inlined into the active set's solve: one frame less on every warm step, where the frame is a
+    // visible part of the work.
     #[inline(always)]
     pub(crate) fn start(
         &mut self,
