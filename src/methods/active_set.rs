@@ -389,13 +389,6 @@ impl ActiveSet {
             kkt.row(u, c.value(f));
         }
         // Measured through B = N Q: the same 2-norm, one contiguous dot product per column.
-        let (kkt, active) = kkt.residual(&self.b, self.d, &self.g);
-        Outcome {
-            status,
-            iterations,
-            kkt,
-            active,
-            scan: None,
-        }
+        Outcome::measured(status, iterations, kkt.residual(&self.b, self.d, &self.g))
     }
 }

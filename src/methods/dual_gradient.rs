@@ -201,14 +201,7 @@ impl DualGradient {
                 }
             }
         }
-        let (kkt, active) = kkt.residual(p.null_basis(), p.null_dim(), &self.g);
-        Outcome {
-            status,
-            iterations,
-            kkt,
-            active,
-            scan: None,
-        }
+        Outcome::measured(status, iterations, kkt.residual(p.null_basis(), p.null_dim(), &self.g))
     }
 }
 

@@ -30,6 +30,18 @@ impl Outcome {
         }
     }
 
+    /// An outcome with its KKT residual and active count as [`super::kkt::Kkt::residual`] gives
+    /// them (no scan).
+    pub(crate) fn measured(status: Status, iterations: u32, (kkt, active): (f64, u32)) -> Self {
+        Outcome {
+            status,
+            iterations,
+            kkt,
+            active,
+            scan: None,
+        }
+    }
+
     /// The same outcome, with the scan of its final forces.
     pub(crate) fn with_scan(self, scan: Scan) -> Self {
         Outcome {
