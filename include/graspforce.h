@@ -132,7 +132,7 @@ enum GfFrictionModel
 #endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
  {
     /**
-     * The report's pyramid: faces tangent to the Coulomb cone (edges outside it by `1/cos(pi/m)`).
+     * The paper's pyramid: faces tangent to the Coulomb cone (edges outside it by `1/cos(pi/m)`).
      */
     GF_FRICTION_MODEL_OUTER_PYRAMID = 0,
     /**
@@ -167,7 +167,7 @@ enum GfMethod
      */
     GF_METHOD_EXACT = 0,
     /**
-     * The report's projected gradient ascent on the dual.
+     * The paper's projected gradient ascent on the dual.
      */
     GF_METHOD_DUAL_GRADIENT = 1,
 };
@@ -196,7 +196,7 @@ typedef struct GfSolver GfSolver;
  */
 typedef struct GfOptions {
     /**
-     * `GF_FRICTION_MODEL_*`: 0 outer pyramid (the report's, default), 1 inner pyramid, 2 exact
+     * `GF_FRICTION_MODEL_*`: 0 outer pyramid (the paper's, default), 1 inner pyramid, 2 exact
      * Coulomb cone (method exact only).
      */
     uint32_t friction_model;
@@ -205,7 +205,7 @@ typedef struct GfOptions {
      */
     uint32_t pyramid_faces;
     /**
-     * `GF_METHOD_*`: 0 exact (default), 1 dual gradient (the report's).
+     * `GF_METHOD_*`: 0 exact (default), 1 dual gradient (the paper's).
      */
     uint32_t method;
     /**
@@ -215,7 +215,7 @@ typedef struct GfOptions {
     /**
      * `eps` of the dual gradient's stop test `||lambda' - lambda|| < eps`; a dual-gradient
      * success guarantees friction-model violations below `eps / alpha`. Default 1e-4 (the
-     * report's). The exact method stops at round-off level whatever this says.
+     * paper's). The exact method stops at round-off level whatever this says.
      */
     double tolerance;
     /**
@@ -288,7 +288,10 @@ typedef struct GfReport {
      */
     double cone_violation;
     /**
-     * Optimality (KKT) residual of the reduced problem, in the report's scaling.
+     * Optimality (KKT) residual of the paper's reduced problem `min ||h||^2 s.t. R h + b <= 0`,
+     * with its multipliers `lambda`: the largest of the stationarity `||2h + R^T lambda||`, the
+     * complementarity `max |lambda_j (R h + b)_j|`, the dual sign `max (-lambda_j)^+` and the
+     * model violation.
      */
     double kkt_residual;
     /**
@@ -431,7 +434,7 @@ GfStatus gf_solver_solve(struct GfSolver *solver, struct GfReport *out_report);
 GfStatus gf_solver_report(const struct GfSolver *solver, struct GfReport *out_report);
 
 /**
- * Forgets the warm start: the next solve starts from `lambda = 0` (`f = f_p`), as the report does.
+ * Forgets the warm start: the next solve starts from `lambda = 0` (`f = f_p`), as the paper does.
  *
  * # Safety
  * `solver` is NULL or a live handle.

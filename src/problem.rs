@@ -208,7 +208,7 @@ impl Problem {
         Ok(())
     }
 
-    /// Loads a raw grasp matrix (6 x 3n, column-major) with per-contact friction.
+    /// Loads a raw grasp matrix (6 x `num_forces`, column-major) with per-contact friction.
     pub(crate) fn set_grasp_matrix(&mut self, g: &[f64], friction: &[f64]) -> Result<(), Error> {
         self.check_count(friction.len())?;
         if g.len() != self.g.len() {
@@ -291,7 +291,7 @@ impl Problem {
         self.red.null_dim()
     }
 
-    /// `N^T` (`d x 3n`, column-major).
+    /// `N^T` (`d x num_forces`, column-major).
     pub(crate) fn null_basis_transpose(&self) -> &[f64] {
         self.red.nt()
     }
@@ -322,7 +322,7 @@ impl Problem {
         self.red.range_rows()
     }
 
-    /// `N` (`3n x d`, column-major), an orthonormal basis of the null space of `G`.
+    /// `N` (`num_forces x d`, column-major), an orthonormal basis of the null space of `G`.
     pub(crate) fn null_basis(&self) -> &[f64] {
         self.red.n()
     }
@@ -343,7 +343,7 @@ impl Problem {
     }
 
     /// The most violated constraint (per unit row norm) at forces `f`, with the friction figures
-    /// of the report, in one pass over the contacts.
+    /// a solve report needs, in one pass over the contacts.
     // Inlined into the methods' loops, which it ends or continues once per step.
     #[inline(always)]
     pub(crate) fn scan(&self, f: &[f64]) -> Scan {

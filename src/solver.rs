@@ -64,7 +64,7 @@ impl Solver {
         Ok(s)
     }
 
-    /// A solver for a raw grasp matrix (6 x 3n, column-major) with one friction coefficient per
+    /// A solver for a raw grasp matrix (6 x 3n, column-major: hard contacts) with one friction coefficient per
     /// contact; local frames are whatever the matrix's columns say.
     pub fn from_grasp_matrix(grasp_matrix: &[f64], friction: &[f64], settings: &Settings) -> Result<Self, Error> {
         let mut s = Self::allocate(friction.len(), settings)?;
@@ -185,7 +185,7 @@ impl Solver {
         self.report
     }
 
-    /// Quality figures of any forces (`3n` local components) against this grasp, wrench and
+    /// Quality figures of any forces ([`Solver::num_forces`] local components) against this grasp, wrench and
     /// friction model: for checking forces computed elsewhere.
     pub fn evaluate(&self, forces: &[f64]) -> Result<Evaluation, Error> {
         if forces.len() != self.forces.len() {
@@ -236,14 +236,14 @@ impl Solver {
     /// The held forces in the object frame (`out`: 3 values per contact), under the same rule
     /// as [`Solver::last_iterate`].
     pub fn object_forces(&self, out: &mut [f64]) -> Result<Status, Error> {
-        let (f, status) = self.last_iterate()?;
         let needed = 3 * self.num_contacts();
         check_len(out.len(), needed)?;
+        let (f, status) = self.last_iterate()?;
         self.problem.object_forces(f, &mut out[..needed]);
         Ok(status)
     }
 
-    /// The grasp matrix, 6 x 3n, column-major.
+    /// The grasp matrix, 6 x [`Solver::num_forces`], column-major.
     pub fn grasp_matrix(&self) -> &[f64] {
         self.problem.grasp_matrix()
     }
@@ -265,8 +265,8 @@ impl Solver {
         &self.particular
     }
 
-    /// `N^T`: the orthonormal null-space basis of `G` as a `d x 3n` column-major matrix
-    /// (leading dimension `d = 3n - rank`), returned with `d`.
+    /// `N^T`: the orthonormal null-space basis of `G` as a `d x num_forces` column-major matrix
+    /// (leading dimension `d = num_forces - rank`), returned with `d`.
     pub fn null_space_transpose(&self) -> (&[f64], usize) {
         (self.problem.null_basis_transpose(), self.problem.null_dim())
     }

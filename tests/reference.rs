@@ -429,7 +429,7 @@ fn exact_method_agrees_with_clarabel_on_random_grasps() {
 ///
 /// Regression test for a library bug found by this file (fixed in commit 8233134): the exact
 /// method reported `Status::Optimal` with `||f||^2` about 1e-3 above the true optimum (its own
-/// `kkt_residual` was ~9, not ~1e-14). Cause: `ActiveSet::append` (src/active_set.rs) zeroed
+/// `kkt_residual` was ~9, not ~1e-14). Cause: `ActiveSet::append` (src/methods/active_set.rs) zeroed
 /// `dv[k]` with `givens(dv[k-1], dv[k])` and then set `dv[k-1] = dv[k-1].hypot(dv[k])`; when
 /// `dv[k] == 0.0` exactly, `givens` returns `(1, 0)` (no rotation) but `hypot` dropped the sign of
 /// a negative `dv[k-1]`, so the new column of `R` no longer equalled `Q^T c` and `Q R = C_A` broke.

@@ -268,7 +268,7 @@ pub unsafe extern "C" fn gf_solver_report(solver: *const GfSolver, out_report: *
     })
 }
 
-/// Forgets the warm start: the next solve starts from `lambda = 0` (`f = f_p`), as the report does.
+/// Forgets the warm start: the next solve starts from `lambda = 0` (`f = f_p`), as the paper does.
 ///
 /// # Safety
 /// `solver` is NULL or a live handle.

@@ -102,7 +102,7 @@ impl GfStatus {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum GfFrictionModel {
-    /// The report's pyramid: faces tangent to the Coulomb cone (edges outside it by `1/cos(pi/m)`).
+    /// The paper's pyramid: faces tangent to the Coulomb cone (edges outside it by `1/cos(pi/m)`).
     OuterPyramid = 0,
     /// The conservative pyramid: edges on the cone, so accepted forces lie inside the true cone.
     InnerPyramid = 1,
@@ -121,7 +121,7 @@ c_enum!(GfFrictionModel: OuterPyramid, InnerPyramid, ExactCone);
 pub enum GfMethod {
     /// Exact dual active-set method: finite termination at the optimum (default).
     Exact = 0,
-    /// The report's projected gradient ascent on the dual.
+    /// The paper's projected gradient ascent on the dual.
     DualGradient = 1,
 }
 
@@ -147,18 +147,18 @@ pub struct GfContact {
 #[repr(C)]
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GfOptions {
-    /// `GF_FRICTION_MODEL_*`: 0 outer pyramid (the report's, default), 1 inner pyramid, 2 exact
+    /// `GF_FRICTION_MODEL_*`: 0 outer pyramid (the paper's, default), 1 inner pyramid, 2 exact
     /// Coulomb cone (method exact only).
     pub friction_model: u32,
     /// Pyramid faces `m`, 3..4096. Default 12.
     pub pyramid_faces: u32,
-    /// `GF_METHOD_*`: 0 exact (default), 1 dual gradient (the report's).
+    /// `GF_METHOD_*`: 0 exact (default), 1 dual gradient (the paper's).
     pub method: u32,
     /// `alpha` of the dual gradient; `<= 0` means automatic (`3 / ||R||_2^2`). Default 0.
     pub step_size: f64,
     /// `eps` of the dual gradient's stop test `||lambda' - lambda|| < eps`; a dual-gradient
     /// success guarantees friction-model violations below `eps / alpha`. Default 1e-4 (the
-    /// report's). The exact method stops at round-off level whatever this says.
+    /// paper's). The exact method stops at round-off level whatever this says.
     pub tolerance: f64,
     /// Iteration limit, >= 1: gradient steps or active-set changes. Default 100000.
     pub max_iterations: u32,
@@ -187,7 +187,10 @@ pub struct GfReport {
     pub model_violation: f64,
     /// Largest `||ft|| - mu fn` over the contacts (0 if inside every Coulomb cone).
     pub cone_violation: f64,
-    /// Optimality (KKT) residual of the reduced problem, in the report's scaling.
+    /// Optimality (KKT) residual of the paper's reduced problem `min ||h||^2 s.t. R h + b <= 0`,
+    /// with its multipliers `lambda`: the largest of the stationarity `||2h + R^T lambda||`, the
+    /// complementarity `max |lambda_j (R h + b)_j|`, the dual sign `max (-lambda_j)^+` and the
+    /// model violation.
     pub kkt_residual: f64,
     /// Constraints with a positive multiplier.
     pub active_constraints: u32,

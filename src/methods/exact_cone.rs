@@ -59,13 +59,26 @@ impl ExactCone {
 
     pub(crate) fn solve(&mut self, p: &mut Problem, f: &mut [f64], max_iterations: u32) -> Outcome {
         p.update_particular();
-        let mut iterations = match self.dual.solve(p, max_iterations) {
+        let iterations = match self.dual.solve(p, max_iterations) {
             Ok(optimum) => {
                 f.copy_from_slice(self.dual.forces());
                 return optimum.outcome(0);
             }
             Err(spent) => spent,
         };
+        self.planes_then_polish(p, f, iterations, max_iterations)
+    }
+
+    /// The fallback, after `iterations` spent by the dual method: the cutting planes from their
+    /// warm start, handing over to the polish once they are within [`HANDOFF`] of the cone, and
+    /// again after each failed polish once they have cut the violation by [`POLISH_RETRY`].
+    fn planes_then_polish(
+        &mut self,
+        p: &mut Problem,
+        f: &mut [f64],
+        mut iterations: u32,
+        max_iterations: u32,
+    ) -> Outcome {
         self.planes.start(p, f, &mut iterations, max_iterations);
         let (mut handoff, mut attempts) = (HANDOFF, POLISH_ATTEMPTS);
         let polish = &mut self.polish;
@@ -91,5 +104,64 @@ impl ExactCone {
         };
         self.planes
             .run(p, f, TERMINATION, &mut iterations, max_iterations, look)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::reduction::tests::report_g;
+    use crate::report::Status;
+    use crate::settings::{FrictionModel, Settings};
+
+    fn paper_cone(wrench: &[f64; 6], min: f64, max: f64) -> Problem {
+        let settings = Settings {
+            friction_model: FrictionModel::ExactCone,
+            ..Settings::default()
+        };
+        let mut p = Problem::new(3, &settings);
+        p.set_grasp_matrix(&report_g(), &[0.3; 3]).unwrap();
+        p.set_normal_limits(&[min; 3], &[max; 3]).unwrap();
+        p.set_wrench(wrench).unwrap();
+        p.update_particular();
+        p
+    }
+
+    fn distance(a: &[f64], b: &[f64]) -> f64 {
+        a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt()
+    }
+
+    /// The fallback ends where the dual method ends, and the polish is what ends it: the planes
+    /// alone (the same active set, no look) reach the same optimum only in more steps, and the
+    /// polished forces are the dual method's to 1e-9 with a KKT residual at round-off.
+    #[test]
+    fn the_polish_finishes_the_cutting_planes_at_the_dual_methods_optimum() {
+        let (ex1, ex2) = ([0.0, 0.0, -1.0, 0.0, 0.0, 0.0], [1.0, -2.0, 5.0, -4.0, 1.0, 2.0]);
+        for (w, min, max) in [(ex1, 0.0, f64::INFINITY), (ex2, 0.0, f64::INFINITY), (ex1, 0.5, 9.0)] {
+            let mut p = paper_cone(&w, min, max);
+            let mut cone = ExactCone::new(p.layout());
+            let dual = cone.dual.solve(&p, 100).expect("the dual method converges here");
+            let want = cone.dual.forces().to_vec();
+            let size = dual.scan.force_norm;
+
+            let mut f = vec![0.0; 9];
+            let polished = cone.planes_then_polish(&mut p, &mut f, 0, 100_000);
+            assert_eq!(polished.status, Status::Optimal, "{w:?}");
+            assert!(distance(&f, &want) <= 1e-9 * size, "{w:?}: {f:?} vs {want:?}");
+            assert!(polished.kkt <= 1e-11 * size, "{w:?}: {polished:?}");
+
+            let mut planes = ActiveSet::new(9);
+            let (mut g, mut iterations) = (vec![0.0; 9], 0);
+            planes.start(&mut p, &mut g, &mut iterations, 100_000);
+            let alone = planes.run(&p, &mut g, TERMINATION, &mut iterations, 100_000, |_, _| None);
+            assert_eq!(alone.status, Status::Optimal, "{w:?}");
+            assert!(distance(&g, &want) <= 1e-6 * size, "{w:?}: {g:?} vs {want:?}");
+            assert!(
+                polished.iterations < alone.iterations,
+                "{w:?}: the polish ends the planes early ({} vs {})",
+                polished.iterations,
+                alone.iterations
+            );
+        }
     }
 }

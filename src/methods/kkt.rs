@@ -1,6 +1,6 @@
 //! The KKT residual every method reports, in one convention: the paper's reduced problem
-//! `min ||h||^2  s.t.  R h + b <= 0` with its multipliers `lambda` (the scaling of
-//! `GfReport.kkt_residual`). Its parts are stationarity `||2h + R^T lambda||`, which is
+//! `min ||h||^2  s.t.  R h + b <= 0` with its multipliers `lambda` (the scaling that
+//! `GfReport.kkt_residual` documents). Its parts are stationarity `||2h + R^T lambda||`, which is
 //! `||N^T (2f + A^T lambda)||` in force space (`N^T f_p = 0`) and does not depend on which
 //! orthonormal basis of the null space measures it; complementarity `max |lambda_j (R h + b)_j|`;
 //! and the dual sign `max (-lambda_j)^+`. Primal feasibility, `max (R h + b)_j^+`, is the
@@ -65,5 +65,56 @@ impl Kkt {
         let stationarity = transposed_norm(basis, d, g);
         let largest = stationarity.max(self.complementarity).max(self.dual);
         (self.scale * largest, self.active)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An orthonormal basis of two columns in a 3-dimensional force space.
+    const BASIS: [f64; 6] = [0.6, 0.8, 0.0, 0.0, 0.0, 1.0];
+
+    /// The same point in both scalings gives the same residual, bit for bit: multipliers `u` of
+    /// `1/2 ||f||^2` with `g = f + A^T u` under [`Kkt::half`], and `2u` with `2f + A^T 2u` under
+    /// [`Kkt::paper`].
+    #[test]
+    fn half_and_paper_scalings_agree() {
+        let (f, a, u, value) = ([0.3, -1.2, 0.7], [-0.3, 0.8, 0.6], 0.45, -2e-3);
+        let (mut half, mut paper) = (Kkt::half(), Kkt::paper());
+        half.row(u, value);
+        half.row(-1e-3, 0.5);
+        paper.row(2.0 * u, value);
+        paper.row(-2e-3, 0.5);
+        let g: Vec<f64> = (0..3).map(|k| f[k] + u * a[k]).collect();
+        let g2: Vec<f64> = (0..3).map(|k| 2.0 * f[k] + 2.0 * u * a[k]).collect();
+        assert_eq!(half.residual(&BASIS, 2, &g), paper.residual(&BASIS, 2, &g2));
+        // Each part decides once: stationarity here, then complementarity, then the sign.
+        let (r, active) = paper.residual(&BASIS, 2, &[0.0; 3]);
+        assert_eq!(active, 1);
+        assert_eq!(r, (2.0 * u * value).abs().max(2e-3));
+    }
+
+    /// Apex multipliers must lie in the polar cone `mu ||nu_t|| + nu_n <= 0`.
+    #[test]
+    fn apex_multipliers_outside_the_polar_cone_count() {
+        let zero = [0.0; 3];
+        let residual = |nu: [f64; 3]| {
+            let mut k = Kkt::paper();
+            k.apex(nu, 0.5, zero);
+            k.residual(&BASIS, 2, &zero)
+        };
+        assert_eq!(residual([-1.0, 0.0, 0.0]), (0.0, 1));
+        assert_eq!(residual([-0.5, 0.6, -0.8]), (0.0, 1), "on the polar cone's surface");
+        assert_eq!(residual([-0.25, 1.0, 0.0]), (0.25, 1));
+        assert_eq!(residual([1.0, 0.0, 0.0]), (1.0, 1));
+        assert_eq!(residual(zero), (0.0, 0));
+        let mut k = Kkt::half();
+        k.apex([1.0, 0.0, 0.0], 0.5, [0.0, 3.0, 0.0]);
+        assert_eq!(
+            k.residual(&BASIS, 2, &zero),
+            (2.0, 1),
+            "doubled, and |nu . f| is 0 here"
+        );
     }
 }

@@ -63,7 +63,7 @@ impl WarmMap {
     /// whose product with the wrench would leave errors of `eps ||P|| ||w||` in the equilibrium
     /// and in the active rows alike, whereas the general start works from `f_p` (computed
     /// through the SVD's factors there) and moves only within the null space.
-    // Inlined into the active set's solve: one frame less on every warm step, where the frame is a
+    // Inlined into `ActiveSet::start`: one frame less on every warm step, where the frame is a
     // visible part of the work.
     #[inline(always)]
     pub(crate) fn start(
