@@ -170,6 +170,16 @@ enum GfMethod
      * The paper's projected gradient ascent on the dual.
      */
     GF_METHOD_DUAL_GRADIENT = 1,
+    /**
+     * The paper's dual iteration with an adaptive step (accelerated, with restarts), stopped on
+     * the model violation itself (`<= tolerance`) and the duality gap (`<= tolerance ||f||`).
+     */
+    GF_METHOD_ADAPTIVE_GRADIENT = 2,
+    /**
+     * The dual active-set method alone (for the exact cone: cutting planes and polish, without
+     * the dual Newton method), for comparison with the default.
+     */
+    GF_METHOD_ACTIVE_SET = 3,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L
@@ -205,7 +215,8 @@ typedef struct GfOptions {
      */
     uint32_t pyramid_faces;
     /**
-     * `GF_METHOD_*`: 0 exact (default), 1 dual gradient (the paper's).
+     * `GF_METHOD_*`: 0 exact (default), 1 dual gradient (the paper's), 2 adaptive gradient (the
+     * paper's iteration with a variable step), 3 active set alone.
      */
     uint32_t method;
     /**
@@ -214,8 +225,9 @@ typedef struct GfOptions {
     double step_size;
     /**
      * `eps` of the dual gradient's stop test `||lambda' - lambda|| < eps`; a dual-gradient
-     * success guarantees friction-model violations below `eps / alpha`. Default 1e-4 (the
-     * paper's). The exact method stops at round-off level whatever this says.
+     * success guarantees friction-model violations below `eps / alpha`. The adaptive gradient
+     * stops at violations below `eps` and a duality gap below `eps ||f||`. Default 1e-4 (the
+     * paper's). The exact methods stop at round-off level whatever this says.
      */
     double tolerance;
     /**

@@ -29,6 +29,22 @@ pub enum Method {
     Exact,
     /// The paper's projected gradient ascent on the dual, stopped when `||lambda' - lambda|| < eps`.
     DualGradient,
+    /// The paper's dual iteration with the variable step its future work asks for: accelerated
+    /// projected gradient ascent with adaptive restart, stopped on the friction model's violation
+    /// itself (at most `eps`) and the duality gap (at most `eps ||f||`).
+    AdaptiveGradient,
+    /// The dual active-set method alone, for comparison with the default: for the pyramids what
+    /// [`Method::Exact`] runs; for the exact cone the cutting planes with their Newton polish,
+    /// without the dual Newton method first.
+    ActiveSet,
+}
+
+impl Method {
+    /// Whether the method is one of the paper's dual iterations (linear constraints only, an
+    /// approximate optimum to the tolerance).
+    pub fn is_gradient(self) -> bool {
+        matches!(self, Method::DualGradient | Method::AdaptiveGradient)
+    }
 }
 
 /// Everything that configures a solver. Fixed when the solver is created.
@@ -42,12 +58,15 @@ pub struct Settings {
     pub method: Method,
     /// Step `alpha` of the dual gradient; `<= 0` means automatic, `alpha = 3 / ||R||_2^2`
     /// (computed from the grasp: 1.5 times the classical `1/L` step, three quarters of the
-    /// stability limit `4 / ||R||_2^2`). Default: 0 (automatic). The report used 0.7.
+    /// stability limit `4 / ||R||_2^2`). Default: 0 (automatic). The paper used 0.7. For the
+    /// adaptive gradient, the first step (automatic: `2 / ||R||_2^2 = 1/L`); later ones adapt.
     pub step_size: f64,
     /// `eps` of the dual gradient's stop test `||lambda' - lambda|| < eps` (absolute, as in the
-    /// report). The test implies that no friction-model constraint is violated by more than
-    /// `eps / alpha` (force units), which is what a dual-gradient success guarantees.
-    /// Default: 1e-4 (the paper's). The exact method ignores it: it stops at round-off level.
+    /// paper). The test implies that no friction-model constraint is violated by more than
+    /// `eps / alpha` (force units), which is what a dual-gradient success guarantees. The
+    /// adaptive gradient stops when no constraint is violated by more than `eps` and the duality
+    /// gap is at most `eps ||f||`. Default: 1e-4 (the paper's). The exact methods ignore it:
+    /// they stop at round-off level.
     pub tolerance: f64,
     /// Iteration limit, at least 1: gradient steps, or active-set changes of the exact method.
     /// Default: 100000 (the paper's Example 3 needs 13255 steps at one sample).
@@ -99,9 +118,9 @@ impl Settings {
                 self.pyramid_faces
             ));
         }
-        if self.friction_model == FrictionModel::ExactCone && self.method == Method::DualGradient {
+        if self.friction_model == FrictionModel::ExactCone && self.method.is_gradient() {
             return invalid(
-                "the exact cone needs method exact: the paper's dual gradient handles linear constraints only",
+                "the exact cone needs method exact or active set: the paper's dual gradient handles linear constraints only",
             );
         }
         if !self.step_size.is_finite() {

@@ -336,7 +336,15 @@ fn cases() -> Vec<Case> {
                 INVALID,
                 with_options(|o| o.friction_model = u32::MAX),
             ),
-            ("options: method 2", INVALID, with_options(|o| o.method = 2)),
+            ("options: method 4", INVALID, with_options(|o| o.method = 4)),
+            (
+                "options: cone with adaptive gradient",
+                INVALID,
+                with_options(|o| {
+                    o.friction_model = 2;
+                    o.method = 2
+                }),
+            ),
             (
                 "options: cone with dual gradient",
                 INVALID,

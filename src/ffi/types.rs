@@ -123,9 +123,15 @@ pub enum GfMethod {
     Exact = 0,
     /// The paper's projected gradient ascent on the dual.
     DualGradient = 1,
+    /// The paper's dual iteration with an adaptive step (accelerated, with restarts), stopped on
+    /// the model violation itself (`<= tolerance`) and the duality gap (`<= tolerance ||f||`).
+    AdaptiveGradient = 2,
+    /// The dual active-set method alone (for the exact cone: cutting planes and polish, without
+    /// the dual Newton method), for comparison with the default.
+    ActiveSet = 3,
 }
 
-c_enum!(GfMethod: Exact, DualGradient);
+c_enum!(GfMethod: Exact, DualGradient, AdaptiveGradient, ActiveSet);
 
 /// One point contact with friction, in the object frame.
 #[repr(C)]
@@ -152,13 +158,15 @@ pub struct GfOptions {
     pub friction_model: u32,
     /// Pyramid faces `m`, 3..4096. Default 12.
     pub pyramid_faces: u32,
-    /// `GF_METHOD_*`: 0 exact (default), 1 dual gradient (the paper's).
+    /// `GF_METHOD_*`: 0 exact (default), 1 dual gradient (the paper's), 2 adaptive gradient (the
+    /// paper's iteration with a variable step), 3 active set alone.
     pub method: u32,
     /// `alpha` of the dual gradient; `<= 0` means automatic (`3 / ||R||_2^2`). Default 0.
     pub step_size: f64,
     /// `eps` of the dual gradient's stop test `||lambda' - lambda|| < eps`; a dual-gradient
-    /// success guarantees friction-model violations below `eps / alpha`. Default 1e-4 (the
-    /// paper's). The exact method stops at round-off level whatever this says.
+    /// success guarantees friction-model violations below `eps / alpha`. The adaptive gradient
+    /// stops at violations below `eps` and a duality gap below `eps ||f||`. Default 1e-4 (the
+    /// paper's). The exact methods stop at round-off level whatever this says.
     pub tolerance: f64,
     /// Iteration limit, >= 1: gradient steps or active-set changes. Default 100000.
     pub max_iterations: u32,
@@ -295,6 +303,8 @@ impl GfOptions {
             method: match s.method {
                 Method::Exact => GfMethod::Exact as u32,
                 Method::DualGradient => GfMethod::DualGradient as u32,
+                Method::AdaptiveGradient => GfMethod::AdaptiveGradient as u32,
+                Method::ActiveSet => GfMethod::ActiveSet as u32,
             },
             step_size: s.step_size,
             tolerance: s.tolerance,
@@ -315,6 +325,8 @@ impl GfOptions {
         let method = match GfMethod::try_from(self.method) {
             Ok(GfMethod::Exact) => Method::Exact,
             Ok(GfMethod::DualGradient) => Method::DualGradient,
+            Ok(GfMethod::AdaptiveGradient) => Method::AdaptiveGradient,
+            Ok(GfMethod::ActiveSet) => Method::ActiveSet,
             Err(other) => return out_of_range("method", other, GfMethod::ALL.len()),
         };
         let s = Settings {

@@ -5,6 +5,15 @@
 //!
 //! `R = A N` is never formed: `R' lambda = N' (A' lambda)` and `R h + b = A f - rhs` are
 //! evaluated in force space, where `A` is block diagonal, so a step costs `O(n m + n d)`.
+//!
+//! Method "adaptive gradient" is the variable step the paper names as future work for its
+//! iteration: projected ascent along `d = max(0, lambda + alpha grad) - lambda` with the
+//! Barzilai–Borwein step `alpha = ||s||^2 / (s . y)` of the last move (`s` the change of `lambda`,
+//! `y` that of the gradient), safeguarded by an exact line search along `d` — the dual is a
+//! concave quadratic, so the best fraction of `d` is closed-form, `theta = grad . d / (2 ||df||^2)`
+//! with `df` the forces' change along `d`, and every step gains. With a step that varies,
+//! `||lambda' - lambda|| < eps` no longer bounds the violation, so it stops on the violation
+//! itself, `max (R h + b)_j <= eps`, and on the duality gap `-lambda' (R h + b) <= eps ||f||`.
 
 use super::kkt::Kkt;
 use super::outcome::Outcome;
@@ -18,6 +27,16 @@ use crate::settings::Settings;
 /// The automatic step is `AUTO_STEP / ||R||_2^2`.
 pub const AUTO_STEP: f64 = 3.0;
 
+/// The adaptive method's first step is `ADAPTIVE_STEP / ||R||_2^2 = 1 / L` (the dual's gradient
+/// is Lipschitz with `L = ||R||_2^2 / 2`); its later steps are bounded by `[1e-12, 1e12]` times it.
+const ADAPTIVE_STEP: f64 = 2.0;
+const STEP_RANGE: f64 = 1e12;
+
+/// Dual values the adaptive method's safeguard remembers, and the fraction of the first-order
+/// gain a whole step must keep against the best of them.
+const MEMORY: usize = 10;
+const ARMIJO: f64 = 1e-4;
+
 /// Steps between checks of the iterates' behaviour (divergence, unbounded dual).
 const WINDOW: u32 = 64;
 
@@ -27,6 +46,13 @@ pub(crate) struct DualGradient {
     /// Multiplier slots per contact: `m` faces, then the min and max normal-force rows.
     per_contact: usize,
     lambda: Vec<f64>,
+    /// The adaptive method's gradient and direction, one slot per multiplier, and the forces'
+    /// change along the direction.
+    gradient: Vec<f64>,
+    direction: Vec<f64>,
+    df: Vec<f64>,
+    /// The adaptive method's step at the end of the last solve (0: none yet).
+    last_step: f64,
     g: Vec<f64>,
     h: Vec<f64>,
     gram: Vec<f64>,
@@ -39,6 +65,10 @@ impl DualGradient {
         DualGradient {
             per_contact: faces + 2,
             lambda: vec![0.0; n * (faces + 2)],
+            gradient: vec![0.0; n * (faces + 2)],
+            direction: vec![0.0; n * (faces + 2)],
+            df: vec![0.0; cols],
+            last_step: 0.0,
             g: vec![0.0; cols],
             h: vec![0.0; cols],
             gram: vec![0.0; cols * cols],
@@ -48,6 +78,7 @@ impl DualGradient {
 
     pub(crate) fn reset(&mut self) {
         self.lambda.fill(0.0);
+        self.last_step = 0.0;
     }
 
     /// `||R||_2^2 = lambda_max(sum_i N_i^T (A_i^T A_i) N_i)`, recomputed after any change of the
@@ -78,6 +109,7 @@ impl DualGradient {
                 self.lambda[base + 1] = 0.0;
             }
         }
+        self.last_step = 0.0;
         self.norm_r2 = if d == 0 {
             0.0
         } else {
@@ -98,27 +130,12 @@ impl DualGradient {
 
     /// The constraints of contact `i` with their multiplier slots.
     fn rows(&self, p: &Problem, i: usize) -> impl Iterator<Item = (usize, Kind)> + use<> {
-        let (m, base) = (p.faces(), i * self.per_contact);
-        let set = *p.friction_set(i);
-        (0..m)
-            .map(move |k| (base + k, Kind::Face(k as u32)))
-            .chain(set.has_min().then_some((base + m, Kind::MinNormal)))
-            .chain(set.has_max().then_some((base + m + 1, Kind::MaxNormal)))
+        rows(self.per_contact, p, i)
     }
 
-    /// `f = f_p + N h` with `h = -1/2 N^T A^T lambda`.
+    /// `f = f_p + N h` with `h = -1/2 N^T A^T lambda`, for the current multipliers.
     fn primal(&mut self, p: &Problem, f: &mut [f64]) {
-        self.g.fill(0.0);
-        for i in 0..p.num_contacts() {
-            for (j, kind) in self.rows(p, i) {
-                if self.lambda[j] != 0.0 {
-                    let (a, _) = p.row(i, kind);
-                    axpy(-0.5 * self.lambda[j], &a, &mut self.g[p.layout().range(i)]);
-                }
-            }
-        }
-        p.project(&self.g, &mut self.h);
-        p.force_from_h(&self.h, f);
+        primal(p, self.per_contact, &self.lambda, (&mut self.g, &mut self.h), f);
     }
 
     /// One projected ascent step; returns `||lambda' - lambda||`.
@@ -185,6 +202,128 @@ impl DualGradient {
         self.finish(p, f, status, iterations)
     }
 
+    /// The step of the adaptive method: the given one, or `ADAPTIVE_STEP / ||R||_2^2`.
+    pub(crate) fn adaptive_step(&self, settings: &Settings) -> f64 {
+        if settings.step_size > 0.0 {
+            settings.step_size
+        } else if self.norm_r2 > 0.0 {
+            ADAPTIVE_STEP / self.norm_r2
+        } else {
+            1.0
+        }
+    }
+
+    /// Solves by the adaptive method from the warm start, stopped on the violation and the gap
+    /// (module doc). When the violation stops shrinking, `certify` is asked once whether the
+    /// wrench is infeasible.
+    pub(crate) fn solve_adaptive(
+        &mut self,
+        p: &mut Problem,
+        f: &mut [f64],
+        settings: &Settings,
+        mut certify: impl FnMut(&mut Problem) -> Option<&'static str>,
+    ) -> Outcome {
+        p.update_particular();
+        let first = self.adaptive_step(settings);
+        let eps = settings.tolerance;
+        // A warm start keeps the last solve's step too, as it keeps its multipliers.
+        let mut alpha = if self.last_step > 0.0 { self.last_step } else { first };
+        self.primal(p, f);
+        // The dual's last values, relative to its start: a step may lose against the latest one
+        // as long as it gains against the best of these (a non-monotone safeguard, which keeps
+        // the Barzilai-Borwein steps' speed).
+        let mut recent = Recent::default();
+        let mut window_violation = f64::INFINITY;
+        let mut feasibility_checked = false;
+        let mut iterations = 0;
+        let status = loop {
+            let (violation, gap) = self.gradient_at(p, f);
+            if !(violation.is_finite() && gap.is_finite()) {
+                break Status::Diverged;
+            }
+            if violation <= eps && gap <= eps * crate::linalg::norm(f) {
+                break Status::Optimal;
+            }
+            if iterations >= settings.max_iterations {
+                break Status::MaxIterations;
+            }
+            if iterations % WINDOW == 0 && iterations > 0 {
+                // The forces follow lambda by steps; recomputing them keeps round-off from
+                // accumulating.
+                self.primal(p, f);
+                // An unbounded dual (an infeasible wrench) leaves the violation where it is:
+                // confirm once with a certificate.
+                if violation > 0.5 * window_violation && !feasibility_checked {
+                    feasibility_checked = true;
+                    if let Some(why) = certify(p) {
+                        break Status::Infeasible(why);
+                    }
+                }
+                window_violation = violation;
+            }
+            alpha = self
+                .adaptive_step_along(p, f, alpha, &mut recent)
+                .clamp(first / STEP_RANGE, first * STEP_RANGE);
+            iterations += 1;
+        };
+        self.last_step = alpha;
+        self.finish(p, f, status, iterations)
+    }
+
+    /// The dual's gradient at the current multipliers, whose forces are `f` (the rows' values),
+    /// into `gradient`; returns the largest violation and the duality gap's magnitude.
+    fn gradient_at(&mut self, p: &Problem, f: &[f64]) -> (f64, f64) {
+        let (mut violation, mut gap) = (0.0f64, 0.0);
+        for i in 0..p.num_contacts() {
+            for (j, kind) in rows(self.per_contact, p, i) {
+                let value = p.value(i, kind, f);
+                self.gradient[j] = value;
+                violation = violation.max(value);
+                gap -= self.lambda[j] * value;
+            }
+        }
+        (violation, gap.abs())
+    }
+
+    /// One step: the projected direction at step `alpha`, taken whole if the dual gains enough
+    /// against the best of its `recent` values (the latest first), else only to the maximiser
+    /// along it; moves `lambda` and `f` and returns the Barzilai–Borwein step of that move.
+    fn adaptive_step_along(&mut self, p: &Problem, f: &mut [f64], alpha: f64, recent: &mut Recent) -> f64 {
+        let (mut ascent, mut length2) = (0.0, 0.0);
+        for ((d, &l), &g) in self.direction.iter_mut().zip(&self.lambda).zip(&self.gradient) {
+            *d = (l + alpha * g).max(0.0) - l;
+            ascent += g * *d;
+            length2 += *d * *d;
+        }
+        // The forces' change along d: df = N h(d), h(d) = -1/2 N^T A^T d (no f_p).
+        direction_forces(
+            p,
+            self.per_contact,
+            &self.direction,
+            (&mut self.g, &mut self.h),
+            &mut self.df,
+        );
+        let curvature = self.df.iter().map(|x| x * x).sum::<f64>();
+        // phi(lambda + theta d) = phi + theta ascent - theta^2 curvature.
+        let gain = |theta: f64| theta * ascent - theta * theta * curvature;
+        let theta = if gain(1.0) >= recent.best() - recent.latest() + ARMIJO * ascent || curvature <= 0.0 {
+            1.0
+        } else {
+            (0.5 * ascent / curvature).min(1.0)
+        };
+        recent.push(recent.latest() + gain(theta));
+        for (l, d) in self.lambda.iter_mut().zip(&self.direction) {
+            *l = (*l + theta * d).max(0.0);
+        }
+        axpy(theta, &self.df, f);
+        // s = theta d and y = 1/2 R R^T s give s . s / s . y = ||d||^2 / (2 ||df||^2).
+        if curvature > 0.0 {
+            0.5 * length2 / curvature
+        } else {
+            alpha
+        }
+    }
+
     fn finish(&mut self, p: &Problem, f: &[f64], status: Status, iterations: u32) -> Outcome {
         // The multipliers are the paper's: g = 2f + A^T lambda as it is.
         let mut kkt = Kkt::paper();
@@ -208,5 +347,72 @@ impl DualGradient {
 impl DualGradient {
     pub(crate) fn norm_r2(&self) -> f64 {
         self.norm_r2
+    }
+}
+
+/// The constraints of contact `i` with their multiplier slots (`per_contact` per contact: `m`
+/// faces, then the min and max normal-force rows).
+fn rows(per_contact: usize, p: &Problem, i: usize) -> impl Iterator<Item = (usize, Kind)> + use<> {
+    let (m, base) = (p.faces(), i * per_contact);
+    let set = *p.friction_set(i);
+    (0..m)
+        .map(move |k| (base + k, Kind::Face(k as u32)))
+        .chain(set.has_min().then_some((base + m, Kind::MinNormal)))
+        .chain(set.has_max().then_some((base + m + 1, Kind::MaxNormal)))
+}
+
+/// `f = f_p + N h` with `h = -1/2 N^T A^T lambda`, in the scratch buffers `(g, h)`.
+fn primal(p: &Problem, per_contact: usize, lambda: &[f64], (g, h): (&mut [f64], &mut [f64]), f: &mut [f64]) {
+    g.fill(0.0);
+    for i in 0..p.num_contacts() {
+        for (j, kind) in rows(per_contact, p, i) {
+            if lambda[j] != 0.0 {
+                let (a, _) = p.row(i, kind);
+                axpy(-0.5 * lambda[j], &a, &mut g[p.layout().range(i)]);
+            }
+        }
+    }
+    p.project(g, h);
+    p.force_from_h(h, f);
+}
+
+/// The adaptive method's last [`MEMORY`] dual values (relative to its start), in a ring.
+#[derive(Clone, Copy, Debug, Default)]
+struct Recent {
+    values: [f64; MEMORY],
+    latest: usize,
+}
+
+impl Recent {
+    fn latest(&self) -> f64 {
+        self.values[self.latest]
+    }
+
+    fn best(&self) -> f64 {
+        self.values.iter().fold(f64::NEG_INFINITY, |m, &x| m.max(x))
+    }
+
+    fn push(&mut self, value: f64) {
+        self.latest = (self.latest + 1) % MEMORY;
+        self.values[self.latest] = value;
+    }
+}
+
+/// The forces' change `df = N h(d)`, `h(d) = -1/2 N^T A^T d`, of a change `d` of the
+/// multipliers, in the scratch buffers `(g, h)`.
+fn direction_forces(p: &Problem, per_contact: usize, d: &[f64], (g, h): (&mut [f64], &mut [f64]), df: &mut [f64]) {
+    g.fill(0.0);
+    for i in 0..p.num_contacts() {
+        for (j, kind) in rows(per_contact, p, i) {
+            if d[j] != 0.0 {
+                let (a, _) = p.row(i, kind);
+                axpy(-0.5 * d[j], &a, &mut g[p.layout().range(i)]);
+            }
+        }
+    }
+    p.project(g, h);
+    df.fill(0.0);
+    for (k, &hk) in h.iter().take(p.null_dim()).enumerate() {
+        axpy(hk, crate::linalg::column(p.null_basis(), df.len(), k), df);
     }
 }

@@ -69,6 +69,12 @@ impl ExactCone {
         self.planes_then_polish(p, f, iterations, max_iterations)
     }
 
+    /// The cutting planes with their polish alone, as [`crate::Method::ActiveSet`] asks.
+    pub(crate) fn solve_without_dual(&mut self, p: &mut Problem, f: &mut [f64], max_iterations: u32) -> Outcome {
+        p.update_particular();
+        self.planes_then_polish(p, f, 0, max_iterations)
+    }
+
     /// The fallback, after `iterations` spent by the dual method: the cutting planes from their
     /// warm start, handing over to the polish once they are within [`HANDOFF`] of the cone, and
     /// again after each failed polish once they have cut the violation by [`POLISH_RETRY`].

@@ -30,19 +30,28 @@ pub const EXACT_ACCEPTANCE: f64 = 1e-9;
 /// solves for warm starts).
 #[derive(Clone, Debug)]
 pub(crate) enum Methods {
-    /// Pyramids, method exact: the dual active-set method.
-    ActiveSet(ActiveSet),
-    /// The exact cone: its dual Newton method, then cutting planes with a Newton polish (boxed:
-    /// its fixed-size state is the largest).
+    /// Pyramids, method exact: the dual active-set method. (Every variant's state is boxed: the
+    /// dispatcher stays one pointer, whichever methods a solver runs.)
+    ActiveSet(Box<ActiveSet>),
+    /// The exact cone: its dual Newton method, then cutting planes with a Newton polish.
     ExactCone(Box<ExactCone>),
     /// The paper's dual gradient, with an active-set method of its own that only certifies
     /// infeasibility, always from a cold start (so the check depends on nothing but the problem).
-    DualGradient {
-        gradient: DualGradient,
-        certificate: ActiveSet,
-        /// The certificate's forces, which the gradient's solve does not use.
-        scratch: Vec<f64>,
-    },
+    DualGradient(Box<Gradient>),
+    /// The exact cone by the active-set method alone: cutting planes with the Newton polish,
+    /// without the dual Newton method first.
+    CuttingPlanes(Box<ExactCone>),
+}
+
+/// The paper's dual gradient (constant or adaptive step) with its certificate of infeasibility.
+#[derive(Clone, Debug)]
+pub(crate) struct Gradient {
+    gradient: DualGradient,
+    certificate: ActiveSet,
+    /// The certificate's forces, which the gradient's solve does not use.
+    scratch: Vec<f64>,
+    /// The variable step of the paper's future work instead of its constant one.
+    adaptive: bool,
 }
 
 impl Methods {
@@ -50,14 +59,17 @@ impl Methods {
     /// buffers allocated.
     pub(crate) fn new(layout: &Layout, settings: &Settings) -> Self {
         let cols = layout.num_forces();
-        match (settings.method, settings.friction_model) {
-            (Method::DualGradient, _) => Methods::DualGradient {
+        let cone = settings.friction_model == FrictionModel::ExactCone;
+        match settings.method {
+            Method::DualGradient | Method::AdaptiveGradient => Methods::DualGradient(Box::new(Gradient {
                 gradient: DualGradient::new(layout, settings.pyramid_faces as usize),
                 certificate: ActiveSet::new(cols),
                 scratch: vec![0.0; cols],
-            },
-            (Method::Exact, FrictionModel::ExactCone) => Methods::ExactCone(Box::new(ExactCone::new(layout))),
-            (Method::Exact, _) => Methods::ActiveSet(ActiveSet::new(cols)),
+                adaptive: settings.method == Method::AdaptiveGradient,
+            })),
+            Method::Exact if cone => Methods::ExactCone(Box::new(ExactCone::new(layout))),
+            Method::ActiveSet if cone => Methods::CuttingPlanes(Box::new(ExactCone::new(layout))),
+            Method::Exact | Method::ActiveSet => Methods::ActiveSet(Box::new(ActiveSet::new(cols))),
         }
     }
 
@@ -66,8 +78,8 @@ impl Methods {
     pub(crate) fn geometry_changed(&mut self, p: &Problem) {
         match self {
             Methods::ActiveSet(a) => a.invalidate(),
-            Methods::ExactCone(c) => c.invalidate(),
-            Methods::DualGradient { gradient, .. } => gradient.update(p),
+            Methods::ExactCone(c) | Methods::CuttingPlanes(c) => c.invalidate(),
+            Methods::DualGradient(g) => g.gradient.update(p),
         }
     }
 
@@ -75,8 +87,8 @@ impl Methods {
     pub(crate) fn reset(&mut self) {
         match self {
             Methods::ActiveSet(a) => a.reset(),
-            Methods::ExactCone(c) => c.reset(),
-            Methods::DualGradient { gradient, .. } => gradient.reset(),
+            Methods::ExactCone(c) | Methods::CuttingPlanes(c) => c.reset(),
+            Methods::DualGradient(g) => g.gradient.reset(),
         }
     }
 
@@ -96,27 +108,38 @@ impl Methods {
         match self {
             Methods::ActiveSet(a) => a.solve(p, f, limit),
             Methods::ExactCone(c) => c.solve(p, f, limit),
-            Methods::DualGradient {
-                gradient,
-                certificate,
-                scratch,
-            } => gradient.solve(p, f, settings, |p| {
-                certificate.reset();
-                match certificate.solve(p, scratch, limit).status {
-                    Status::Infeasible(why) => Some(why),
-                    _ => None,
+            Methods::CuttingPlanes(c) => c.solve_without_dual(p, f, limit),
+            Methods::DualGradient(g) => {
+                let Gradient {
+                    gradient,
+                    certificate,
+                    scratch,
+                    adaptive,
+                } = &mut **g;
+                let certify = |p: &mut Problem| {
+                    certificate.reset();
+                    match certificate.solve(p, scratch, limit).status {
+                        Status::Infeasible(why) => Some(why),
+                        _ => None,
+                    }
+                };
+                if *adaptive {
+                    gradient.solve_adaptive(p, f, settings, certify)
+                } else {
+                    gradient.solve(p, f, settings, certify)
                 }
-            }),
+            }
         }
     }
 
     /// Largest friction-model violation a successful solve may leave, in force units: exact
     /// methods [`EXACT_ACCEPTANCE`] `* ||f||`; the dual gradient `eps / alpha`, which the paper's
     /// stop test implies (a violated row `j` moves its multiplier by
-    /// `alpha * violation_j <= ||lambda' - lambda||`).
+    /// `alpha * violation_j <= ||lambda' - lambda||`); the adaptive gradient `eps`, its stop test.
     pub(crate) fn model_tolerance(&self, settings: &Settings, force_norm: f64) -> f64 {
         match self {
-            Methods::DualGradient { gradient, .. } => settings.tolerance / gradient.step(settings),
+            Methods::DualGradient(g) if g.adaptive => settings.tolerance,
+            Methods::DualGradient(g) => settings.tolerance / g.gradient.step(settings),
             _ => EXACT_ACCEPTANCE * force_norm,
         }
     }
