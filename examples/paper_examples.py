@@ -1,16 +1,16 @@
 #!/usr/bin/env python3
-"""The report's Examples 1 and 2 through the ctypes binding (python/graspforce.py): the report's
+"""The report's Examples 1 and 2 through the Python package (pip install ./python): the report's
 printed numbers beside both methods. Exits 1 on a mismatch.
 
-    GRASPFORCE_LIB=build/lib/libgraspforce.so python3 examples/paper_examples.py
+    python3 examples/paper_examples.py
 """
 
 import math
 import sys
-from pathlib import Path
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "python"))
-import graspforce as gf  # noqa: E402
+import numpy as np
+
+import graspforce as gf
 
 S3 = math.sqrt(3.0)
 # The report's grasp matrix (exact entries, docs/design.md section 2), row by row; contact 3's frame is
@@ -23,7 +23,7 @@ ROWS = [
     [0, 0, -0.5, 0, 0, 1, 0, 0, -0.5],
     [2, -S3, 0, 0, -1, 0, -2, S3, 0],
 ]
-GRASP = [ROWS[r][c] for c in range(9) for r in range(6)]
+GRASP = np.array(ROWS)
 
 EXAMPLES = [
     # name, wrench, printed forces, printed norm, printed iterations, exact optimum
@@ -34,13 +34,13 @@ EXAMPLES = [
 ]
 
 METHODS = [
-    ("dual gradient", gf.options(method=gf.GF_METHOD_DUAL_GRADIENT, step_size=0.7, tolerance=1e-4)),
+    ("dual gradient", gf.options(method=gf.Method.DUAL_GRADIENT, step_size=0.7, tolerance=1e-4)),
     ("exact", gf.options()),
 ]
 
 
 def main():
-    print(f"graspforce {gf.version()} through ctypes")
+    print(f"graspforce {gf.__version__} through the Python package")
     mismatches = 0
     for name, wrench, printed, printed_norm, printed_iterations, optimum in EXAMPLES:
         print(f"\n{name}: report ||f|| = {printed_norm}, {printed_iterations} iterations")
@@ -54,7 +54,7 @@ def main():
             if method == "exact":
                 ok = abs(report.force_norm - optimum) <= 1e-9
             else:
-                ok = max(abs(a - b) for a, b in zip(forces, printed)) <= 1.5e-3
+                ok = np.max(np.abs(forces - np.array(printed))) <= 1.5e-3
             if not ok:
                 print(f"MISMATCH: {name}, {method}")
                 mismatches += 1

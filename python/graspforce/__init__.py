@@ -1,0 +1,417 @@
+"""graspforce: minimum-norm grasp forces inside friction cones, through the library's C ABI.
+
+The package bundles `libgraspforce.so` (built from the repository's Rust sources by
+`pip install ./python`) and binds it with ctypes (`graspforce._capi`, checked against
+include/graspforce.h by the tests). Arrays are numpy arrays of float64.
+
+Errors follow the C++ wrapper (include/graspforce.hpp): usage errors raise; solve outcomes are
+returned. A malformed array (wrong shape or length, a dtype that is not real numbers, NaN or an
+infinity where the C API needs a finite value) raises `TypeError` or `ValueError` naming the
+argument before any C call, so C never reads or writes past a buffer. A call the library refuses
+raises `GraspforceError` carrying the status and the library's message (GF_INVALID_ARGUMENT,
+GF_NULL_POINTER, GF_BUFFER_TOO_SMALL, GF_INTERNAL_ERROR, and GF_NOT_SOLVED when forces are read
+without a solution). `Solver.solve()` returns a `Report` whatever the outcome: GF_INFEASIBLE,
+GF_MAX_ITERATIONS, GF_DIVERGED and GF_NUMERICAL_ERROR are its `status`, not exceptions.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import dataclasses
+import threading
+from typing import Any, Iterator, Optional, Tuple
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _capi
+from ._capi import FrictionModel, Method, Status
+
+__all__ = [
+    "Evaluation",
+    "FrictionModel",
+    "GraspforceError",
+    "Method",
+    "Options",
+    "Report",
+    "Solver",
+    "Status",
+    "options",
+    "status_string",
+    "version_number",
+]
+
+ArrayLike = npt.ArrayLike
+
+# Raised by Solver.solve(); every other status is an outcome carried by the report.
+_USAGE_ERRORS = frozenset({Status.INVALID_ARGUMENT, Status.NULL_POINTER, Status.BUFFER_TOO_SMALL, Status.INTERNAL_ERROR})
+
+
+def status_string(status: int) -> str:
+    """The library's name of any status integer ("unknown status" for values it does not know)."""
+    return _capi.lib.gf_status_string(_uint32(status, "status")).decode()
+
+
+def version_number() -> int:
+    """major * 10000 + minor * 100 + patch of the bundled library (0.2.0 is 200)."""
+    return int(_capi.lib.gf_version_number())
+
+
+__version__: str = _capi.lib.gf_version().decode()
+
+
+class GraspforceError(Exception):
+    """A call the library refused: `status` (a `Status`) and the library's message, which names
+    its kind once ("invalid argument: ..."); the status name stands in when the message is empty."""
+
+    def __init__(self, status: int, message: str) -> None:
+        super().__init__(message or status_string(status))
+        self.status = _status(status)
+
+
+@dataclasses.dataclass(frozen=True)
+class Options:
+    """`GfOptions` (see include/graspforce.h for each field); build one with `options(...)`."""
+
+    friction_model: int
+    pyramid_faces: int
+    method: int
+    step_size: float
+    tolerance: float
+    max_iterations: int
+    min_normal_force: float
+    max_normal_force: float
+
+    def _to_c(self) -> _capi.GfOptions:
+        c = _capi.GfOptions()
+        for name, ctype in _capi.GfOptions._fields_:
+            value = getattr(self, name)
+            setattr(c, name, _uint32(value, name) if ctype is ctypes.c_uint32 else _float(value, name))
+        return c
+
+
+def _from_c(cls: Any, struct: ctypes.Structure) -> Any:
+    return cls(**{name: getattr(struct, name) for name, _ in struct._fields_})
+
+
+_DEFAULT_OPTIONS: Options = _from_c(Options, _capi.lib.gf_options_default())
+
+
+def options(**changes: Any) -> Options:
+    """The library's default options (`gf_options_default()`) with the given fields changed."""
+    unknown = set(changes) - {f.name for f in dataclasses.fields(Options)}
+    if unknown:
+        raise TypeError(f"options: no field {sorted(unknown)[0]!r} in GfOptions")
+    return dataclasses.replace(_DEFAULT_OPTIONS, **changes)
+
+
+@dataclasses.dataclass(frozen=True)
+class Report:
+    """`GfReport`, the figures of one solve; `status` is a `Status` (an int if the library is newer)."""
+
+    status: int
+    iterations: int
+    force_norm: float
+    equilibrium_residual: float
+    model_violation: float
+    cone_violation: float
+    kkt_residual: float
+    active_constraints: int
+
+
+@dataclasses.dataclass(frozen=True)
+class Evaluation:
+    """`GfEvaluation`, the figures of forces checked with `Solver.evaluate`."""
+
+    force_norm: float
+    equilibrium_residual: float
+    model_violation: float
+    cone_violation: float
+
+
+def _status(value: int) -> int:
+    try:
+        return Status(value)
+    except ValueError:
+        return value
+
+
+def _uint32(value: Any, name: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name}: expected an integer, got {type(value).__name__}")
+    if not 0 <= value < 2**32:
+        raise ValueError(f"{name}: {value} is outside the 32-bit unsigned range")
+    return int(value)
+
+
+def _float(value: Any, name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name}: expected a real number, got {type(value).__name__}")
+    return float(value)
+
+
+def _array(value: ArrayLike, shape: Tuple[int, ...], name: str, finite: bool = True, order: str = "C") -> np.ndarray:
+    """`value` as a contiguous float64 array of exactly `shape` (in `order`), or TypeError /
+    ValueError naming `name`. With `finite`, NaN and infinities are refused; otherwise NaN is."""
+    raw = np.asarray(value)
+    if raw.dtype.kind not in "iuf":
+        raise TypeError(f"{name}: expected real numbers (float64 or integers), got dtype {raw.dtype}")
+    if raw.shape != shape:
+        raise ValueError(f"{name}: expected shape {shape}, got {raw.shape}")
+    array = np.require(raw.astype(np.float64, copy=False), requirements=[order])
+    if finite and not np.isfinite(array).all():
+        raise ValueError(f"{name}: expected finite values, got {array[~np.isfinite(array)][0]}")
+    if np.isnan(array).any():
+        raise ValueError(f"{name}: NaN is not a value")
+    return array
+
+
+def _per_contact(value: ArrayLike, n: int, name: str, finite: bool = True) -> np.ndarray:
+    """One value for every contact (a scalar is repeated), as `_array` checks it."""
+    if np.ndim(value) == 0:
+        value = np.full(n, value) if np.asarray(value).dtype.kind in "iuf" else np.asarray(value)
+    return _array(value, (n,), name, finite)
+
+
+def _doubles(array: np.ndarray) -> Any:
+    return array.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
+
+
+def _contacts(positions: ArrayLike, normals: ArrayLike, tangents: Optional[ArrayLike], friction: ArrayLike,
+              n: Optional[int] = None) -> Tuple[Any, Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
+    """The C array of contacts and the checked inputs it was built from (kept for pickling)."""
+    if n is None:
+        shape = np.shape(positions)
+        if len(shape) != 2 or not 1 <= shape[0] <= _capi.MAX_CONTACTS:
+            raise ValueError(f"positions: expected shape (n, 3) with 1 <= n <= {_capi.MAX_CONTACTS}, got {shape}")
+        n = shape[0]
+    p = _array(positions, (n, 3), "positions")
+    nrm = _array(normals, (n, 3), "normals")
+    t = np.zeros((n, 3)) if tangents is None else _array(tangents, (n, 3), "tangents")
+    mu = _per_contact(friction, n, "friction")
+    array = (_capi.GfContact * n)()
+    for i in range(n):
+        array[i] = _capi.GfContact(_capi._Vec3(*p[i]), _capi._Vec3(*nrm[i]), _capi._Vec3(*t[i]), mu[i])
+    return array, (p, nrm, t, mu)
+
+
+def _grasp_matrix(grasp_matrix: ArrayLike, friction: ArrayLike, n: Optional[int] = None) -> Tuple[np.ndarray, np.ndarray]:
+    """The `6 x 3n` grasp matrix column-major (as C reads it) and the n friction coefficients."""
+    if n is None:
+        shape = np.shape(friction)
+        if len(shape) != 1 or not 1 <= shape[0] <= _capi.MAX_CONTACTS:
+            raise ValueError(f"friction: expected shape (n,) with 1 <= n <= {_capi.MAX_CONTACTS}, got {shape}")
+        n = shape[0]
+    return _array(grasp_matrix, (6, 3 * n), "grasp_matrix", order="F"), _per_contact(friction, n, "friction")
+
+
+class Solver:
+    """Owns one `GfSolver` handle: the problem (contacts or a grasp matrix, options, normal-force
+    limits, wrench) and the warm start of its solves.
+
+    Every method takes the solver's lock (a re-entrant `threading.RLock`), so two Python threads
+    never use the handle at once, as the C API requires. A sequence of calls that must not be
+    interleaved with another thread's (set the wrench, solve, read the forces) runs inside
+    `with solver.locked():`.
+
+    A solver pickles by its inputs, so it can be sent to worker processes: the copy is a new
+    handle with the same contacts or grasp matrix, options, limits and wrench, without the
+    original's solution or warm start (solve it again).
+
+    Use it as a context manager or call `close()`; a closed solver raises `GraspforceError`
+    (GF_NULL_POINTER) on use.
+    """
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        raise TypeError("create a Solver with Solver.from_contacts or Solver.from_grasp_matrix")
+
+    @classmethod
+    def from_contacts(cls, positions: ArrayLike, normals: ArrayLike, tangents: Optional[ArrayLike] = None,
+                      friction: ArrayLike = 0.5, options: Optional[Options] = None) -> "Solver":
+        """A solver for n point contacts with friction, in the object frame.
+
+        positions, normals: `n x 3` (1 <= n <= 256); normals are inward and normalised by the
+        library. tangents: `n x 3` first tangents, or None (rows of zeros: chosen by the library).
+        friction: one coefficient for all contacts or n of them. options: `options(...)` or None
+        (the defaults).
+        """
+        array, inputs = _contacts(positions, normals, tangents, friction)
+        n = len(inputs[3])
+        opts = _options(options)
+        return cls._create(lambda out: _capi.lib.gf_solver_create(array, n, ctypes.byref(opts), out),
+                           n, options, ("contacts", inputs))
+
+    @classmethod
+    def from_grasp_matrix(cls, grasp_matrix: ArrayLike, friction: ArrayLike,
+                          options: Optional[Options] = None) -> "Solver":
+        """A solver from a raw grasp matrix: grasp_matrix is `6 x 3n` (column `3i + k` is contact
+        i's component k = normal, t1, t2), friction holds the n coefficients (1 <= n <= 256)."""
+        g, mu = _grasp_matrix(grasp_matrix, friction)
+        n = len(mu)
+        opts = _options(options)
+        return cls._create(
+            lambda out: _capi.lib.gf_solver_create_from_grasp_matrix(_doubles(g), n, _doubles(mu), ctypes.byref(opts), out),
+            n, options, ("grasp_matrix", (g, mu)))
+
+    @classmethod
+    def _create(cls, create: Any, n: int, options: Optional[Options], geometry: Tuple[str, Any]) -> "Solver":
+        handle = _capi.Handle()
+        status = create(ctypes.byref(handle))
+        if status != Status.OK:
+            raise GraspforceError(status, _capi.lib.gf_solver_last_error(None).decode())
+        solver = object.__new__(cls)
+        solver._handle = handle
+        solver._lock = threading.RLock()
+        solver._n = n
+        solver._inputs = {"geometry": geometry, "options": options, "limits": None, "wrench": None}
+        return solver
+
+    @property
+    def num_contacts(self) -> int:
+        """The number of contacts n, fixed at creation."""
+        return self._n
+
+    @property
+    def offsets(self) -> np.ndarray:
+        """n + 1 offsets into `forces()`: contact i's components are `forces()[offsets[i]:offsets[i+1]]`
+        (3 per contact today, `[fn, ft1, ft2]`; other contact models may have 1 or 4)."""
+        return np.arange(0, 3 * self._n + 1, 3)
+
+    @contextlib.contextmanager
+    def locked(self) -> Iterator["Solver"]:
+        """Holds this solver's lock for a sequence of calls (other threads wait)."""
+        with self._lock:
+            yield self
+
+    def close(self) -> None:
+        """Releases the handle (further calls raise GF_NULL_POINTER); closing twice is harmless."""
+        with self._lock:
+            if self._handle:
+                _capi.lib.gf_solver_destroy(self._handle)
+            self._handle = _capi.Handle()
+
+    def __enter__(self) -> "Solver":
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        if getattr(self, "_handle", None):
+            self.close()
+
+    def __getstate__(self) -> dict:
+        with self._lock:
+            return dict(self._inputs)
+
+    def __setstate__(self, state: dict) -> None:
+        kind, inputs = state["geometry"]
+        if kind == "contacts":
+            p, nrm, t, mu = inputs
+            other = Solver.from_contacts(p, nrm, t, mu, state["options"])
+        else:
+            other = Solver.from_grasp_matrix(inputs[0], inputs[1], state["options"])
+        if state["limits"] is not None:
+            other.set_normal_force_limits(*state["limits"])
+        if state["wrench"] is not None:
+            other.set_wrench(state["wrench"])
+        self.__dict__.update(other.__dict__)
+        other._handle = _capi.Handle()  # this object owns the handle now
+
+    def _check(self, status: int) -> None:
+        if status != Status.OK:
+            raise GraspforceError(status, _capi.lib.gf_solver_last_error(self._handle).decode())
+
+    def set_wrench(self, wrench: ArrayLike) -> None:
+        """The external wrench `[fx, fy, fz, tx, ty, tz]` to balance (`G f = -w`); drops the solution."""
+        w = _array(wrench, (6,), "wrench")
+        with self._lock:
+            self._check(_capi.lib.gf_solver_set_wrench(self._handle, _doubles(w)))
+            self._inputs["wrench"] = w
+
+    def set_contacts(self, positions: ArrayLike, normals: ArrayLike, tangents: Optional[ArrayLike] = None,
+                     friction: ArrayLike = 0.5) -> None:
+        """New geometry for the same number of contacts (arguments as for `from_contacts`); keeps the warm start."""
+        array, inputs = _contacts(positions, normals, tangents, friction, self._n)
+        with self._lock:
+            self._check(_capi.lib.gf_solver_set_contacts(self._handle, array, self._n))
+            self._inputs["geometry"] = ("contacts", inputs)
+
+    def set_grasp_matrix(self, grasp_matrix: ArrayLike, friction: ArrayLike) -> None:
+        """A new `6 x 3n` grasp matrix and n friction coefficients for the same n; keeps the warm start."""
+        g, mu = _grasp_matrix(grasp_matrix, friction, self._n)
+        with self._lock:
+            self._check(_capi.lib.gf_solver_set_grasp_matrix(self._handle, _doubles(g), self._n, _doubles(mu)))
+            self._inputs["geometry"] = ("grasp_matrix", (g, mu))
+
+    def set_normal_force_limits(self, min_forces: ArrayLike, max_forces: ArrayLike) -> None:
+        """Per-contact limits `min_forces[i] <= fn_i <= max_forces[i]` (scalars apply to every
+        contact; a maximum may be `math.inf`), replacing the options' uniform limits."""
+        lo = _per_contact(min_forces, self._n, "min_forces")
+        hi = _per_contact(max_forces, self._n, "max_forces", finite=False)
+        with self._lock:
+            self._check(_capi.lib.gf_solver_set_normal_force_limits(self._handle, _doubles(lo), _doubles(hi), self._n))
+            self._inputs["limits"] = (lo, hi)
+
+    def solve(self) -> Report:
+        """Solves for the current wrench, warm-started; the report's `status` is the outcome
+        (raises only for usage errors)."""
+        report = _capi.GfReport()
+        with self._lock:
+            status = _capi.lib.gf_solver_solve(self._handle, ctypes.byref(report))
+            if status in _USAGE_ERRORS:
+                self._check(status)
+        return self._report(report)
+
+    def report(self) -> Report:
+        """The report of the last solve (status NOT_SOLVED before any)."""
+        report = _capi.GfReport()
+        with self._lock:
+            self._check(_capi.lib.gf_solver_report(self._handle, ctypes.byref(report)))
+        return self._report(report)
+
+    @staticmethod
+    def _report(report: _capi.GfReport) -> Report:
+        figures = _from_c(Report, report)
+        return dataclasses.replace(figures, status=_status(figures.status))
+
+    def reset_warm_start(self) -> None:
+        """Forgets the warm start: the next solve starts cold, as the report's method does."""
+        with self._lock:
+            self._check(_capi.lib.gf_solver_reset_warm_start(self._handle))
+
+    def _read(self, function: Any, count: int) -> np.ndarray:
+        out = np.empty(count)
+        with self._lock:
+            self._check(function(self._handle, _doubles(out), count))
+        return out
+
+    def forces(self) -> np.ndarray:
+        """The optimal forces in local contact frames as one flat array (see `offsets`), `[fn, ft1,
+        ft2]` per contact; raises GraspforceError unless the last solve returned OK."""
+        return self._read(_capi.lib.gf_solver_forces, int(self.offsets[-1]))
+
+    def object_forces(self) -> np.ndarray:
+        """The optimal forces in the object frame, `n x 3` (the force each contact applies)."""
+        return self._read(_capi.lib.gf_solver_object_forces, 3 * self._n).reshape(self._n, 3)
+
+    def grasp_matrix(self) -> np.ndarray:
+        """The `6 x 3n` grasp matrix."""
+        return self._read(_capi.lib.gf_solver_grasp_matrix, 18 * self._n).reshape(6, 3 * self._n, order="F")
+
+    def evaluate(self, forces: ArrayLike) -> Evaluation:
+        """Figures of forces computed elsewhere (flat, laid out as `forces()`) against this grasp,
+        wrench and friction model."""
+        count = int(self.offsets[-1])
+        f = _array(forces, (count,), "forces")
+        out = _capi.GfEvaluation()
+        with self._lock:
+            self._check(_capi.lib.gf_solver_evaluate(self._handle, _doubles(f), count, ctypes.byref(out)))
+        return _from_c(Evaluation, out)
+
+
+def _options(options: Optional[Options]) -> _capi.GfOptions:
+    if options is not None and not isinstance(options, Options):
+        raise TypeError(f"options: expected graspforce.Options (from graspforce.options()), got {type(options).__name__}")
+    return (options or _DEFAULT_OPTIONS)._to_c()
