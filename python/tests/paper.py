@@ -28,3 +28,9 @@ def solved(wrench, options=None):
     s = solver(options)
     s.set_wrench(wrench)
     return s, s.solve()
+
+
+def solve_copy(solver):
+    """Solves a solver received by pickling (in a worker process): its status, norm and forces."""
+    report = solver.solve()
+    return int(report.status), report.force_norm, solver.forces()
