@@ -1,23 +1,11 @@
-# Tests beyond cpp_tests/: the Python suite, valgrind runs, and the installed package used from
-# another project through find_package and through pkg-config.
+# Tests beyond cpp_tests/: the shared vectors' generator, valgrind runs, and the installed package
+# used from another project through find_package and through pkg-config.
 
+# The Python package's suite (python/tests, pytest) runs from scripts/test-all in a fresh virtual
+# environment with the package installed by pip, as a user installs it; ctest keeps the check of
+# the shared vectors' generator, which needs only the standard library.
 find_package(Python3 COMPONENTS Interpreter)
 if(Python3_FOUND)
-  # No bytecode: the tests run from the source tree.
-  set(_python_env "GRASPFORCE_LIB=${GRASPFORCE_LIB_DIR}/libgraspforce.so" PYTHONDONTWRITEBYTECODE=1)
-  add_test(NAME python_tests
-           COMMAND ${Python3_EXECUTABLE} -m unittest -v test_graspforce
-           WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}/python")
-  set_tests_properties(python_tests PROPERTIES ENVIRONMENT "${_python_env}")
-  add_test(NAME python_vectors
-           COMMAND ${Python3_EXECUTABLE} -m unittest -v test_vectors
-           WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}/python")
-  set_tests_properties(python_vectors PROPERTIES ENVIRONMENT "${_python_env}")
-  if(GRASPFORCE_BUILD_EXAMPLES)
-    add_test(NAME python_paper_examples
-             COMMAND ${Python3_EXECUTABLE} "${PROJECT_SOURCE_DIR}/examples/paper_examples.py")
-    set_tests_properties(python_paper_examples PROPERTIES ENVIRONMENT "${_python_env}")
-  endif()
   add_test(NAME test_vectors_up_to_date
            COMMAND ${Python3_EXECUTABLE} "${PROJECT_SOURCE_DIR}/tests/data/make_vectors.py" --check)
 endif()

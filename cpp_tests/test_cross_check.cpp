@@ -24,8 +24,8 @@ TEST_P(SharedVector, AgreesWithEigenModelAndEnumeration) { check_case(GetParam()
 INSTANTIATE_TEST_SUITE_P(Vectors, SharedVector, ::testing::ValuesIn(shared_vectors()),
                          [](const ::testing::TestParamInfo<Vector>& info) { return info.param.name; });
 
-// Exactly what the file holds (the counts of tests/vectors.rs and python/test_vectors.py): a file
-// that parses to fewer cases fails here, and every case loaded is one SharedVector test above.
+// Exactly what the file holds (the counts of tests/vectors.rs and python/tests/test_vectors.py): a
+// file that parses to fewer cases fails here, and every case loaded is one SharedVector test above.
 TEST(SharedVectors, CoverTheTestPlan) {
   const VectorCounts n = count_vectors(shared_vectors());
   const VectorCounts& want = kSharedVectorCounts;

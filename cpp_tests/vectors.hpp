@@ -66,7 +66,7 @@ VectorCounts count_vectors(const std::vector<Vector>& vectors);
 
 /**
  * What tests/data/vectors.json holds: the same numbers as tests/vectors.rs and
- * python/test_vectors.py (update all three when the file changes).
+ * python/tests/test_vectors.py (update all three when the file changes).
  */
 constexpr VectorCounts kSharedVectorCounts{46, 64, 6, 11, 9, 2, 12, 21, 6, 13};
 

@@ -6,7 +6,7 @@
 #include <string.h>
 
 #if __STDC_VERSION__ >= 201112L
-/* The layout python/graspforce.py mirrors with ctypes (x86-64 and aarch64 System V). */
+/* The layout python/graspforce/_capi.py mirrors with ctypes (x86-64 and aarch64 System V). */
 _Static_assert(sizeof(GfContact) == 80, "GfContact layout");
 _Static_assert(sizeof(GfOptions) == 56 && offsetof(GfOptions, step_size) == 16 &&
                    offsetof(GfOptions, max_iterations) == 32 && offsetof(GfOptions, max_normal_force) == 48,
