@@ -45,7 +45,11 @@ __all__ = [
 ArrayLike = npt.ArrayLike
 
 # Raised by Solver.solve(); every other status is an outcome carried by the report.
-_USAGE_ERRORS = frozenset({Status.INVALID_ARGUMENT, Status.NULL_POINTER, Status.BUFFER_TOO_SMALL, Status.INTERNAL_ERROR})
+_USAGE_ERRORS = frozenset(
+    {Status.INVALID_ARGUMENT, Status.NULL_POINTER, Status.BUFFER_TOO_SMALL, Status.INTERNAL_ERROR}
+)
+# The statuses after which gf_solver_forces writes the last iterate.
+_ITERATE_STATUSES = frozenset({Status.OK, Status.MAX_ITERATIONS, Status.DIVERGED})
 
 
 def status_string(status: int) -> str:
@@ -178,8 +182,13 @@ def _doubles(array: np.ndarray) -> Any:
     return array.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
 
 
-def _contacts(positions: ArrayLike, normals: ArrayLike, tangents: Optional[ArrayLike], friction: ArrayLike,
-              n: Optional[int] = None) -> Tuple[Any, Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
+def _contacts(
+    positions: ArrayLike,
+    normals: ArrayLike,
+    tangents: Optional[ArrayLike],
+    friction: ArrayLike,
+    n: Optional[int] = None,
+) -> Tuple[Any, Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
     """The C array of contacts and the checked inputs it was built from (kept for pickling)."""
     if n is None:
         shape = np.shape(positions)
@@ -196,7 +205,9 @@ def _contacts(positions: ArrayLike, normals: ArrayLike, tangents: Optional[Array
     return array, (p, nrm, t, mu)
 
 
-def _grasp_matrix(grasp_matrix: ArrayLike, friction: ArrayLike, n: Optional[int] = None) -> Tuple[np.ndarray, np.ndarray]:
+def _grasp_matrix(
+    grasp_matrix: ArrayLike, friction: ArrayLike, n: Optional[int] = None
+) -> Tuple[np.ndarray, np.ndarray]:
     """The `6 x 3n` grasp matrix column-major (as C reads it) and the n friction coefficients."""
     if n is None:
         shape = np.shape(friction)
@@ -227,8 +238,14 @@ class Solver:
         raise TypeError("create a Solver with Solver.from_contacts or Solver.from_grasp_matrix")
 
     @classmethod
-    def from_contacts(cls, positions: ArrayLike, normals: ArrayLike, tangents: Optional[ArrayLike] = None,
-                      friction: ArrayLike = 0.5, options: Optional[Options] = None) -> "Solver":
+    def from_contacts(
+        cls,
+        positions: ArrayLike,
+        normals: ArrayLike,
+        tangents: Optional[ArrayLike] = None,
+        friction: ArrayLike = 0.5,
+        options: Optional[Options] = None,
+    ) -> "Solver":
         """A solver for n point contacts with friction, in the object frame.
 
         positions, normals: `n x 3` (1 <= n <= 256); normals are inward and normalised by the
@@ -239,20 +256,27 @@ class Solver:
         array, inputs = _contacts(positions, normals, tangents, friction)
         n = len(inputs[3])
         opts = _options(options)
-        return cls._create(lambda out: _capi.lib.gf_solver_create(array, n, ctypes.byref(opts), out),
-                           n, options, ("contacts", inputs))
+        return cls._create(
+            lambda out: _capi.lib.gf_solver_create(array, n, ctypes.byref(opts), out), n, options, ("contacts", inputs)
+        )
 
     @classmethod
-    def from_grasp_matrix(cls, grasp_matrix: ArrayLike, friction: ArrayLike,
-                          options: Optional[Options] = None) -> "Solver":
+    def from_grasp_matrix(
+        cls, grasp_matrix: ArrayLike, friction: ArrayLike, options: Optional[Options] = None
+    ) -> "Solver":
         """A solver from a raw grasp matrix: grasp_matrix is `6 x 3n` (column `3i + k` is contact
         i's component k = normal, t1, t2), friction holds the n coefficients (1 <= n <= 256)."""
         g, mu = _grasp_matrix(grasp_matrix, friction)
         n = len(mu)
         opts = _options(options)
         return cls._create(
-            lambda out: _capi.lib.gf_solver_create_from_grasp_matrix(_doubles(g), n, _doubles(mu), ctypes.byref(opts), out),
-            n, options, ("grasp_matrix", (g, mu)))
+            lambda out: _capi.lib.gf_solver_create_from_grasp_matrix(
+                _doubles(g), n, _doubles(mu), ctypes.byref(opts), out
+            ),
+            n,
+            options,
+            ("grasp_matrix", (g, mu)),
+        )
 
     @classmethod
     def _create(cls, create: Any, n: int, options: Optional[Options], geometry: Tuple[str, Any]) -> "Solver":
@@ -330,8 +354,9 @@ class Solver:
             self._check(_capi.lib.gf_solver_set_wrench(self._handle, _doubles(w)))
             self._inputs["wrench"] = w
 
-    def set_contacts(self, positions: ArrayLike, normals: ArrayLike, tangents: Optional[ArrayLike] = None,
-                     friction: ArrayLike = 0.5) -> None:
+    def set_contacts(
+        self, positions: ArrayLike, normals: ArrayLike, tangents: Optional[ArrayLike] = None, friction: ArrayLike = 0.5
+    ) -> None:
         """New geometry for the same number of contacts (arguments as for `from_contacts`); keeps the warm start."""
         array, inputs = _contacts(positions, normals, tangents, friction, self._n)
         with self._lock:
@@ -381,16 +406,21 @@ class Solver:
         with self._lock:
             self._check(_capi.lib.gf_solver_reset_warm_start(self._handle))
 
-    def _read(self, function: Any, count: int) -> np.ndarray:
+    def _read(self, function: Any, count: int, accepted: frozenset = frozenset({Status.OK})) -> np.ndarray:
         out = np.empty(count)
         with self._lock:
-            self._check(function(self._handle, _doubles(out), count))
+            status = function(self._handle, _doubles(out), count)
+            if status not in accepted:
+                self._check(status)
         return out
 
-    def forces(self) -> np.ndarray:
+    def forces(self, last_iterate: bool = False) -> np.ndarray:
         """The optimal forces in local contact frames as one flat array (see `offsets`), `[fn, ft1,
-        ft2]` per contact; raises GraspforceError unless the last solve returned OK."""
-        return self._read(_capi.lib.gf_solver_forces, int(self.offsets[-1]))
+        ft2]` per contact; raises GraspforceError unless the last solve returned OK. With
+        `last_iterate`, a solve that stopped at MAX_ITERATIONS or DIVERGED gives its last iterate
+        instead (not optimal; the report tells how far from it)."""
+        accepted = _ITERATE_STATUSES if last_iterate else frozenset({Status.OK})
+        return self._read(_capi.lib.gf_solver_forces, int(self.offsets[-1]), accepted)
 
     def object_forces(self) -> np.ndarray:
         """The optimal forces in the object frame, `n x 3` (the force each contact applies)."""
@@ -413,5 +443,7 @@ class Solver:
 
 def _options(options: Optional[Options]) -> _capi.GfOptions:
     if options is not None and not isinstance(options, Options):
-        raise TypeError(f"options: expected graspforce.Options (from graspforce.options()), got {type(options).__name__}")
+        raise TypeError(
+            f"options: expected graspforce.Options (from graspforce.options()), got {type(options).__name__}"
+        )
     return (options or _DEFAULT_OPTIONS)._to_c()

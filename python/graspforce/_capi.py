@@ -44,8 +44,11 @@ class Method(enum.IntEnum):
 
 
 # The header's prefix of each enumeration's constants (GF_OK, GF_FRICTION_MODEL_EXACT_CONE, ...).
-ENUM_PREFIXES = {"GfStatus": (Status, "GF_"), "GfFrictionModel": (FrictionModel, "GF_FRICTION_MODEL_"),
-                 "GfMethod": (Method, "GF_METHOD_")}
+ENUM_PREFIXES = {
+    "GfStatus": (Status, "GF_"),
+    "GfFrictionModel": (FrictionModel, "GF_FRICTION_MODEL_"),
+    "GfMethod": (Method, "GF_METHOD_"),
+}
 
 MAX_CONTACTS = 256
 MAX_PYRAMID_FACES = 4096
@@ -110,7 +113,10 @@ _Size = ctypes.c_size_t
 
 SIGNATURES = {
     "gf_options_default": (GfOptions, []),
-    "gf_solver_create": (_Status, [ctypes.POINTER(GfContact), _Size, ctypes.POINTER(GfOptions), ctypes.POINTER(Handle)]),
+    "gf_solver_create": (
+        _Status,
+        [ctypes.POINTER(GfContact), _Size, ctypes.POINTER(GfOptions), ctypes.POINTER(Handle)],
+    ),
     "gf_solver_create_from_grasp_matrix": (
         _Status,
         [_Doubles, _Size, _Doubles, ctypes.POINTER(GfOptions), ctypes.POINTER(Handle)],

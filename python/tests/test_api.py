@@ -101,6 +101,13 @@ def test_max_iterations_is_a_report_status():
     with pytest.raises(gf.GraspforceError) as caught:
         s.forces()
     assert caught.value.status == gf.Status.MAX_ITERATIONS
+    iterate = s.forces(last_iterate=True)
+    assert np.linalg.norm(iterate) == pytest.approx(report.force_norm, abs=1e-12)
+    assert s.evaluate(iterate).equilibrium_residual == pytest.approx(report.equilibrium_residual, abs=1e-12)
+    s.set_wrench(EX1)
+    with pytest.raises(gf.GraspforceError) as caught:
+        s.forces(last_iterate=True)
+    assert caught.value.status == gf.Status.NOT_SOLVED
 
 
 def test_status_strings_and_version():

@@ -129,7 +129,9 @@ def test_non_contiguous_and_other_dtypes_give_the_same_results():
     expected = outcome(s)
     variants = [
         lambda: gf.Solver.from_contacts(strided(POSITIONS), strided(NORMALS), strided(TANGENTS), 0.3),
-        lambda: gf.Solver.from_contacts(np.asfortranarray(POSITIONS), NORMALS.T.copy().T, TANGENTS[::-1][::-1], [0.3] * N),
+        lambda: gf.Solver.from_contacts(
+            np.asfortranarray(POSITIONS), NORMALS.T.copy().T, TANGENTS[::-1][::-1], [0.3] * N
+        ),
         lambda: gf.Solver.from_grasp_matrix(solver().grasp_matrix(), (0.3, 0.3, 0.3)),
         lambda: gf.Solver.from_grasp_matrix(np.ascontiguousarray(solver().grasp_matrix()), [0.3] * N),
         lambda: gf.Solver.from_grasp_matrix(strided(solver().grasp_matrix()), [0.3] * N),

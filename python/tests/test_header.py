@@ -15,7 +15,12 @@ from paper import ROOT
 HEADER = (ROOT / "include" / "graspforce.h").read_text()
 CODE = re.sub(r"/\*.*?\*/|//[^\n]*", "", HEADER, flags=re.S)  # without comments
 
-SCALARS = {"double": ctypes.c_double, "uint32_t": ctypes.c_uint32, "size_t": ctypes.c_size_t, "GfStatus": ctypes.c_uint32}
+SCALARS = {
+    "double": ctypes.c_double,
+    "uint32_t": ctypes.c_uint32,
+    "size_t": ctypes.c_size_t,
+    "GfStatus": ctypes.c_uint32,
+}
 
 
 def c_type(text):

@@ -254,7 +254,11 @@ def check(case, solver):
 def document(contact_extra=None, limits=None):
     contact = {"position": [0, 0, 0], "normal": [0, 0, 1], "friction": 0.5}
     contact.update(contact_extra or {})
-    grasp = {"name": "g", "contacts": [contact], "cases": [{"name": "c", "wrench": [0] * 6, "expect": {"status": "optimal"}}]}
+    grasp = {
+        "name": "g",
+        "contacts": [contact],
+        "cases": [{"name": "c", "wrench": [0] * 6, "expect": {"status": "optimal"}}],
+    }
     if limits is not None:
         grasp["normal_force_limits"] = limits
     return {"format": "graspforce-grasps", "version": 1, "grasps": [grasp]}
