@@ -158,12 +158,13 @@ def _float(value: Any, name: str) -> float:
 def _array(value: ArrayLike, shape: Tuple[int, ...], name: str, finite: bool = True, order: str = "C") -> np.ndarray:
     """`value` as a contiguous float64 array of exactly `shape` (in `order`), or TypeError /
     ValueError naming `name`. With `finite`, NaN and infinities are refused; otherwise NaN is."""
-    raw = np.asarray(value)
+    raw = _asarray(value, name)
     if raw.dtype.kind not in "iuf":
         raise TypeError(f"{name}: expected real numbers (float64 or integers), got dtype {raw.dtype}")
     if raw.shape != shape:
         raise ValueError(f"{name}: expected shape {shape}, got {raw.shape}")
-    array = np.require(raw.astype(np.float64, copy=False), requirements=[order])
+    # Always a copy: the solver keeps it for pickling, and the caller may change their array later.
+    array = np.array(raw, dtype=np.float64, order=order)
     if finite and not np.isfinite(array).all():
         raise ValueError(f"{name}: expected finite values, got {array[~np.isfinite(array)][0]}")
     if np.isnan(array).any():
@@ -171,11 +172,19 @@ def _array(value: ArrayLike, shape: Tuple[int, ...], name: str, finite: bool = T
     return array
 
 
+def _asarray(value: ArrayLike, name: str) -> np.ndarray:
+    try:
+        return np.asarray(value)
+    except (ValueError, TypeError) as error:  # ragged nested sequences
+        raise ValueError(f"{name}: not an array of numbers ({error})") from None
+
+
 def _per_contact(value: ArrayLike, n: int, name: str, finite: bool = True) -> np.ndarray:
     """One value for every contact (a scalar is repeated), as `_array` checks it."""
-    if np.ndim(value) == 0:
-        value = np.full(n, value) if np.asarray(value).dtype.kind in "iuf" else np.asarray(value)
-    return _array(value, (n,), name, finite)
+    raw = _asarray(value, name)
+    if raw.ndim == 0 and raw.dtype.kind in "iuf":
+        raw = np.full(n, raw)
+    return _array(raw, (n,), name, finite)
 
 
 def _doubles(array: np.ndarray) -> Any:
@@ -191,7 +200,7 @@ def _contacts(
 ) -> Tuple[Any, Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]]:
     """The C array of contacts and the checked inputs it was built from (kept for pickling)."""
     if n is None:
-        shape = np.shape(positions)
+        shape = _asarray(positions, "positions").shape
         if len(shape) != 2 or not 1 <= shape[0] <= _capi.MAX_CONTACTS:
             raise ValueError(f"positions: expected shape (n, 3) with 1 <= n <= {_capi.MAX_CONTACTS}, got {shape}")
         n = shape[0]
@@ -210,7 +219,7 @@ def _grasp_matrix(
 ) -> Tuple[np.ndarray, np.ndarray]:
     """The `6 x 3n` grasp matrix column-major (as C reads it) and the n friction coefficients."""
     if n is None:
-        shape = np.shape(friction)
+        shape = _asarray(friction, "friction").shape
         if len(shape) != 1 or not 1 <= shape[0] <= _capi.MAX_CONTACTS:
             raise ValueError(f"friction: expected shape (n,) with 1 <= n <= {_capi.MAX_CONTACTS}, got {shape}")
         n = shape[0]

@@ -72,6 +72,17 @@ def test_a_pickled_solver_solves_as_the_original():
         np.testing.assert_array_equal(copy.forces(), original.forces())
 
 
+def test_a_solver_keeps_copies_of_its_inputs():
+    positions, wrench = POSITIONS.copy(), np.array(EX2)
+    s = gf.Solver.from_contacts(positions, NORMALS, TANGENTS, 0.3)
+    s.set_wrench(wrench)
+    expected = s.solve()
+    positions[:] = 0.0
+    wrench[:] = 0.0
+    copy = pickle.loads(pickle.dumps(s))
+    assert copy.solve() == expected
+
+
 def test_pickled_solvers_solve_in_worker_processes():
     solvers = configured()
     here = [solve_copy(s) for s in solvers]
