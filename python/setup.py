@@ -13,6 +13,7 @@ import subprocess
 from pathlib import Path
 
 from setuptools import setup
+from setuptools.command.bdist_wheel import bdist_wheel
 from setuptools.command.build_py import build_py
 from setuptools.dist import Distribution
 
@@ -42,10 +43,22 @@ class BuildWithLibrary(build_py):
 
 
 class NativeDistribution(Distribution):
-    """The wheel holds a shared library: tag it for this platform, not as pure Python."""
+    """The wheel holds a shared library: it is not pure Python."""
 
     def has_ext_modules(self):
         return True
 
 
-setup(version=crate_version(), cmdclass={"build_py": BuildWithLibrary}, distclass=NativeDistribution)
+class PlatformWheel(bdist_wheel):
+    """Tagged for this platform and any Python 3: the library is loaded by ctypes, not built
+    against the interpreter's ABI."""
+
+    def get_tag(self):
+        return ("py3", "none", super().get_tag()[2])
+
+
+setup(
+    version=crate_version(),
+    cmdclass={"build_py": BuildWithLibrary, "bdist_wheel": PlatformWheel},
+    distclass=NativeDistribution,
+)
