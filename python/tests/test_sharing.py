@@ -26,7 +26,7 @@ def test_two_threads_hammering_one_solver_stay_correct():
     grasp = shared.grasp_matrix()
     failures = []
 
-    def work(k):
+    def steps(k):
         for _ in range(300):
             with shared.locked():  # the sequence is one unit; each call also locks on its own
                 shared.set_wrench(WRENCHES[k])
@@ -40,6 +40,12 @@ def test_two_threads_hammering_one_solver_stay_correct():
             if not np.array_equal(shared.grasp_matrix(), grasp):
                 failures.append((k, "grasp matrix"))
             shared.report()
+
+    def work(k):
+        try:
+            steps(k)
+        except Exception as error:  # an exception in a thread would not fail the test by itself
+            failures.append((k, error))
 
     threads = [threading.Thread(target=work, args=(k,)) for k in (0, 1)]
     for t in threads:
