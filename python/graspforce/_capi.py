@@ -41,6 +41,8 @@ class Method(enum.IntEnum):
 
     EXACT = 0
     DUAL_GRADIENT = 1
+    ADAPTIVE_GRADIENT = 2
+    ACTIVE_SET = 3
 
 
 # The header's prefix of each enumeration's constants (GF_OK, GF_FRICTION_MODEL_EXACT_CONE, ...).

@@ -61,7 +61,7 @@ def test_invalid_geometry_and_options_raise_with_status_and_message():
         gf.Solver.from_contacts(POSITIONS, normals, TANGENTS, 0.3)
     assert caught.value.status == gf.Status.INVALID_ARGUMENT
     assert "contact 1" in str(caught.value)
-    for field, value in (("friction_model", 7), ("method", 2), ("pyramid_faces", 2)):
+    for field, value in (("friction_model", 7), ("method", 4), ("pyramid_faces", 2)):
         with pytest.raises(gf.GraspforceError) as caught:
             solver(gf.options(**{field: value}))
         assert caught.value.status == gf.Status.INVALID_ARGUMENT, field

@@ -3,6 +3,7 @@ that is not real numbers, NaN (or an infinity where the C API needs a finite val
 ValueError or TypeError naming the argument, C is not called, and the handle keeps its solution.
 Non-contiguous and non-float64 arrays that hold the right values give the same results."""
 
+import gc
 import math
 
 import numpy as np
@@ -91,9 +92,16 @@ BAD_CALLS = [
 def test_bad_arguments_raise_before_any_c_call(spied, name, error, call):
     s, spy = spied
     before = s.forces()
+    # Solvers of earlier tests that the cycle collector frees would call gf_solver_destroy in the
+    # middle of the call: collect them first and keep the collector off while the spy listens.
+    gc.collect()
+    gc.disable()
     spy.calls.clear()
-    with pytest.raises(error) as caught:
-        call(s)
+    try:
+        with pytest.raises(error) as caught:
+            call(s)
+    finally:
+        gc.enable()
     assert str(caught.value).startswith(name + ": "), str(caught.value)
     assert spy.calls == [], "no C function was called"
     np.testing.assert_array_equal(s.forces(), before, "the handle keeps its solution")
