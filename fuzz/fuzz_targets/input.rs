@@ -56,7 +56,12 @@ impl Bytes<'_> {
             1 => FrictionModel::InnerPyramid,
             _ => FrictionModel::ExactCone,
         };
-        let method = if self.byte() % 4 == 0 { Method::DualGradient } else { Method::Exact };
+        let method = match self.byte() % 8 {
+            0 => Method::DualGradient,
+            1 => Method::AdaptiveGradient,
+            2 => Method::ActiveSet,
+            _ => Method::Exact,
+        };
         let limits = self.byte();
         Settings {
             friction_model,
@@ -133,8 +138,9 @@ pub fn check(solver: &Solver, w: &[f64; 6], mu: &[f64], report: &graspforce::Sol
     assert!(residual <= 1.01e-9 * scale, "equilibrium {residual:e} vs {scale:e}: {report:?}");
     let violation = model_violation(s, mu, s.min_normal_force, s.max_normal_force, f);
     let allowed = match s.method {
-        Method::Exact => 1.01e-9 * norm(f),
+        Method::Exact | Method::ActiveSet => 1.01e-9 * norm(f),
         Method::DualGradient => 1.01 * s.tolerance / solver.dual_gradient_step().0,
+        Method::AdaptiveGradient => 1.01 * s.tolerance,
         other => panic!("no acceptance tolerance known for {other:?}"),
     };
     // Below f64::MIN_POSITIVE this recomputation itself runs in subnormal arithmetic, whose
@@ -160,7 +166,7 @@ pub fn check_against_cold(warm: &Solver, warm_report: &graspforce::SolveReport, 
             && r.kkt_residual <= 1e-9 * r.force_norm
             && r.equilibrium_residual <= 1e-12 * (norm(w) + g_norm * r.force_norm)
     };
-    if warm.settings().method != Method::Exact || !tight(warm_report) {
+    if !matches!(warm.settings().method, Method::Exact | Method::ActiveSet) || !tight(warm_report) {
         return;
     }
     cold.reset_warm_start();
