@@ -1,4 +1,4 @@
-# The demo (the report's examples through the C API, linked shared and static) and the
+# The demo (the paper's examples through the C API, linked shared and static) and the
 # controller-loop example (C++ wrapper). Each runs as a test: they exit 1 on a mismatch.
 add_executable(paper_examples paper_examples.c)
 target_link_libraries(paper_examples PRIVATE graspforce::graspforce m)

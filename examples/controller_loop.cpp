@@ -2,12 +2,12 @@
 // sets the wrench, solves (warm-started from the previous tick) and reads the forces into a
 // preallocated buffer. None of the three allocates, and with valid arguments none throws.
 //
-// The motion is the report's Example 3: the object turns once about z in 100 samples, so the
+// The motion is the paper's Example 3: the object turns once about z in 100 samples, so the
 // weight's direction in the object frame is (cos a, sin a, 0). Prints per tick the iterations,
 // ||f|| and the solve time, then the worst tick against a 1 kHz budget.
 //
 //   controller_loop            exact dual active-set method (default)
-//   controller_loop --report   the report's dual gradient (alpha = 0.7, eps = 1e-4)
+//   controller_loop --report   the paper's dual gradient (alpha = 0.7, eps = 1e-4)
 #include "graspforce.hpp"
 
 #include <algorithm>
@@ -62,7 +62,7 @@ int main(int argc, char** argv) {
   int failures = 0;
 
   std::printf("%s, %d ticks\n tick  iterations      ||f||   solve [us]\n",
-              report_method ? "dual gradient (the report's)" : "exact dual active set", kTicks);
+              report_method ? "dual gradient (the paper's)" : "exact dual active set", kTicks);
   for (int tick = 0; tick < kTicks; ++tick) {
     const double a = 2.0 * pi * tick / kTicks;
     const auto start = std::chrono::steady_clock::now();

@@ -1,10 +1,10 @@
 /*
- * The report's three examples ("Grasping force optimization using dual methods", section 4)
- * through the C API, the report's printed numbers beside ours for both methods:
- *   - the report's dual gradient (method 1, alpha = 0.7, eps = 1e-4), which reproduces them;
+ * The paper's three examples ("Grasping force optimization using dual methods", section 4)
+ * through the C API, the paper's printed numbers beside ours for both methods:
+ *   - the paper's dual gradient (method 1, alpha = 0.7, eps = 1e-4), which reproduces them;
  *   - the exact dual active-set method (method 0, the default), the true optimum of the same
- *     pyramid problem (slightly above the report's norms: the report stops early).
- * The grasp is built from the report's grasp matrix, so contact 3 keeps the report's left-handed
+ *     pyramid problem (slightly above the paper's norms: the paper stops early).
+ * The grasp is built from the paper's grasp matrix, so contact 3 keeps the paper's left-handed
  * frame and the forces compare component by component.
  *
  * Exits 1 if any number strays from the report (or the exact optimum) beyond the documented
@@ -19,7 +19,7 @@
 #define NUM_FORCES (3 * NUM_CONTACTS)
 #define STEPS 100 /* samples of Example 3's rotation */
 
-/* The report's dual gradient agrees with its printed forces to this (docs/design.md section 2). */
+/* The paper's dual gradient agrees with its printed forces to this (docs/design.md section 2). */
 #define PRINTED_AGREEMENT 1.5e-3
 /* The exact optima of docs/design.md section 2 are given to 10 decimals. */
 #define OPTIMUM_AGREEMENT 1e-9
@@ -82,7 +82,7 @@ static double max_abs_diff(const double *a, const double *b, int len) {
   return worst;
 }
 
-/* The report's grasp matrix, exact entries (docs/design.md section 2), column-major 6 x 9. */
+/* The paper's grasp matrix, exact entries (docs/design.md section 2), column-major 6 x 9. */
 static void report_grasp_matrix(double g[6 * NUM_FORCES]) {
   const double s = sqrt(3.0);
   const double rows[6][NUM_FORCES] = {
@@ -100,7 +100,7 @@ static void report_grasp_matrix(double g[6 * NUM_FORCES]) {
   }
 }
 
-/* A solver of the report's grasp: method 1 with the report's alpha and eps, or method 0. */
+/* A solver of the paper's grasp: method 1 with the paper's alpha and eps, or method 0. */
 static GfSolver *create_solver(uint32_t method) {
   double g[6 * NUM_FORCES];
   const double friction[NUM_CONTACTS] = {0.3, 0.3, 0.3};
@@ -153,7 +153,7 @@ static void print_figures(const struct run *gradient, const struct run *exact) {
   printf(ROW "%10s %16.2e %16.2e\n", "KKT residual", "", g->kkt_residual, e->kkt_residual);
 }
 
-/* What the exact solver says of the report's printed forces. */
+/* What the exact solver says of the paper's printed forces. */
 static void judge_printed(GfSolver *exact, const struct example *ex, double optimum) {
   GfEvaluation e;
   if (gf_solver_evaluate(exact, ex->printed_forces, NUM_FORCES, &e) != GF_OK) {
@@ -161,9 +161,9 @@ static void judge_printed(GfSolver *exact, const struct example *ex, double opti
     ++mismatches;
     return;
   }
-  printf("  the report's printed forces: ||f|| = %.6f, %.1e below the optimum, outside the pyramid by %.1e\n",
+  printf("  the paper's printed forces: ||f|| = %.6f, %.1e below the optimum, outside the pyramid by %.1e\n",
          e.force_norm, optimum - e.force_norm, e.model_violation);
-  expect(e.model_violation > 0.0, "the printed forces leave the pyramid (the report stops early)",
+  expect(e.model_violation > 0.0, "the printed forces leave the pyramid (the paper stops early)",
          e.model_violation, 0.0);
 }
 
@@ -183,7 +183,7 @@ static void run_example(const struct example *ex, GfSolver *gradient_solver, GfS
   judge_printed(exact_solver, ex, exact.report.force_norm);
 
   expect(max_abs_diff(gradient.forces, ex->printed_forces, NUM_FORCES) <= PRINTED_AGREEMENT,
-         "dual gradient forces vs the report's", max_abs_diff(gradient.forces, ex->printed_forces, NUM_FORCES), 0.0);
+         "dual gradient forces vs the paper's", max_abs_diff(gradient.forces, ex->printed_forces, NUM_FORCES), 0.0);
   expect(fabs(gradient.report.force_norm - ex->printed_norm) <= PRINTED_AGREEMENT, "dual gradient ||f||",
          gradient.report.force_norm, ex->printed_norm);
   expect(fabs(exact.report.force_norm - ex->optimum) <= OPTIMUM_AGREEMENT, "exact ||f||", exact.report.force_norm,
@@ -242,8 +242,8 @@ static void run_rotation(GfSolver *gradient_solver, GfSolver *exact_solver) {
 }
 
 int main(void) {
-  printf("graspforce %s: the report's examples (mu = 0.3, m = 12, outer pyramid)\n", gf_version());
-  printf("dual gradient: the report's method, alpha = 0.7, eps = 1e-4; exact: dual active set\n");
+  printf("graspforce %s: the paper's examples (mu = 0.3, m = 12, outer pyramid)\n", gf_version());
+  printf("dual gradient: the paper's method, alpha = 0.7, eps = 1e-4; exact: dual active set\n");
   for (int k = 0; k < 2; ++k) {
     /* Fresh solvers per example: the report starts each one from lambda = 0. */
     GfSolver *gradient = create_solver(GF_METHOD_DUAL_GRADIENT);

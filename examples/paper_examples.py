@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The report's Examples 1 and 2 through the Python package (pip install ./python): the report's
+"""The paper's Examples 1 and 2 through the Python package (pip install ./python): the paper's
 printed numbers beside both methods. Exits 1 on a mismatch.
 
     python3 examples/paper_examples.py
@@ -13,8 +13,8 @@ import numpy as np
 import graspforce as gf
 
 S3 = math.sqrt(3.0)
-# The report's grasp matrix (exact entries, docs/design.md section 2), row by row; contact 3's frame is
-# the report's left-handed one, so the forces compare component by component.
+# The paper's grasp matrix (exact entries, docs/design.md section 2), row by row; contact 3's frame is
+# the paper's left-handed one, so the forces compare component by component.
 ROWS = [
     [-S3 / 2, 0.5, 0, 1, 0, 0, -S3 / 2, 0.5, 0],
     [-0.5, -S3 / 2, 0, 0, 1, 0, 0.5, S3 / 2, 0],

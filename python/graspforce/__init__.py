@@ -411,7 +411,7 @@ class Solver:
         return dataclasses.replace(figures, status=_status(figures.status))
 
     def reset_warm_start(self) -> None:
-        """Forgets the warm start: the next solve starts cold, as the report's method does."""
+        """Forgets the warm start: the next solve starts cold, as the paper's method does."""
         with self._lock:
             self._check(_capi.lib.gf_solver_reset_warm_start(self._handle))
 
