@@ -531,12 +531,14 @@ fn lose_curvature(piece: &Piece, lim: &FrictionSet, g: &[[f64; 6]; 3], m: &mut [
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::geometry::reduction::tests::report_g;
     use crate::settings::{FrictionModel, Settings};
 
-    fn report_problem(min: f64, max: f64) -> Problem {
+    /// The paper's grasp on the exact cone with normal-force limits `[min, max]` and wrench `w`,
+    /// its `f_p` computed.
+    pub(crate) fn paper_cone(w: &[f64; 6], min: f64, max: f64) -> Problem {
         let settings = Settings {
             friction_model: FrictionModel::ExactCone,
             ..Settings::default()
@@ -544,9 +546,13 @@ mod tests {
         let mut p = Problem::new(3, &settings);
         p.set_grasp_matrix(&report_g(), &[0.3; 3]).unwrap();
         p.set_normal_limits(&[min; 3], &[max; 3]).unwrap();
-        p.set_wrench(&[0.1, 0.2, -1.0, 0.05, -0.02, 0.03]).unwrap();
+        p.set_wrench(w).unwrap();
         p.update_particular();
         p
+    }
+
+    fn report_problem(min: f64, max: f64) -> Problem {
+        paper_cone(&[0.1, 0.2, -1.0, 0.05, -0.02, 0.03], min, max)
     }
 
     #[test]

@@ -119,10 +119,15 @@ impl DualGradient {
 
     /// The step the method uses: the given one, or `AUTO_STEP / ||R||_2^2`.
     pub(crate) fn step(&self, settings: &Settings) -> f64 {
+        self.given_or(settings, AUTO_STEP)
+    }
+
+    /// The given step, or `factor / ||R||_2^2` (1 where `R` vanishes).
+    fn given_or(&self, settings: &Settings, factor: f64) -> f64 {
         if settings.step_size > 0.0 {
             settings.step_size
         } else if self.norm_r2 > 0.0 {
-            AUTO_STEP / self.norm_r2
+            factor / self.norm_r2
         } else {
             1.0
         }
@@ -202,15 +207,9 @@ impl DualGradient {
         self.finish(p, f, status, iterations)
     }
 
-    /// The step of the adaptive method: the given one, or `ADAPTIVE_STEP / ||R||_2^2`.
-    pub(crate) fn adaptive_step(&self, settings: &Settings) -> f64 {
-        if settings.step_size > 0.0 {
-            settings.step_size
-        } else if self.norm_r2 > 0.0 {
-            ADAPTIVE_STEP / self.norm_r2
-        } else {
-            1.0
-        }
+    /// The first step of the adaptive method: the given one, or `ADAPTIVE_STEP / ||R||_2^2`.
+    fn adaptive_step(&self, settings: &Settings) -> f64 {
+        self.given_or(settings, ADAPTIVE_STEP)
     }
 
     /// Solves by the adaptive method from the warm start, stopped on the violation and the gap
@@ -361,8 +360,8 @@ fn rows(per_contact: usize, p: &Problem, i: usize) -> impl Iterator<Item = (usiz
         .chain(set.has_max().then_some((base + m + 1, Kind::MaxNormal)))
 }
 
-/// `f = f_p + N h` with `h = -1/2 N^T A^T lambda`, in the scratch buffers `(g, h)`.
-fn primal(p: &Problem, per_contact: usize, lambda: &[f64], (g, h): (&mut [f64], &mut [f64]), f: &mut [f64]) {
+/// `h = -1/2 N^T A^T lambda` into `h` (`g`: scratch of the force space).
+fn reduced(p: &Problem, per_contact: usize, lambda: &[f64], g: &mut [f64], h: &mut [f64]) {
     g.fill(0.0);
     for i in 0..p.num_contacts() {
         for (j, kind) in rows(per_contact, p, i) {
@@ -373,6 +372,11 @@ fn primal(p: &Problem, per_contact: usize, lambda: &[f64], (g, h): (&mut [f64], 
         }
     }
     p.project(g, h);
+}
+
+/// `f = f_p + N h` with `h = -1/2 N^T A^T lambda`, in the scratch buffers `(g, h)`.
+fn primal(p: &Problem, per_contact: usize, lambda: &[f64], (g, h): (&mut [f64], &mut [f64]), f: &mut [f64]) {
+    reduced(p, per_contact, lambda, g, h);
     p.force_from_h(h, f);
 }
 
@@ -401,16 +405,7 @@ impl Recent {
 /// The forces' change `df = N h(d)`, `h(d) = -1/2 N^T A^T d`, of a change `d` of the
 /// multipliers, in the scratch buffers `(g, h)`.
 fn direction_forces(p: &Problem, per_contact: usize, d: &[f64], (g, h): (&mut [f64], &mut [f64]), df: &mut [f64]) {
-    g.fill(0.0);
-    for i in 0..p.num_contacts() {
-        for (j, kind) in rows(per_contact, p, i) {
-            if d[j] != 0.0 {
-                let (a, _) = p.row(i, kind);
-                axpy(-0.5 * d[j], &a, &mut g[p.layout().range(i)]);
-            }
-        }
-    }
-    p.project(g, h);
+    reduced(p, per_contact, d, g, h);
     df.fill(0.0);
     for (k, &hk) in h.iter().take(p.null_dim()).enumerate() {
         axpy(hk, crate::linalg::column(p.null_basis(), df.len(), k), df);

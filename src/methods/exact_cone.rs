@@ -116,22 +116,8 @@ impl ExactCone {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::reduction::tests::report_g;
+    use crate::methods::cone_dual::tests::paper_cone;
     use crate::report::Status;
-    use crate::settings::{FrictionModel, Settings};
-
-    fn paper_cone(wrench: &[f64; 6], min: f64, max: f64) -> Problem {
-        let settings = Settings {
-            friction_model: FrictionModel::ExactCone,
-            ..Settings::default()
-        };
-        let mut p = Problem::new(3, &settings);
-        p.set_grasp_matrix(&report_g(), &[0.3; 3]).unwrap();
-        p.set_normal_limits(&[min; 3], &[max; 3]).unwrap();
-        p.set_wrench(wrench).unwrap();
-        p.update_particular();
-        p
-    }
 
     fn distance(a: &[f64], b: &[f64]) -> f64 {
         a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt()
