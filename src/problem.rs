@@ -330,6 +330,11 @@ impl Problem {
     /// `f = f_p + N h`.
     pub(crate) fn force_from_h(&self, h: &[f64], f: &mut [f64]) {
         f.copy_from_slice(self.fp());
+        self.add_null_combination(h, f);
+    }
+
+    /// `f += N h`.
+    pub(crate) fn add_null_combination(&self, h: &[f64], f: &mut [f64]) {
         for (k, &hk) in h.iter().take(self.null_dim()).enumerate() {
             axpy(hk, column(self.null_basis(), f.len(), k), f);
         }

@@ -407,7 +407,5 @@ impl Recent {
 fn direction_forces(p: &Problem, per_contact: usize, d: &[f64], (g, h): (&mut [f64], &mut [f64]), df: &mut [f64]) {
     reduced(p, per_contact, d, g, h);
     df.fill(0.0);
-    for (k, &hk) in h.iter().take(p.null_dim()).enumerate() {
-        axpy(hk, crate::linalg::column(p.null_basis(), df.len(), k), df);
-    }
+    p.add_null_combination(h, df);
 }
