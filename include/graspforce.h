@@ -190,6 +190,37 @@ typedef uint32_t GfMethod;
 #endif // __cplusplus
 
 /**
+ * Contact model integers of `GfContactModel::kind` (read as `uint32_t` and range-checked; new
+ * models may be added).
+ */
+enum GfContactKind
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * Point contact with friction: 3 components `[fn, ft1, ft2]`.
+     */
+    GF_CONTACT_HARD = 0,
+    /**
+     * Soft finger: 4 components `[fn, ft1, ft2, tau]`, `tau` the moment about the inward normal
+     * (needs `torsion`).
+     */
+    GF_CONTACT_SOFT = 1,
+    /**
+     * Normal force only: 1 component `[fn]`, `fn >= 0`.
+     */
+    GF_CONTACT_FRICTIONLESS = 2,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum GfContactKind GfContactKind;
+#else
+typedef uint32_t GfContactKind;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
  * An opaque solver handle. Created by `gf_solver_create*`, released by `gf_solver_destroy`.
  *
  * Thread safety: a handle may move between threads but must be used by one thread at a time
@@ -268,6 +299,22 @@ typedef struct GfContact {
      */
     double friction;
 } GfContact;
+
+/**
+ * The force model of one contact (`gf_solver_create_with_models`).
+ */
+typedef struct GfContactModel {
+    /**
+     * `GF_CONTACT_*`: 0 hard, 1 soft finger, 2 frictionless.
+     */
+    uint32_t kind;
+    /**
+     * Soft fingers only (ignored otherwise): `gamma`, a length, finite and `> 0`: the largest
+     * `|tau|` per unit normal force when there is no tangential force. With the exact cone the
+     * set is `(ft1^2 + ft2^2) / mu^2 + tau^2 / gamma^2 <= fn^2`.
+     */
+    double torsion;
+} GfContactModel;
 
 /**
  * Figures of one solve.
@@ -362,6 +409,27 @@ GfStatus gf_solver_create(const struct GfContact *contacts,
                           struct GfSolver **out_solver);
 
 /**
+ * Creates a solver for `num_contacts` (1..256) contacts given by their geometry and one model
+ * each (`models[i]` for `contacts[i]`): hard, soft finger or frictionless. The forces then have
+ * `gf_solver_num_forces` components, each contact's in its model's order, contacts in order.
+ * An unknown kind, or a soft contact whose torsion is not finite and positive, is
+ * `GF_INVALID_ARGUMENT` naming the contact; a frictionless contact's `friction` is not read.
+ * This version solves soft and frictionless contacts with the pyramid models (with
+ * `GF_FRICTION_MODEL_EXACT_CONE`: `GF_INVALID_ARGUMENT`). Ownership and failure as for
+ * `gf_solver_create`.
+ *
+ * # Safety
+ * `contacts` and `models` are each NULL or point to `num_contacts` readable values (read only
+ * when `num_contacts` is in range); `options` is NULL or points to a readable `GfOptions`;
+ * `out_solver` is NULL or writable.
+ */
+GfStatus gf_solver_create_with_models(const struct GfContact *contacts,
+                                      const struct GfContactModel *models,
+                                      size_t num_contacts,
+                                      const struct GfOptions *options,
+                                      struct GfSolver **out_solver);
+
+/**
  * Creates a solver from a raw grasp matrix: `grasp_matrix` holds `6 x 3 num_contacts` values,
  * column-major (column `3i + k` is contact `i`'s component `k` = normal, t1, t2), `friction`
  * holds `num_contacts` coefficients. Ownership and failure as for `gf_solver_create`.
@@ -378,6 +446,27 @@ GfStatus gf_solver_create_from_grasp_matrix(const double *grasp_matrix,
                                             struct GfSolver **out_solver);
 
 /**
+ * Creates a solver from a raw grasp matrix and one model per contact: `grasp_matrix` holds
+ * `6 x num_forces` values, column-major, `num_forces` the sum of the models' components
+ * (hard 3, soft 4, frictionless 1), each contact's columns in its model's order (a soft
+ * contact's fourth column is its torsion's, `[0; n]` for its normal `n`); `friction` holds
+ * `num_contacts` coefficients (a frictionless contact's is not checked). Rules as for
+ * `gf_solver_create_with_models`.
+ *
+ * # Safety
+ * `models` and `friction` are each NULL or point to `num_contacts` readable values,
+ * `grasp_matrix` NULL or to `6 x num_forces` readable doubles (read only when `num_contacts` is
+ * in range and every model is valid); `options` is NULL or points to a readable `GfOptions`;
+ * `out_solver` is NULL or writable.
+ */
+GfStatus gf_solver_create_from_grasp_matrix_with_models(const double *grasp_matrix,
+                                                        const double *friction,
+                                                        const struct GfContactModel *models,
+                                                        size_t num_contacts,
+                                                        const struct GfOptions *options,
+                                                        struct GfSolver **out_solver);
+
+/**
  * Replaces the contact geometry; `num_contacts` must equal the solver's. Allocates nothing.
  * Keeps the warm start (active-set labels, multipliers); drops the held solution. On failure
  * the solver is unchanged.
@@ -391,11 +480,12 @@ GfStatus gf_solver_set_contacts(struct GfSolver *solver,
                                 size_t num_contacts);
 
 /**
- * Replaces the grasp matrix (`6 x 3 num_contacts`, column-major) and the friction coefficients;
- * `num_contacts` must equal the solver's. Same rules as `gf_solver_set_contacts`.
+ * Replaces the grasp matrix (`6 x num_forces`, column-major: `6 x 3 num_contacts` for hard
+ * contacts) and the friction coefficients; `num_contacts` must equal the solver's. Each contact
+ * keeps its model. Same rules as `gf_solver_set_contacts`.
  *
  * # Safety
- * `solver` is NULL or a live handle; `grasp_matrix` is NULL or points to `18 num_contacts`
+ * `solver` is NULL or a live handle; `grasp_matrix` is NULL or points to `6 x num_forces`
  * readable doubles, `friction` NULL or to `num_contacts` (both read only when `num_contacts`
  * equals the solver's).
  */
@@ -504,6 +594,16 @@ GfStatus gf_solver_evaluate(const struct GfSolver *solver,
  * `solver` is NULL or a live handle; `out_num_contacts` is NULL or writable.
  */
 GfStatus gf_solver_num_contacts(const struct GfSolver *solver, size_t *out_num_contacts);
+
+/**
+ * Writes the length of the solver's force vector to `out_num_forces`: the sum of its contacts'
+ * components (3 per hard contact, 4 per soft finger, 1 per frictionless contact), the length of
+ * `gf_solver_forces` and `gf_solver_evaluate` and the grasp matrix's column count.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `out_num_forces` is NULL or writable.
+ */
+GfStatus gf_solver_num_forces(const struct GfSolver *solver, size_t *out_num_forces);
 
 /**
  * The message of the last failed call on `solver`, or, for `solver == NULL`, of the calling

@@ -84,13 +84,30 @@ inline GfStatus outcome(GfStatus status, const GfSolver* solver) {
 /** A minimum-force grasp solver for a fixed number of contacts (see GfSolver). */
 class Solver {
  public:
-  /** Force components per contact: [fn, ft1, ft2]. */
+  /** Force components of a hard contact: [fn, ft1, ft2]. */
   static constexpr std::size_t kComponents = 3;
 
-  /** A solver for contacts given by their geometry; the wrench starts at zero. */
+  /** A solver for hard contacts given by their geometry; the wrench starts at zero. */
   Solver(const GfContact* contacts, std::size_t num_contacts, const GfOptions& options = gf_options_default())
       : num_contacts_(num_contacts) {
     detail::require_ok(gf_solver_create(contacts, num_contacts, &options, &handle_), nullptr);
+    num_forces_ = query_num_forces();
+  }
+
+  /** A solver for contacts with one model each (GF_CONTACT_HARD, _SOFT, _FRICTIONLESS). */
+  static Solver with_models(const GfContact* contacts, const GfContactModel* models, std::size_t num_contacts,
+                            const GfOptions& options = gf_options_default()) {
+    GfSolver* handle = nullptr;
+    detail::require_ok(gf_solver_create_with_models(contacts, models, num_contacts, &options, &handle), nullptr);
+    return Solver(handle, num_contacts);
+  }
+
+  static Solver with_models(const std::vector<GfContact>& contacts, const std::vector<GfContactModel>& models,
+                            const GfOptions& options = gf_options_default()) {
+    if (models.size() != contacts.size()) {
+      throw Error(GF_INVALID_ARGUMENT, "invalid argument: one contact model per contact");
+    }
+    return with_models(contacts.data(), models.data(), contacts.size(), options);
   }
 
   explicit Solver(const std::vector<GfContact>& contacts, const GfOptions& options = gf_options_default())
@@ -105,16 +122,31 @@ class Solver {
     return Solver(handle, num_contacts);
   }
 
+  /** A solver for a raw 6 x num_forces grasp matrix (each contact's columns in its model's
+   *  order), n friction coefficients and n models. */
+  static Solver from_grasp_matrix_with_models(const double* grasp_matrix, const double* friction,
+                                              const GfContactModel* models, std::size_t num_contacts,
+                                              const GfOptions& options = gf_options_default()) {
+    GfSolver* handle = nullptr;
+    detail::require_ok(gf_solver_create_from_grasp_matrix_with_models(grasp_matrix, friction, models, num_contacts,
+                                                                      &options, &handle),
+                       nullptr);
+    return Solver(handle, num_contacts);
+  }
+
   ~Solver() { gf_solver_destroy(handle_); }
 
   Solver(Solver&& other) noexcept
-      : handle_(std::exchange(other.handle_, nullptr)), num_contacts_(std::exchange(other.num_contacts_, 0)) {}
+      : handle_(std::exchange(other.handle_, nullptr)),
+        num_contacts_(std::exchange(other.num_contacts_, 0)),
+        num_forces_(std::exchange(other.num_forces_, 0)) {}
 
   Solver& operator=(Solver&& other) noexcept {
     if (this != &other) {
       gf_solver_destroy(handle_);
       handle_ = std::exchange(other.handle_, nullptr);
       num_contacts_ = std::exchange(other.num_contacts_, 0);
+      num_forces_ = std::exchange(other.num_forces_, 0);
     }
     return *this;
   }
@@ -123,8 +155,9 @@ class Solver {
   Solver& operator=(const Solver&) = delete;
 
   std::size_t num_contacts() const noexcept { return num_contacts_; }
-  /** Length of the force vector: kComponents * num_contacts(). */
-  std::size_t num_forces() const noexcept { return kComponents * num_contacts_; }
+  /** Length of the force vector: the contacts' components summed (kComponents * num_contacts()
+   *  for hard contacts). */
+  std::size_t num_forces() const noexcept { return num_forces_; }
   /** Values of the grasp matrix: 6 * num_forces(). */
   std::size_t grasp_matrix_size() const noexcept { return 6 * num_forces(); }
 
@@ -182,10 +215,19 @@ class Solver {
   const GfSolver* handle() const noexcept { return handle_; }
 
  private:
-  Solver(GfSolver* handle, std::size_t num_contacts) noexcept : handle_(handle), num_contacts_(num_contacts) {}
+  Solver(GfSolver* handle, std::size_t num_contacts) : handle_(handle), num_contacts_(num_contacts) {
+    num_forces_ = query_num_forces();
+  }
+
+  std::size_t query_num_forces() const {
+    std::size_t n = 0;
+    detail::require_ok(gf_solver_num_forces(handle_, &n), handle_);
+    return n;
+  }
 
   GfSolver* handle_ = nullptr;
   std::size_t num_contacts_ = 0;
+  std::size_t num_forces_ = 0;
 };
 
 }  // namespace graspforce

@@ -63,6 +63,17 @@ impl fmt::Display for Error {
 
 impl std::error::Error for Error {}
 
+impl Error {
+    /// An argument error's message prefixed with what it concerns (`"contact 2"`); other errors
+    /// unchanged.
+    pub(crate) fn prefixed(self, what: &str) -> Error {
+        match self {
+            Error::InvalidArgument(m) => Error::InvalidArgument(format!("{what}: {m}")),
+            other => other,
+        }
+    }
+}
+
 /// Shorthand for argument errors built from a message.
 pub(crate) fn invalid<T>(msg: impl Into<String>) -> Result<T, Error> {
     Err(Error::InvalidArgument(msg.into()))

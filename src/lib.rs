@@ -39,7 +39,7 @@ mod solver;
 
 pub use domain::{MAX_CONTACTS, MAX_MAGNITUDE, MAX_PYRAMID_FACES};
 pub use error::Error;
-pub use geometry::contact::{Contact, Frame, contact_frame};
+pub use geometry::contact::{Contact, ContactModel, Frame, contact_frame};
 pub use geometry::layout::Layout;
 pub use geometry::reduction::RANK_TOLERANCE;
 pub use methods::EXACT_ACCEPTANCE;

@@ -2,9 +2,9 @@
 
 use crate::domain::check_magnitude;
 use crate::error::{Error, invalid};
-use crate::friction::{Friction, FrictionSet, Kind};
-use crate::geometry::contact::{Contact, Frame, check_friction, grasp_block, validate_contact};
-use crate::geometry::layout::{HARD, Layout};
+use crate::friction::{Friction, FrictionSet, Kind, Row, Shape};
+use crate::geometry::contact::{Contact, ContactModel, Frame, check_friction, grasp_block, validate_contact};
+use crate::geometry::layout::Layout;
 use crate::geometry::reduction::Reduction;
 use crate::linalg::{axpy, column, dot, max, norm};
 use crate::report::Evaluation;
@@ -35,16 +35,39 @@ pub(crate) struct Constraint {
     pub contact: usize,
     /// The contact's first component in the force vector ([`Layout::offset`]).
     pub offset: usize,
+    /// The contact's components.
+    pub width: usize,
     pub kind: Kind,
-    pub a: [f64; 3],
+    /// The row, zero beyond `width`.
+    pub a: Row,
     pub rhs: f64,
 }
 
 impl Constraint {
+    /// `a . v_i` for the contact's part `v_i` of a force-space vector `v`.
+    #[inline(always)]
+    pub(crate) fn dot(&self, v: &[f64]) -> f64 {
+        if self.width == 3 {
+            let vi = Layout::hard(v, self.offset);
+            return self.a[0] * vi[0] + self.a[1] * vi[1] + self.a[2] * vi[2];
+        }
+        let vi = &v[self.offset..self.offset + self.width];
+        self.a.iter().zip(vi).map(|(a, v)| a * v).sum()
+    }
+
+    /// `v_i += coef a` for the contact's part `v_i` of a force-space vector `v`.
+    #[inline(always)]
+    pub(crate) fn add_to(&self, coef: f64, v: &mut [f64]) {
+        axpy(
+            coef,
+            &self.a[..self.width],
+            &mut v[self.offset..self.offset + self.width],
+        );
+    }
+
     /// `a . f_i - rhs` (positive: violated) for the forces `f` of all contacts.
     pub(crate) fn value(&self, f: &[f64]) -> f64 {
-        let fi = Layout::hard(f, self.offset);
-        self.a[0] * fi[0] + self.a[1] * fi[1] + self.a[2] * fi[2] - self.rhs
+        self.dot(f) - self.rhs
     }
 }
 
@@ -65,7 +88,14 @@ pub(crate) struct Scan {
 #[derive(Clone, Debug)]
 pub(crate) struct Problem {
     layout: Layout,
+    models: Vec<ContactModel>,
+    /// `gamma / mu` of each soft contact (1 for the others): the torsion is `tau = k tau'`, and
+    /// its grasp-matrix column is `k` times the model's.
+    torsion_scale: Vec<f64>,
+    /// The grasp matrix in the solver's coordinates (soft contacts' torsion scaled to `tau'`),
+    /// and as the contact models define it (the same when no contact is soft).
     g: Vec<f64>,
+    g_model: Vec<f64>,
     g_norm: f64,
     sets: Vec<FrictionSet>,
     friction: Friction,
@@ -84,23 +114,33 @@ pub(crate) struct Problem {
 }
 
 impl Problem {
-    /// Buffers for `n` hard contacts; the grasp is loaded separately.
-    pub(crate) fn new(n: usize, settings: &Settings) -> Self {
-        let layout = Layout::uniform(n, HARD);
+    /// Buffers for contacts of these (validated) models; the grasp is loaded separately.
+    pub(crate) fn new(models: &[ContactModel], settings: &Settings) -> Self {
+        let layout = Layout::from_models(models);
         let cols = layout.num_forces();
         let friction = Friction::new(settings.friction_model, settings.pyramid_faces);
-        let mut lim = FrictionSet {
-            mu: 1.0,
-            inv_row_norm: 1.0,
-            fmin: settings.min_normal_force,
-            fmax: settings.max_normal_force,
-        };
-        friction.set_mu(&mut lim, 1.0);
+        let sets = models
+            .iter()
+            .map(|model| {
+                let mut lim = FrictionSet {
+                    mu: 1.0,
+                    inv_row_norm: 1.0,
+                    fmin: settings.min_normal_force,
+                    fmax: settings.max_normal_force,
+                    shape: shape(model),
+                };
+                friction.set_mu(&mut lim, 1.0);
+                lim
+            })
+            .collect();
         let mut p = Problem {
             layout,
+            models: models.to_vec(),
+            torsion_scale: vec![1.0; models.len()],
             g: vec![0.0; 6 * cols],
+            g_model: vec![0.0; 6 * cols],
             g_norm: 0.0,
-            sets: vec![lim; n],
+            sets,
             friction,
             red: Reduction::new(cols),
             w: [0.0; 6],
@@ -144,10 +184,14 @@ impl Problem {
         &self.layout
     }
 
-    /// Contact `i`'s local force in `f` (a hard contact's three components).
-    #[inline(always)]
-    pub(crate) fn local<'a>(&self, f: &'a [f64], i: usize) -> &'a [f64; 3] {
-        Layout::hard(f, self.layout.offset(i))
+    /// The contacts' models.
+    pub(crate) fn models(&self) -> &[ContactModel] {
+        &self.models
+    }
+
+    /// Whether every contact is hard (what the exact cone's methods take).
+    pub(crate) fn all_hard(&self) -> bool {
+        self.layout.all_hard()
     }
 
     /// The equilibrium columns of contact `i` among [`Problem::range_rows`]' columns.
@@ -166,13 +210,14 @@ impl Problem {
         &self.sets[i]
     }
 
-    /// Pyramid faces of the friction model (0 for the exact cone).
-    pub(crate) fn faces(&self) -> usize {
-        self.friction.faces()
+    /// Pyramid faces of contact `i` (0 for the exact cone and frictionless contacts).
+    pub(crate) fn contact_faces(&self, i: usize) -> usize {
+        self.friction.faces_of(self.sets[i].shape)
     }
 
-    /// `sum a a^T` over the rows of contact `i` (3 x 3): its block of `A^T A`.
-    pub(crate) fn row_gram(&self, i: usize) -> [[f64; 3]; 3] {
+    /// `sum a a^T` over the rows of contact `i` (4 x 4, zero beyond its components): its block
+    /// of `A^T A`.
+    pub(crate) fn row_gram(&self, i: usize) -> [[f64; 4]; 4] {
         self.friction.gram(&self.sets[i])
     }
 
@@ -194,18 +239,64 @@ impl Problem {
         self.check_count(n)?;
         for i in 0..n {
             let c = contact(i);
-            validate_contact(&c).map_err(|e| prefix(e, i))?;
+            validate_contact(&c, &self.models[i]).map_err(|e| prefix(e, i))?;
             check_magnitude(&c.position, "contact position").map_err(|e| prefix(e, i))?;
         }
         for i in 0..n {
             let c = contact(i);
-            let frame: Frame = validate_contact(&c)?;
+            let frame: Frame = validate_contact(&c, &self.models[i])?;
             let columns = self.layout.range(i);
-            grasp_block(&c.position, &frame, &mut self.g[6 * columns.start..6 * columns.end]);
-            self.friction.set_mu(&mut self.sets[i], c.friction);
+            grasp_block(
+                &c.position,
+                &frame,
+                &mut self.g_model[6 * columns.start..6 * columns.end],
+            );
+            self.set_friction(i, c.friction);
         }
+        self.scale_torsion();
         self.reduce();
         Ok(())
+    }
+
+    /// Contact `i`'s friction coefficient (any value for a frictionless contact, which has
+    /// none) and its torsion scale.
+    fn set_friction(&mut self, i: usize, mu: f64) {
+        let mu = if self.models[i].has_friction() { mu } else { 1.0 };
+        self.friction.set_mu(&mut self.sets[i], mu);
+        if let ContactModel::Soft { torsion } = self.models[i] {
+            self.torsion_scale[i] = torsion / mu;
+        }
+    }
+
+    /// The solver's grasp matrix from the model's: soft contacts' torsion columns times
+    /// `gamma / mu`.
+    fn scale_torsion(&mut self) {
+        self.g.copy_from_slice(&self.g_model);
+        for (i, &k) in self.torsion_scale.iter().enumerate() {
+            if self.layout.components(i) == 4 {
+                let col = self.layout.offset(i) + 3;
+                self.g[6 * col..6 * col + 6].iter_mut().for_each(|x| *x *= k);
+            }
+        }
+    }
+
+    /// Forces in the solver's coordinates to the models' (`tau = (gamma / mu) tau'`), in place.
+    pub(crate) fn solver_to_model_forces(&self, f: &mut [f64]) {
+        self.convert_torsion(f, |x, k| x * k);
+    }
+
+    /// Forces as the models define them to the solver's coordinates (`tau' = tau mu / gamma`).
+    pub(crate) fn model_to_solver_forces(&self, f: &mut [f64]) {
+        self.convert_torsion(f, |x, k| x / k);
+    }
+
+    fn convert_torsion(&self, f: &mut [f64], op: impl Fn(f64, f64) -> f64) {
+        for (i, &k) in self.torsion_scale.iter().enumerate() {
+            if self.layout.components(i) == 4 {
+                let c = self.layout.offset(i) + 3;
+                f[c] = op(f[c], k);
+            }
+        }
     }
 
     /// Loads a raw grasp matrix (6 x `num_forces`, column-major) with per-contact friction.
@@ -220,12 +311,15 @@ impl Problem {
         }
         check_magnitude(g, "grasp matrix")?;
         for (i, &mu) in friction.iter().enumerate() {
-            check_friction(mu).map_err(|e| prefix(e, i))?;
+            if self.models[i].has_friction() {
+                check_friction(mu).map_err(|e| prefix(e, i))?;
+            }
         }
-        self.g.copy_from_slice(g);
-        for (lim, &mu) in self.sets.iter_mut().zip(friction) {
-            self.friction.set_mu(lim, mu);
+        self.g_model.copy_from_slice(g);
+        for (i, &mu) in friction.iter().enumerate() {
+            self.set_friction(i, mu);
         }
+        self.scale_torsion();
         self.reduce();
         Ok(())
     }
@@ -279,8 +373,10 @@ impl Problem {
         &self.fp
     }
 
+    /// The grasp matrix as the contact models define it (a soft contact's torsion column is
+    /// `[0; n]`).
     pub(crate) fn grasp_matrix(&self) -> &[f64] {
-        &self.g
+        &self.g_model
     }
 
     pub(crate) fn rank(&self) -> usize {
@@ -364,9 +460,14 @@ impl Problem {
         };
         let mut squares = 0.0;
         for (i, (lim, &o)) in self.sets.iter().zip(self.layout.starts()).enumerate() {
-            let fi = Layout::hard(f, o);
-            squares += fi[0] * fi[0] + fi[1] * fi[1] + fi[2] * fi[2];
-            let e = self.friction.examine(lim, fi);
+            let e = if lim.shape == Shape::Hard {
+                let fi = Layout::hard(f, o);
+                squares += fi[0] * fi[0] + fi[1] * fi[1] + fi[2] * fi[2];
+                self.friction.examine(lim, fi)
+            } else {
+                squares += f[o..o + lim.shape.components()].iter().map(|x| x * x).sum::<f64>();
+                self.friction.examine_at(lim, f, o)
+            };
             if e.value > scan.worst.value {
                 scan.worst = Worst {
                     contact: i,
@@ -383,11 +484,17 @@ impl Problem {
 
     /// `a . f_i - rhs` for one constraint.
     pub(crate) fn value(&self, i: usize, kind: Kind, f: &[f64]) -> f64 {
-        self.friction.value(kind, &self.sets[i], self.local(f, i))
+        self.friction.value(kind, &self.sets[i], &f[self.layout.range(i)])
     }
 
-    pub(crate) fn row(&self, i: usize, kind: Kind) -> ([f64; 3], f64) {
+    /// Row (zero beyond the contact's components) and right-hand side of a constraint.
+    pub(crate) fn row(&self, i: usize, kind: Kind) -> (Row, f64) {
         self.friction.row(kind, &self.sets[i])
+    }
+
+    /// [`Problem::row`] of a hard contact.
+    pub(crate) fn hard_row(&self, i: usize, kind: Kind) -> ([f64; 3], f64) {
+        self.friction.hard_row(kind, &self.sets[i])
     }
 
     /// Constraint `kind` of contact `i` with its row.
@@ -396,6 +503,7 @@ impl Problem {
         Constraint {
             contact: i,
             offset: self.layout.offset(i),
+            width: self.layout.components(i),
             kind,
             a,
             rhs,
@@ -461,11 +569,17 @@ fn power_of_two_scale(size: f64) -> f64 {
     f64::from_bits(((k + 1023) as u64) << 52)
 }
 
-fn prefix(e: Error, i: usize) -> Error {
-    match e {
-        Error::InvalidArgument(m) => Error::InvalidArgument(format!("contact {i}: {m}")),
-        other => other,
+/// The friction set's shape of a contact model.
+fn shape(model: &ContactModel) -> Shape {
+    match model {
+        ContactModel::Soft { .. } => Shape::Soft,
+        ContactModel::Frictionless => Shape::Frictionless,
+        _ => Shape::Hard,
     }
+}
+
+fn prefix(e: Error, i: usize) -> Error {
+    e.prefixed(&format!("contact {i}"))
 }
 
 impl Problem {
@@ -473,7 +587,7 @@ impl Problem {
     pub(crate) fn exists(&self, i: usize, kind: Kind) -> bool {
         let lim = &self.sets[i];
         match kind {
-            Kind::Face(k) => (k as usize) < self.friction.faces(),
+            Kind::Face(k) => (k as usize) < self.contact_faces(i),
             Kind::ConePlane { .. } => self.friction.is_cone(),
             Kind::MinNormal => lim.has_min(),
             Kind::MaxNormal => lim.has_max(),
@@ -487,7 +601,7 @@ mod tests {
 
     #[test]
     fn infinite_forces_never_pass_the_acceptance_test() {
-        let p = Problem::new(1, &Settings::default());
+        let p = Problem::new(&[ContactModel::Hard], &Settings::default());
         let a = Evaluation {
             force_norm: f64::INFINITY,
             equilibrium_residual: f64::INFINITY,

@@ -3,13 +3,13 @@
 
 use crate::domain::check_contact_count;
 use crate::error::{Error, invalid};
-use crate::geometry::contact::Contact;
+use crate::geometry::contact::{Contact, ContactModel};
 use crate::geometry::layout::{HARD, Layout};
 use crate::methods::Methods;
 use crate::methods::dual_gradient::DualGradient;
 use crate::problem::Problem;
 use crate::report::{Evaluation, SolveReport, Status};
-use crate::settings::Settings;
+use crate::settings::{FrictionModel, Settings};
 
 /// Minimum-force grasp solver for a fixed number of contacts.
 ///
@@ -24,7 +24,10 @@ pub struct Solver {
     settings: Settings,
     problem: Problem,
     methods: Methods,
+    /// The forces in the methods' coordinates (soft contacts' torsion scaled, see
+    /// [`Problem::solver_to_model_forces`]), and as the contact models define them.
     forces: Vec<f64>,
+    output: Vec<f64>,
     /// `f_p` in the units of the inputs, for [`Solver::particular_forces`].
     particular: Vec<f64>,
     report: SolveReport,
@@ -33,33 +36,52 @@ pub struct Solver {
 }
 
 impl Solver {
-    fn allocate(n: usize, settings: &Settings) -> Result<Self, Error> {
+    fn allocate(models: &[ContactModel], settings: &Settings) -> Result<Self, Error> {
         settings.validate()?;
-        check_contact_count(n)?;
-        let problem = Problem::new(n, settings);
+        check_contact_count(models.len())?;
+        for (i, model) in models.iter().enumerate() {
+            model.validate().map_err(|e| e.prefixed(&format!("contact {i}")))?;
+        }
+        let problem = Problem::new(models, settings);
+        if settings.friction_model == FrictionModel::ExactCone && !problem.all_hard() {
+            return invalid(
+                "the exact cone takes hard contacts only in this version: solve soft and frictionless \
+                 contacts with a pyramid model",
+            );
+        }
         let cols = problem.layout().num_forces();
         Ok(Solver {
             settings: *settings,
-            methods: Methods::new(problem.layout(), settings),
+            methods: Methods::new(&problem, settings),
             problem,
             forces: vec![0.0; cols],
+            output: vec![0.0; cols],
             particular: vec![0.0; cols],
             report: SolveReport::default(),
             held: Status::NotSolved,
         })
     }
 
-    /// A solver for contacts given by their geometry. The wrench starts at zero.
+    /// A solver for hard contacts given by their geometry. The wrench starts at zero.
     pub fn new(contacts: &[Contact], settings: &Settings) -> Result<Self, Error> {
-        Self::with_contacts(contacts.len(), |i| contacts[i], settings)
+        Self::with_models(contacts, &vec![ContactModel::Hard; contacts.len()], settings)
     }
 
+    /// A solver for contacts given by their geometry and one model each (`models.len()` must
+    /// equal `contacts.len()`). The wrench starts at zero.
+    pub fn with_models(contacts: &[Contact], models: &[ContactModel], settings: &Settings) -> Result<Self, Error> {
+        Self::with_contacts(models, |i| contacts[i], contacts.len(), settings)
+    }
+
+    /// [`Solver::with_models`] for `n` contacts given one at a time by `contact(i)`.
     pub(crate) fn with_contacts(
-        n: usize,
+        models: &[ContactModel],
         contact: impl Fn(usize) -> Contact,
+        n: usize,
         settings: &Settings,
     ) -> Result<Self, Error> {
-        let mut s = Self::allocate(n, settings)?;
+        check_models(models.len(), n)?;
+        let mut s = Self::allocate(models, settings)?;
         s.update_contacts(n, contact)?;
         Ok(s)
     }
@@ -67,9 +89,33 @@ impl Solver {
     /// A solver for a raw grasp matrix (6 x 3n, column-major: hard contacts) with one friction coefficient per
     /// contact; local frames are whatever the matrix's columns say.
     pub fn from_grasp_matrix(grasp_matrix: &[f64], friction: &[f64], settings: &Settings) -> Result<Self, Error> {
-        let mut s = Self::allocate(friction.len(), settings)?;
+        Self::from_grasp_matrix_with_models(
+            grasp_matrix,
+            friction,
+            &vec![ContactModel::Hard; friction.len()],
+            settings,
+        )
+    }
+
+    /// A solver for a raw grasp matrix (6 x the sum of the models' components, column-major,
+    /// contacts in order; a soft contact's fourth column is its torsion's, `[0; n]` for contact
+    /// normal `n`) with one friction coefficient and one model per contact (a frictionless
+    /// contact's coefficient is ignored).
+    pub fn from_grasp_matrix_with_models(
+        grasp_matrix: &[f64],
+        friction: &[f64],
+        models: &[ContactModel],
+        settings: &Settings,
+    ) -> Result<Self, Error> {
+        check_models(models.len(), friction.len())?;
+        let mut s = Self::allocate(models, settings)?;
         s.set_grasp_matrix(grasp_matrix, friction)?;
         Ok(s)
+    }
+
+    /// The contacts' models, fixed at creation.
+    pub fn models(&self) -> &[ContactModel] {
+        self.problem.models()
     }
 
     /// The settings the solver was created with.
@@ -172,6 +218,8 @@ impl Solver {
         if scale != 1.0 {
             self.forces.iter_mut().for_each(|x| *x /= scale);
         }
+        self.output.copy_from_slice(&self.forces);
+        self.problem.solver_to_model_forces(&mut self.output);
         self.report = SolveReport {
             status,
             iterations: outcome.iterations,
@@ -196,12 +244,9 @@ impl Solver {
             ));
         }
         let scale = self.problem.scale();
-        if scale == 1.0 {
-            return Ok(self.problem.assess(forces));
-        }
-        let a = self
-            .problem
-            .assess(&forces.iter().map(|x| x * scale).collect::<Vec<_>>());
+        let mut scaled: Vec<f64> = forces.iter().map(|x| x * scale).collect();
+        self.problem.model_to_solver_forces(&mut scaled);
+        let a = self.problem.assess(&scaled);
         Ok(Evaluation {
             force_norm: a.force_norm / scale,
             equilibrium_residual: a.equilibrium_residual / scale,
@@ -218,7 +263,7 @@ impl Solver {
     /// The optimal local forces `[fn, ft1, ft2]` per contact, only after a successful solve.
     pub fn forces(&self) -> Result<&[f64], Error> {
         match self.held {
-            Status::Optimal => Ok(&self.forces),
+            Status::Optimal => Ok(&self.output),
             Status::NotSolved => Err(Error::NotSolved),
             other => Err(other.result().unwrap_err()),
         }
@@ -229,7 +274,7 @@ impl Solver {
     pub fn last_iterate(&self) -> Result<(&[f64], Status), Error> {
         match self.held {
             Status::NotSolved => Err(Error::NotSolved),
-            s => Ok((&self.forces, s)),
+            s => Ok((&self.output, s)),
         }
     }
 
@@ -238,8 +283,9 @@ impl Solver {
     pub fn object_forces(&self, out: &mut [f64]) -> Result<Status, Error> {
         let needed = 3 * self.num_contacts();
         check_len(out.len(), needed)?;
-        let (f, status) = self.last_iterate()?;
-        self.problem.object_forces(f, &mut out[..needed]);
+        let (_, status) = self.last_iterate()?;
+        // The methods' coordinates: a torsion column has no force rows, whatever its scale.
+        self.problem.object_forces(&self.forces, &mut out[..needed]);
         Ok(status)
     }
 
@@ -262,11 +308,14 @@ impl Solver {
         for (out, &x) in self.particular.iter_mut().zip(self.problem.fp()) {
             *out = x / scale;
         }
+        self.problem.solver_to_model_forces(&mut self.particular);
         &self.particular
     }
 
     /// `N^T`: the orthonormal null-space basis of `G` as a `d x num_forces` column-major matrix
-    /// (leading dimension `d = num_forces - rank`), returned with `d`.
+    /// (leading dimension `d = num_forces - rank`), returned with `d`. With soft contacts, of
+    /// the grasp matrix in the methods' coordinates, whose torsion columns are `gamma / mu`
+    /// times the model's (the torsion enters as the force `mu tau / gamma`).
     pub fn null_space_transpose(&self) -> (&[f64], usize) {
         (self.problem.null_basis_transpose(), self.problem.null_dim())
     }
@@ -274,9 +323,18 @@ impl Solver {
     /// The dual gradient's step for this grasp (given or automatic), and `||R||_2^2`, whatever
     /// the solver's method (computed here: this allocates).
     pub fn dual_gradient_step(&self) -> (f64, f64) {
-        let mut g = DualGradient::new(self.problem.layout(), self.settings.pyramid_faces as usize);
+        let mut g = DualGradient::new(&self.problem);
         g.update(&self.problem);
         (g.step(&self.settings), g.norm_r2())
+    }
+}
+
+/// One model per contact.
+fn check_models(models: usize, contacts: usize) -> Result<(), Error> {
+    if models == contacts {
+        Ok(())
+    } else {
+        invalid(format!("{models} contact models given for {contacts} contacts"))
     }
 }
 

@@ -14,7 +14,7 @@ use super::{fail, thread_message};
 use crate::domain::check_contact_count;
 use crate::error::invalid;
 use crate::solver::check_len;
-use crate::{Contact, Error, Settings, Solver};
+use crate::{Contact, ContactModel, Error, Settings, Solver};
 use std::ffi::c_char;
 use std::ptr::null;
 use std::slice;
@@ -47,8 +47,22 @@ fn check_len_eq(given: usize, expected: usize) -> Result<(), Error> {
     }
 }
 
-/// Values in the grasp matrix per contact (6 rows, 3 columns).
+/// Values in the grasp matrix per hard contact (6 rows, 3 columns).
 const GRASP_VALUES_PER_CONTACT: usize = 18;
+
+/// The core's models of `num_contacts` C models, each checked (the message names the contact).
+///
+/// # Safety
+/// `models` is non-NULL and points to `num_contacts` readable `GfContactModel`s.
+unsafe fn models_from(models: *const GfContactModel, num_contacts: usize) -> Result<Vec<ContactModel>, Error> {
+    // SAFETY: as the caller promises.
+    let given = unsafe { slice::from_raw_parts(models, num_contacts) };
+    given
+        .iter()
+        .enumerate()
+        .map(|(i, m)| m.to_model().map_err(|e| e.prefixed(&format!("contact {i}"))))
+        .collect()
+}
 
 /// Moves a new solver into a handle the caller owns.
 ///
@@ -84,9 +98,49 @@ pub unsafe extern "C" fn gf_solver_create(
         let settings = try_core!(None, unsafe { settings_from(options) });
         // SAFETY: non-NULL, `num_contacts` bounded and readable (the contract).
         let cs = unsafe { slice::from_raw_parts(contacts, num_contacts) };
+        let models = vec![ContactModel::Hard; num_contacts];
         let solver = try_core!(
             None,
-            Solver::with_contacts(num_contacts, |i| Contact::from(&cs[i]), &settings)
+            Solver::with_contacts(&models, |i| Contact::from(&cs[i]), num_contacts, &settings)
+        );
+        // SAFETY: checked non-NULL; writable (the contract).
+        unsafe { publish(solver, out_solver) }
+    })
+}
+
+/// Creates a solver for `num_contacts` (1..256) contacts given by their geometry and one model
+/// each (`models[i]` for `contacts[i]`): hard, soft finger or frictionless. The forces then have
+/// `gf_solver_num_forces` components, each contact's in its model's order, contacts in order.
+/// An unknown kind, or a soft contact whose torsion is not finite and positive, is
+/// `GF_INVALID_ARGUMENT` naming the contact; a frictionless contact's `friction` is not read.
+/// This version solves soft and frictionless contacts with the pyramid models (with
+/// `GF_FRICTION_MODEL_EXACT_CONE`: `GF_INVALID_ARGUMENT`). Ownership and failure as for
+/// `gf_solver_create`.
+///
+/// # Safety
+/// `contacts` and `models` are each NULL or point to `num_contacts` readable values (read only
+/// when `num_contacts` is in range); `options` is NULL or points to a readable `GfOptions`;
+/// `out_solver` is NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn gf_solver_create_with_models(
+    contacts: *const GfContact,
+    models: *const GfContactModel,
+    num_contacts: usize,
+    options: *const GfOptions,
+    out_solver: *mut *mut GfSolver,
+) -> GfStatus {
+    ffi_guard!(null::<GfSolver>(), {
+        require!(None, contacts, models, out_solver);
+        try_core!(None, check_contact_count(num_contacts));
+        // SAFETY: NULL or readable (the contract).
+        let settings = try_core!(None, unsafe { settings_from(options) });
+        // SAFETY: non-NULL, `num_contacts` bounded and readable (the contract).
+        let models = try_core!(None, unsafe { models_from(models, num_contacts) });
+        // SAFETY: as above.
+        let cs = unsafe { slice::from_raw_parts(contacts, num_contacts) };
+        let solver = try_core!(
+            None,
+            Solver::with_contacts(&models, |i| Contact::from(&cs[i]), num_contacts, &settings)
         );
         // SAFETY: checked non-NULL; writable (the contract).
         unsafe { publish(solver, out_solver) }
@@ -127,6 +181,48 @@ pub unsafe extern "C" fn gf_solver_create_from_grasp_matrix(
     })
 }
 
+/// Creates a solver from a raw grasp matrix and one model per contact: `grasp_matrix` holds
+/// `6 x num_forces` values, column-major, `num_forces` the sum of the models' components
+/// (hard 3, soft 4, frictionless 1), each contact's columns in its model's order (a soft
+/// contact's fourth column is its torsion's, `[0; n]` for its normal `n`); `friction` holds
+/// `num_contacts` coefficients (a frictionless contact's is not checked). Rules as for
+/// `gf_solver_create_with_models`.
+///
+/// # Safety
+/// `models` and `friction` are each NULL or point to `num_contacts` readable values,
+/// `grasp_matrix` NULL or to `6 x num_forces` readable doubles (read only when `num_contacts` is
+/// in range and every model is valid); `options` is NULL or points to a readable `GfOptions`;
+/// `out_solver` is NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn gf_solver_create_from_grasp_matrix_with_models(
+    grasp_matrix: *const f64,
+    friction: *const f64,
+    models: *const GfContactModel,
+    num_contacts: usize,
+    options: *const GfOptions,
+    out_solver: *mut *mut GfSolver,
+) -> GfStatus {
+    ffi_guard!(null::<GfSolver>(), {
+        require!(None, grasp_matrix, friction, models, out_solver);
+        try_core!(None, check_contact_count(num_contacts));
+        // SAFETY: NULL or readable (the contract).
+        let settings = try_core!(None, unsafe { settings_from(options) });
+        // SAFETY: non-NULL, `num_contacts` bounded and readable (the contract).
+        let models = try_core!(None, unsafe { models_from(models, num_contacts) });
+        let values = 6 * models.iter().map(ContactModel::components).sum::<usize>();
+        // SAFETY: non-NULL, lengths bounded by the count check and readable (the contract).
+        let (g, mu) = unsafe {
+            (
+                slice::from_raw_parts(grasp_matrix, values),
+                slice::from_raw_parts(friction, num_contacts),
+            )
+        };
+        let solver = try_core!(None, Solver::from_grasp_matrix_with_models(g, mu, &models, &settings));
+        // SAFETY: checked non-NULL; writable (the contract).
+        unsafe { publish(solver, out_solver) }
+    })
+}
+
 /// Replaces the contact geometry; `num_contacts` must equal the solver's. Allocates nothing.
 /// Keeps the warm start (active-set labels, multipliers); drops the held solution. On failure
 /// the solver is unchanged.
@@ -154,11 +250,12 @@ pub unsafe extern "C" fn gf_solver_set_contacts(
     })
 }
 
-/// Replaces the grasp matrix (`6 x 3 num_contacts`, column-major) and the friction coefficients;
-/// `num_contacts` must equal the solver's. Same rules as `gf_solver_set_contacts`.
+/// Replaces the grasp matrix (`6 x num_forces`, column-major: `6 x 3 num_contacts` for hard
+/// contacts) and the friction coefficients; `num_contacts` must equal the solver's. Each contact
+/// keeps its model. Same rules as `gf_solver_set_contacts`.
 ///
 /// # Safety
-/// `solver` is NULL or a live handle; `grasp_matrix` is NULL or points to `18 num_contacts`
+/// `solver` is NULL or a live handle; `grasp_matrix` is NULL or points to `6 x num_forces`
 /// readable doubles, `friction` NULL or to `num_contacts` (both read only when `num_contacts`
 /// equals the solver's).
 #[unsafe(no_mangle)]
@@ -175,7 +272,7 @@ pub unsafe extern "C" fn gf_solver_set_grasp_matrix(
         // SAFETY: non-NULL, lengths of the solver's (bounded) count, readable (the contract).
         let (g, mu) = unsafe {
             (
-                slice::from_raw_parts(grasp_matrix, GRASP_VALUES_PER_CONTACT * num_contacts),
+                slice::from_raw_parts(grasp_matrix, 6 * h.solver.num_forces()),
                 slice::from_raw_parts(friction, num_contacts),
             )
         };
@@ -406,6 +503,23 @@ pub unsafe extern "C" fn gf_solver_num_contacts(solver: *const GfSolver, out_num
         require!(Some(h), out_num_contacts);
         // SAFETY: non-NULL, writable (the contract).
         unsafe { *out_num_contacts = h.solver.num_contacts() };
+        GfStatus::GfOk
+    })
+}
+
+/// Writes the length of the solver's force vector to `out_num_forces`: the sum of its contacts'
+/// components (3 per hard contact, 4 per soft finger, 1 per frictionless contact), the length of
+/// `gf_solver_forces` and `gf_solver_evaluate` and the grasp matrix's column count.
+///
+/// # Safety
+/// `solver` is NULL or a live handle; `out_num_forces` is NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn gf_solver_num_forces(solver: *const GfSolver, out_num_forces: *mut usize) -> GfStatus {
+    ffi_guard!(solver, {
+        let h = try_handle!(solver, as_ref);
+        require!(Some(h), out_num_forces);
+        // SAFETY: non-NULL, writable (the contract).
+        unsafe { *out_num_forces = h.solver.num_forces() };
         GfStatus::GfOk
     })
 }

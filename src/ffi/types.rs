@@ -2,7 +2,7 @@
 
 use super::Message;
 use crate::error::invalid;
-use crate::{Contact, Error, Evaluation, FrictionModel, Method, Settings, SolveReport, Solver, Status};
+use crate::{Contact, ContactModel, Error, Evaluation, FrictionModel, Method, Settings, SolveReport, Solver, Status};
 use std::ffi::CStr;
 
 /// The C enumerations' integers: `ALL` lists every variant in numeric order (the values are
@@ -147,6 +147,51 @@ pub struct GfContact {
     pub tangent: [f64; 3],
     /// Friction coefficient, `0 < mu <= 1e100`.
     pub friction: f64,
+}
+
+/// Contact model integers of `GfContactModel::kind` (read as `uint32_t` and range-checked; new
+/// models may be added).
+/// cbindgen:prefix-with-name=false
+#[repr(u32)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[allow(clippy::enum_variant_names)]
+#[non_exhaustive]
+pub enum GfContactKind {
+    /// Point contact with friction: 3 components `[fn, ft1, ft2]`.
+    GfContactHard = 0,
+    /// Soft finger: 4 components `[fn, ft1, ft2, tau]`, `tau` the moment about the inward normal
+    /// (needs `torsion`).
+    GfContactSoft = 1,
+    /// Normal force only: 1 component `[fn]`, `fn >= 0`.
+    GfContactFrictionless = 2,
+}
+
+c_enum!(GfContactKind: GfContactHard, GfContactSoft, GfContactFrictionless);
+
+/// The force model of one contact (`gf_solver_create_with_models`).
+#[repr(C)]
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GfContactModel {
+    /// `GF_CONTACT_*`: 0 hard, 1 soft finger, 2 frictionless.
+    pub kind: u32,
+    /// Soft fingers only (ignored otherwise): `gamma`, a length, finite and `> 0`: the largest
+    /// `|tau|` per unit normal force when there is no tangential force. With the exact cone the
+    /// set is `(ft1^2 + ft2^2) / mu^2 + tau^2 / gamma^2 <= fn^2`.
+    pub torsion: f64,
+}
+
+impl GfContactModel {
+    /// The core's model, or `InvalidArgument` for an unknown kind.
+    pub(crate) fn to_model(self) -> Result<ContactModel, Error> {
+        match GfContactKind::try_from(self.kind) {
+            Ok(GfContactKind::GfContactHard) => Ok(ContactModel::Hard),
+            Ok(GfContactKind::GfContactSoft) => Ok(ContactModel::Soft { torsion: self.torsion }),
+            Ok(GfContactKind::GfContactFrictionless) => Ok(ContactModel::Frictionless),
+            Err(k) => invalid(format!(
+                "contact model kind {k} (must be 0 hard, 1 soft, 2 frictionless)"
+            )),
+        }
+    }
 }
 
 /// Solver options. Start from `gf_options_default()` and change fields.

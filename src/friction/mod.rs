@@ -1,27 +1,63 @@
-//! Friction models as per-contact linear constraints `a . f_i <= rhs` on the local force
-//! `f_i = [fn, ft1, ft2]`: pyramid faces, tangent planes of the exact Coulomb cone, normal-force
+//! Friction models as per-contact linear constraints `a . f_i <= rhs` on the local force `f_i`
+//! (`[fn, ft1, ft2]` of a hard contact, `[fn, ft1, ft2, tau']` of a soft one, `[fn]` of a
+//! frictionless one): pyramid faces, tangent planes of the exact Coulomb cone, normal-force
 //! limits. The exact cone is the intersection of its infinitely many tangent planes; a method
 //! asks for the most violated one at the current forces, which is found in O(1) per contact just
 //! like the nearest face of a pyramid.
+//!
+//! A soft contact's torsion enters scaled, `tau' = mu tau / gamma` (a force), so that its
+//! elliptic set is the round cone `||(ft1, ft2, tau')|| <= mu fn` and its pyramids are polyhedra
+//! around that cone (see [`SoftFaces`]).
 
 mod projection;
 
 pub(crate) use projection::{Piece, project_onto_cone};
 
+use crate::geometry::layout::Layout;
 use crate::linalg::max;
 use crate::settings::FrictionModel;
 use std::f64::consts::PI;
+
+mod soft;
+
+pub(crate) use soft::SoftFaces;
+
+/// A constraint row on a contact's local force, padded with zeros beyond its components.
+pub(crate) type Row = [f64; 4];
+
+/// What a contact's friction set constrains (its contact model, without the torsion length,
+/// which only scales the grasp matrix's torsion column).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Shape {
+    /// `[fn, ft1, ft2]` in the friction model.
+    Hard,
+    /// `[fn, ft1, ft2, tau']` in the friction model's version for soft fingers.
+    Soft,
+    /// `[fn]`, only `fn >= 0` and the limits.
+    Frictionless,
+}
+
+impl Shape {
+    /// Components of the local force.
+    pub(crate) fn components(self) -> usize {
+        match self {
+            Shape::Hard => 3,
+            Shape::Soft => 4,
+            Shape::Frictionless => 1,
+        }
+    }
+}
 
 /// One constraint of one contact.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Kind {
     /// Face `k` of the pyramid: `cos(theta_k) ft1 + sin(theta_k) ft2 - mu' fn <= 0`,
-    /// `theta_k = 2 pi k / m`.
+    /// `theta_k = 2 pi k / m` (hard contacts); face `k` of [`SoftFaces`] (soft contacts).
     Face(u32),
     /// Tangent plane of the Coulomb cone along the unit tangential direction `(c, s)`:
     /// `c ft1 + s ft2 - mu fn <= 0`.
     ConePlane { c: f64, s: f64 },
-    /// `fn >= fmin`, i.e. `-fn <= -fmin`.
+    /// `fn >= fmin`, i.e. `-fn <= -fmin` (for a frictionless contact also when `fmin = 0`).
     MinNormal,
     /// `fn <= fmax`.
     MaxNormal,
@@ -36,7 +72,8 @@ pub(crate) struct Examined {
     pub value: f64,
     /// Largest raw violation `max(0, a . f - rhs)`.
     pub violation: f64,
-    /// Violation `max(0, ||ft|| - mu fn)` of the true Coulomb cone.
+    /// Violation of the contact's exact set: `max(0, ||ft|| - mu fn)` (hard),
+    /// `max(0, ||(ft, tau')|| - mu fn)` (soft), `max(0, -fn)` (frictionless).
     pub cone_violation: f64,
 }
 
@@ -50,11 +87,14 @@ pub(crate) struct FrictionSet {
     pub inv_row_norm: f64,
     pub fmin: f64,
     pub fmax: f64,
+    pub shape: Shape,
 }
 
 impl FrictionSet {
+    /// Whether the row `fn >= fmin` exists: a positive minimum, or a frictionless contact (whose
+    /// only constraint besides a maximum is `fn >= 0`).
     pub(crate) fn has_min(&self) -> bool {
-        self.fmin > 0.0
+        self.fmin > 0.0 || self.shape == Shape::Frictionless
     }
     pub(crate) fn has_max(&self) -> bool {
         self.fmax.is_finite()
@@ -75,6 +115,8 @@ pub(crate) struct Friction {
     /// of the model, kept off the per-contact path's chain of dependent operations.
     per_radian: f64,
     sure: f64,
+    /// The soft fingers' faces (pyramid models).
+    soft: SoftFaces,
 }
 
 impl Friction {
@@ -93,6 +135,7 @@ impl Friction {
             },
             per_radian,
             sure: 0.5 - ANGLE_ERROR * per_radian,
+            soft: SoftFaces::new(model, m),
         }
     }
 
@@ -100,15 +143,30 @@ impl Friction {
         self.cone
     }
 
-    /// Sets a contact's friction coefficient with the row normalisation that depends on it.
+    /// Sets a contact's friction coefficient with the row normalisation that depends on it (a
+    /// frictionless contact's rows are the limits' alone, of unit norm).
     pub(crate) fn set_mu(&self, lim: &mut FrictionSet, mu: f64) {
         lim.mu = mu;
-        lim.inv_row_norm = 1.0 / (1.0 + (self.mu_scale * mu).powi(2)).sqrt();
+        let scaled = match lim.shape {
+            Shape::Hard => self.mu_scale * mu,
+            Shape::Soft => self.soft.mu_scale() * mu,
+            Shape::Frictionless => 0.0,
+        };
+        lim.inv_row_norm = 1.0 / (1.0 + scaled * scaled).sqrt();
     }
 
-    /// Pyramid faces (0 for the cone).
+    /// Pyramid faces of a hard contact (0 for the cone).
     pub(crate) fn faces(&self) -> usize {
         self.cos.len()
+    }
+
+    /// Pyramid faces of a contact of shape `shape` (0 for the cone).
+    pub(crate) fn faces_of(&self, shape: Shape) -> usize {
+        match shape {
+            Shape::Hard => self.faces(),
+            Shape::Soft => self.soft.len(),
+            Shape::Frictionless => 0,
+        }
     }
 
     /// The friction constraint of largest value at `f`: nearest pyramid face, or the cone's
@@ -135,8 +193,8 @@ impl Friction {
         }
     }
 
-    /// Row `a` and right-hand side of a constraint.
-    pub(crate) fn row(&self, kind: Kind, lim: &FrictionSet) -> ([f64; 3], f64) {
+    /// Row `a` and right-hand side of a constraint of a hard contact.
+    pub(crate) fn hard_row(&self, kind: Kind, lim: &FrictionSet) -> ([f64; 3], f64) {
         match kind {
             Kind::Face(k) => {
                 let k = k as usize;
@@ -148,10 +206,24 @@ impl Friction {
         }
     }
 
-    /// Value `a . f - rhs` of a constraint (positive: violated).
+    /// Row `a` (zero beyond the contact's components) and right-hand side of a constraint.
+    pub(crate) fn row(&self, kind: Kind, lim: &FrictionSet) -> (Row, f64) {
+        match (lim.shape, kind) {
+            (Shape::Soft, Kind::Face(k)) => {
+                let c = self.soft.direction(k, &self.cos, &self.sin);
+                ([-self.soft.mu_scale() * lim.mu, c[0], c[1], c[2]], 0.0)
+            }
+            _ => {
+                let (a, rhs) = self.hard_row(kind, lim);
+                ([a[0], a[1], a[2], 0.0], rhs)
+            }
+        }
+    }
+
+    /// Value `a . f - rhs` of a constraint (positive: violated) at a contact's local force.
     pub(crate) fn value(&self, kind: Kind, lim: &FrictionSet, f: &[f64]) -> f64 {
         let (a, rhs) = self.row(kind, lim);
-        a[0] * f[0] + a[1] * f[1] + a[2] * f[2] - rhs
+        a.iter().zip(f).map(|(a, f)| a * f).sum::<f64>() - rhs
     }
 
     /// The face of largest value for the tangential force `(ft1, ft2)`: the one whose angle is
@@ -191,10 +263,33 @@ impl Friction {
         (best.0 as u32, best.1)
     }
 
-    /// The constraints of one contact at `f`, searched once: the most violated per unit row norm
-    /// (normalising keeps contacts with different `mu` comparable) and the largest raw violation.
+    /// The constraints of the contact whose local force starts at `f[o]`, searched once: the
+    /// most violated per unit row norm (normalising keeps contacts with different `mu`
+    /// comparable) and the largest raw violation.
+    #[inline(always)]
+    pub(crate) fn examine_at(&self, lim: &FrictionSet, f: &[f64], o: usize) -> Examined {
+        match lim.shape {
+            Shape::Hard => self.examine(lim, Layout::hard(f, o)),
+            Shape::Soft => {
+                let fi: &[f64; 4] = f[o..o + 4].try_into().expect("four components");
+                let (face, raw) = self.soft.worst(fi, |t| self.worst_face(t), lim.mu);
+                let tangential = (fi[1] * fi[1] + fi[2] * fi[2] + fi[3] * fi[3]).sqrt();
+                self.with_limits(lim, fi[0], face, raw, max(0.0, tangential - lim.mu * fi[0]))
+            }
+            Shape::Frictionless => self.with_limits(lim, f[o], Kind::MinNormal, f64::NEG_INFINITY, max(0.0, -f[o])),
+        }
+    }
+
+    /// [`Friction::examine_at`] of a hard contact.
     pub(crate) fn examine(&self, lim: &FrictionSet, f: &[f64; 3]) -> Examined {
         let (face, raw, cone_violation) = self.worst_friction(lim, f);
+        self.with_limits(lim, f[0], face, raw, cone_violation)
+    }
+
+    /// The friction constraint `face` of raw value `raw` examined together with the normal-force
+    /// limits at the normal force `fn_`.
+    #[inline(always)]
+    fn with_limits(&self, lim: &FrictionSet, fn_: f64, face: Kind, raw: f64, cone_violation: f64) -> Examined {
         let mut e = Examined {
             kind: face,
             value: raw * lim.inv_row_norm,
@@ -208,33 +303,39 @@ impl Friction {
             }
         };
         if lim.has_min() {
-            limit(Kind::MinNormal, lim.fmin - f[0]);
+            limit(Kind::MinNormal, lim.fmin - fn_);
         }
         if lim.has_max() {
-            limit(Kind::MaxNormal, f[0] - lim.fmax);
+            limit(Kind::MaxNormal, fn_ - lim.fmax);
         }
         e
     }
 
-    /// `sum of a a^T` over the rows of one contact (3 x 3, row-major): its block of `A^T A`.
-    pub(crate) fn gram(&self, lim: &FrictionSet) -> [[f64; 3]; 3] {
-        let mut m = [[0.0; 3]; 3];
-        let mut add = |a: [f64; 3]| {
-            for r in 0..3 {
-                for c in 0..3 {
+    /// `sum of a a^T` over the rows of one contact (4 x 4, row-major, zero beyond its
+    /// components): its block of `A^T A`.
+    pub(crate) fn gram(&self, lim: &FrictionSet) -> [[f64; 4]; 4] {
+        let mut m = [[0.0; 4]; 4];
+        let add = |m: &mut [[f64; 4]; 4], a: Row| {
+            for r in 0..4 {
+                for c in 0..4 {
                     m[r][c] += a[r] * a[c];
                 }
             }
         };
-        for k in 0..self.faces() {
-            add(self.row(Kind::Face(k as u32), lim).0);
+        if lim.shape == Shape::Soft {
+            let (count, diagonal) = self.soft.direction_moments();
+            let mu = self.soft.mu_scale() * lim.mu;
+            m[0][0] += count * mu * mu;
+            for k in 0..3 {
+                m[k + 1][k + 1] += diagonal[k];
+            }
+        } else {
+            for k in 0..self.faces_of(lim.shape) {
+                add(&mut m, self.row(Kind::Face(k as u32), lim).0);
+            }
         }
-        if lim.has_min() {
-            add([-1.0, 0.0, 0.0]);
-        }
-        if lim.has_max() {
-            add([1.0, 0.0, 0.0]);
-        }
+        // The normal-force rows `-+ e_0`.
+        m[0][0] += f64::from(u8::from(lim.has_min()) + u8::from(lim.has_max()));
         m
     }
 }
@@ -251,11 +352,11 @@ pub(crate) fn tangential_norm(f: &[f64; 3]) -> f64 {
 }
 
 /// A bound on [`approx_atan2`]'s error, with a margin over the measured 1e-5.
-const ANGLE_ERROR: f64 = 2e-5;
+pub(crate) const ANGLE_ERROR: f64 = 2e-5;
 
 /// `atan2(y, x)` to within 1e-5 rad: octant reduction and an odd minimax polynomial for
 /// `atan` on `[0, 1]`. 0 for `(0, 0)`.
-fn approx_atan2(y: f64, x: f64) -> f64 {
+pub(crate) fn approx_atan2(y: f64, x: f64) -> f64 {
     let (ax, ay) = (x.abs(), y.abs());
     let (lo, hi) = if ax < ay { (ax, ay) } else { (ay, ax) };
     if hi == 0.0 {
@@ -288,6 +389,7 @@ mod tests {
         inv_row_norm: 0.9578262852211514,
         fmin: 0.0,
         fmax: f64::INFINITY,
+        shape: Shape::Hard,
     };
 
     #[test]
@@ -375,6 +477,7 @@ mod tests {
             inv_row_norm: 0.8944271909999159,
             fmin: 2.0,
             fmax: 3.0,
+            shape: Shape::Hard,
         };
         assert_eq!(p.examine(&lim, &[1.0, 0.0, 0.0]).kind, Kind::MinNormal);
         assert_eq!(p.examine(&lim, &[4.0, 0.0, 0.0]).kind, Kind::MaxNormal);
@@ -397,6 +500,7 @@ mod cone_tests {
             inv_row_norm: 0.8944271909999159,
             fmin: 0.0,
             fmax: f64::INFINITY,
+            shape: Shape::Hard,
         };
         for f in [[1.0, 3.0, -4.0], [2.0, 0.1, 0.2], [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0]] {
             let kind = cone.examine(&lim, &f).kind;

@@ -123,6 +123,7 @@ mod tests {
             inv_row_norm: 1.0,
             fmin,
             fmax,
+            shape: crate::friction::Shape::Hard,
         };
         cone.set_mu(&mut lim, mu);
         lim

@@ -18,6 +18,55 @@ pub struct Contact {
     pub friction: f64,
 }
 
+/// The force model of one contact: which force components it applies, in this order.
+///
+/// The friction model of the settings (pyramid or exact cone) applies to hard and soft contacts;
+/// normal-force limits apply to every model.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[non_exhaustive]
+pub enum ContactModel {
+    /// Point contact with Coulomb friction: `[fn, ft1, ft2]`.
+    #[default]
+    Hard,
+    /// Soft finger: `[fn, ft1, ft2, tau]`, `tau` the moment about the inward normal. With the
+    /// exact cone its set is the ellipsoid model `(ft1^2 + ft2^2) / mu^2 + tau^2 / torsion^2 <=
+    /// fn^2`; the objective counts the torsion as the force `mu tau / torsion`.
+    Soft {
+        /// `gamma > 0`, a length: the largest `|tau|` per unit normal force when there is no
+        /// tangential force.
+        torsion: f64,
+    },
+    /// A push without friction (a palm, a slippery surface): `[fn]`, `fn >= 0`. The contact's
+    /// friction coefficient is ignored (and not checked).
+    Frictionless,
+}
+
+impl ContactModel {
+    /// Force components of the model: 3 (hard), 4 (soft), 1 (frictionless).
+    pub fn components(&self) -> usize {
+        match self {
+            ContactModel::Hard => 3,
+            ContactModel::Soft { .. } => 4,
+            ContactModel::Frictionless => 1,
+        }
+    }
+
+    /// Whether the contact has a friction coefficient (hard and soft contacts).
+    pub(crate) fn has_friction(&self) -> bool {
+        !matches!(self, ContactModel::Frictionless)
+    }
+
+    /// A soft contact's torsion must be finite and positive (at most `1e100`).
+    pub(crate) fn validate(&self) -> Result<(), Error> {
+        match *self {
+            ContactModel::Soft { torsion } if !(torsion > 0.0 && torsion <= MAX_MAGNITUDE) => {
+                invalid(format!("soft contact torsion {torsion} (must be > 0 and <= 1e100)"))
+            }
+            _ => Ok(()),
+        }
+    }
+}
+
 /// A right-handed orthonormal frame `[n, t1, t2]`.
 pub type Frame = [[f64; 3]; 3];
 
@@ -80,12 +129,14 @@ pub fn contact_frame(normal: &[f64; 3], tangent: &[f64; 3]) -> Result<Frame, Err
     Ok([n, t1, cross(&n, &t1)])
 }
 
-/// Checks a contact and returns its frame.
-pub(crate) fn validate_contact(c: &Contact) -> Result<Frame, Error> {
+/// Checks a contact of model `model` and returns its frame.
+pub(crate) fn validate_contact(c: &Contact, model: &ContactModel) -> Result<Frame, Error> {
     if !finite3(&c.position) {
         return invalid("contact position must be finite");
     }
-    check_friction(c.friction)?;
+    if model.has_friction() {
+        check_friction(c.friction)?;
+    }
     contact_frame(&c.normal, &c.tangent)
 }
 
@@ -97,13 +148,20 @@ pub(crate) fn check_friction(mu: f64) -> Result<(), Error> {
     }
 }
 
-/// Writes the 6 x 3 column block of the grasp matrix of one contact (column-major, leading
-/// dimension 6): column `k` is `[e_k; p x e_k]` for the frame axes `e = n, t1, t2`.
+/// Writes the column block of the grasp matrix of one contact (column-major, leading dimension
+/// 6, one column per component of `out.len() / 6`): column `k < 3` is `[e_k; p x e_k]` for the
+/// frame axes `e = n, t1, t2` (a frictionless contact has only the first), a soft contact's
+/// fourth is the torsion's `[0; n]`.
 pub(crate) fn grasp_block(position: &[f64; 3], frame: &Frame, out: &mut [f64]) {
-    for (k, axis) in frame.iter().enumerate() {
+    let columns = out.len() / 6;
+    for (k, axis) in frame.iter().take(columns).enumerate() {
         let m = cross(position, axis);
         out[6 * k..6 * k + 3].copy_from_slice(axis);
         out[6 * k + 3..6 * k + 6].copy_from_slice(&m);
+    }
+    if columns == 4 {
+        out[18..21].fill(0.0);
+        out[21..24].copy_from_slice(&frame[0]);
     }
 }
 

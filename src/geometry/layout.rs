@@ -3,6 +3,7 @@
 //! Everything that indexes forces by contact goes through a [`Layout`], so a contact model with
 //! another number of components changes the layout, not the indexing.
 
+use super::contact::ContactModel;
 use std::ops::Range;
 
 /// Force components of a hard-finger contact (point contact with friction): `[fn, ft1, ft2]`.
@@ -16,11 +17,14 @@ pub struct Layout {
 }
 
 impl Layout {
-    /// `n` contacts of `components` components each.
-    pub(crate) fn uniform(n: usize, components: usize) -> Self {
-        Layout {
-            offsets: (0..=n).map(|i| i * components).collect(),
+    /// Contact `i` with `models[i]`'s components.
+    pub(crate) fn from_models(models: &[ContactModel]) -> Self {
+        let mut offsets = Vec::with_capacity(models.len() + 1);
+        offsets.push(0);
+        for m in models {
+            offsets.push(offsets[offsets.len() - 1] + m.components());
         }
+        Layout { offsets }
     }
 
     /// Number of contacts.
@@ -97,11 +101,18 @@ mod tests {
     use super::*;
 
     #[test]
-    fn uniform_layout_offsets_components_and_ranges() {
-        let l = Layout::uniform(4, 3);
+    fn layout_offsets_components_and_ranges() {
+        let l = Layout::from_models(&[ContactModel::Hard; 4]);
         assert_eq!((l.num_contacts(), l.num_forces()), (4, 12));
         assert_eq!((l.offset(2), l.components(2), l.range(3)), (6, 3, 9..12));
         let f: Vec<f64> = (0..12).map(f64::from).collect();
         assert_eq!(Layout::hard(&f, l.offset(1)), &[3.0, 4.0, 5.0]);
+        let mixed = Layout::from_models(&[
+            ContactModel::Soft { torsion: 0.1 },
+            ContactModel::Frictionless,
+            ContactModel::Hard,
+        ]);
+        assert_eq!((mixed.num_forces(), mixed.range(1), mixed.range(2)), (8, 4..5, 5..8));
+        assert!(!mixed.all_hard() && l.all_hard());
     }
 }

@@ -15,7 +15,6 @@
 use super::kkt::Kkt;
 use super::outcome::Outcome;
 use super::warm_map::{Factors, WarmMap};
-use crate::geometry::layout::Layout;
 use crate::linalg::{
     axpy, column, givens, norm, reciprocal_diagonal, rotate, solve_upper, solve_upper_transposed, two_columns,
 };
@@ -179,10 +178,8 @@ impl ActiveSet {
     /// `dv = Q^T c = -B_i^T a` for a constraint of contact `i`; returns `(||c||, ||dv[q..]||)`:
     /// the normal's length and its part outside the span of the `q` active normals.
     fn load_dv(&mut self, c: &Constraint, q: usize) -> (f64, f64) {
-        let a = c.a;
         for (j, dv) in self.dv[..self.d].iter_mut().enumerate() {
-            let col = Layout::hard(column(&self.b, self.cols, j), c.offset);
-            *dv = -(a[0] * col[0] + a[1] * col[1] + a[2] * col[2]);
+            *dv = -c.dot(column(&self.b, self.cols, j));
         }
         (norm(&self.dv[..self.d]), norm(&self.dv[q..self.d]))
     }
@@ -385,7 +382,7 @@ impl ActiveSet {
         let mut kkt = Kkt::half();
         self.g.copy_from_slice(f);
         for (c, &u) in self.active.iter().zip(&self.u) {
-            axpy(u, &c.a, Layout::hard_mut(&mut self.g, c.offset));
+            c.add_to(u, &mut self.g);
             kkt.row(u, c.value(f));
         }
         // Measured through B = N Q: the same 2-norm, one contiguous dot product per column.

@@ -543,7 +543,7 @@ pub(crate) mod tests {
             friction_model: FrictionModel::ExactCone,
             ..Settings::default()
         };
-        let mut p = Problem::new(3, &settings);
+        let mut p = Problem::new(&[crate::ContactModel::Hard; 3], &settings);
         p.set_grasp_matrix(&report_g(), &[0.3; 3]).unwrap();
         p.set_normal_limits(&[min; 3], &[max; 3]).unwrap();
         p.set_wrench(w).unwrap();

@@ -131,7 +131,7 @@ impl ContactRows {
                     (a, fi[k])
                 }
                 Row::Limit(kind) => {
-                    let (a, rhs) = p.row(self.contact, kind);
+                    let (a, rhs) = p.hard_row(self.contact, kind);
                     (a, dot3(&a, fi) - rhs)
                 }
             };

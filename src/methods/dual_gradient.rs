@@ -18,7 +18,6 @@
 use super::kkt::Kkt;
 use super::outcome::Outcome;
 use crate::friction::Kind;
-use crate::geometry::layout::Layout;
 use crate::linalg::{axpy, max_symmetric_eigenvalue};
 use crate::problem::Problem;
 use crate::report::Status;
@@ -43,8 +42,9 @@ const WINDOW: u32 = 64;
 /// State of the dual gradient, kept between solves for warm starts.
 #[derive(Clone, Debug)]
 pub(crate) struct DualGradient {
-    /// Multiplier slots per contact: `m` faces, then the min and max normal-force rows.
-    per_contact: usize,
+    /// Contact `i`'s multiplier slots start at `slots[i]`: its pyramid's faces, then the min and
+    /// max normal-force rows.
+    slots: Vec<usize>,
     lambda: Vec<f64>,
     /// The adaptive method's gradient and direction, one slot per multiplier, and the forces'
     /// change along the direction.
@@ -60,13 +60,18 @@ pub(crate) struct DualGradient {
 }
 
 impl DualGradient {
-    pub(crate) fn new(layout: &Layout, faces: usize) -> Self {
-        let (n, cols) = (layout.num_contacts(), layout.num_forces());
+    pub(crate) fn new(p: &Problem) -> Self {
+        let cols = p.layout().num_forces();
+        let mut slots = vec![0];
+        for i in 0..p.num_contacts() {
+            slots.push(slots[i] + p.contact_faces(i) + 2);
+        }
+        let count = slots[slots.len() - 1];
         DualGradient {
-            per_contact: faces + 2,
-            lambda: vec![0.0; n * (faces + 2)],
-            gradient: vec![0.0; n * (faces + 2)],
-            direction: vec![0.0; n * (faces + 2)],
+            slots,
+            lambda: vec![0.0; count],
+            gradient: vec![0.0; count],
+            direction: vec![0.0; count],
             df: vec![0.0; cols],
             last_step: 0.0,
             g: vec![0.0; cols],
@@ -89,9 +94,9 @@ impl DualGradient {
         self.gram[..d * d].fill(0.0);
         for i in 0..p.num_contacts() {
             let m = p.row_gram(i);
-            let o = p.layout().offset(i);
-            for (r, mr) in m.iter().enumerate() {
-                for (c, &mrc) in mr.iter().enumerate() {
+            let (o, width) = (p.layout().offset(i), p.layout().components(i));
+            for (r, mr) in m.iter().take(width).enumerate() {
+                for (c, &mrc) in mr.iter().take(width).enumerate() {
                     let (cr, cc) = (o + r, o + c);
                     for b in 0..d {
                         let coef = mrc * nt[b + d * cc];
@@ -100,7 +105,7 @@ impl DualGradient {
                     }
                 }
             }
-            let base = i * self.per_contact + p.faces();
+            let base = self.slots[i] + p.contact_faces(i);
             let set = p.friction_set(i);
             if !set.has_min() {
                 self.lambda[base] = 0.0;
@@ -135,12 +140,12 @@ impl DualGradient {
 
     /// The constraints of contact `i` with their multiplier slots.
     fn rows(&self, p: &Problem, i: usize) -> impl Iterator<Item = (usize, Kind)> + use<> {
-        rows(self.per_contact, p, i)
+        rows(&self.slots, p, i)
     }
 
     /// `f = f_p + N h` with `h = -1/2 N^T A^T lambda`, for the current multipliers.
     fn primal(&mut self, p: &Problem, f: &mut [f64]) {
-        primal(p, self.per_contact, &self.lambda, (&mut self.g, &mut self.h), f);
+        primal(p, &self.slots, &self.lambda, (&mut self.g, &mut self.h), f);
     }
 
     /// One projected ascent step; returns `||lambda' - lambda||`.
@@ -274,7 +279,7 @@ impl DualGradient {
     fn gradient_at(&mut self, p: &Problem, f: &[f64]) -> (f64, f64) {
         let (mut violation, mut gap) = (0.0f64, 0.0);
         for i in 0..p.num_contacts() {
-            for (j, kind) in rows(self.per_contact, p, i) {
+            for (j, kind) in rows(&self.slots, p, i) {
                 let value = p.value(i, kind, f);
                 self.gradient[j] = value;
                 violation = violation.max(value);
@@ -297,7 +302,7 @@ impl DualGradient {
         // The forces' change along d: df = N h(d), h(d) = -1/2 N^T A^T d (no f_p).
         direction_forces(
             p,
-            self.per_contact,
+            &self.slots,
             &self.direction,
             (&mut self.g, &mut self.h),
             &mut self.df,
@@ -349,10 +354,10 @@ impl DualGradient {
     }
 }
 
-/// The constraints of contact `i` with their multiplier slots (`per_contact` per contact: `m`
+/// The constraints of contact `i` with their multiplier slots (from `slots[i]`: its faces
 /// faces, then the min and max normal-force rows).
-fn rows(per_contact: usize, p: &Problem, i: usize) -> impl Iterator<Item = (usize, Kind)> + use<> {
-    let (m, base) = (p.faces(), i * per_contact);
+fn rows(slots: &[usize], p: &Problem, i: usize) -> impl Iterator<Item = (usize, Kind)> + use<> {
+    let (m, base) = (p.contact_faces(i), slots[i]);
     let set = *p.friction_set(i);
     (0..m)
         .map(move |k| (base + k, Kind::Face(k as u32)))
@@ -361,10 +366,10 @@ fn rows(per_contact: usize, p: &Problem, i: usize) -> impl Iterator<Item = (usiz
 }
 
 /// `h = -1/2 N^T A^T lambda` into `h` (`g`: scratch of the force space).
-fn reduced(p: &Problem, per_contact: usize, lambda: &[f64], g: &mut [f64], h: &mut [f64]) {
+fn reduced(p: &Problem, slots: &[usize], lambda: &[f64], g: &mut [f64], h: &mut [f64]) {
     g.fill(0.0);
     for i in 0..p.num_contacts() {
-        for (j, kind) in rows(per_contact, p, i) {
+        for (j, kind) in rows(slots, p, i) {
             if lambda[j] != 0.0 {
                 let (a, _) = p.row(i, kind);
                 axpy(-0.5 * lambda[j], &a, &mut g[p.layout().range(i)]);
@@ -375,8 +380,8 @@ fn reduced(p: &Problem, per_contact: usize, lambda: &[f64], g: &mut [f64], h: &m
 }
 
 /// `f = f_p + N h` with `h = -1/2 N^T A^T lambda`, in the scratch buffers `(g, h)`.
-fn primal(p: &Problem, per_contact: usize, lambda: &[f64], (g, h): (&mut [f64], &mut [f64]), f: &mut [f64]) {
-    reduced(p, per_contact, lambda, g, h);
+fn primal(p: &Problem, slots: &[usize], lambda: &[f64], (g, h): (&mut [f64], &mut [f64]), f: &mut [f64]) {
+    reduced(p, slots, lambda, g, h);
     p.force_from_h(h, f);
 }
 
@@ -404,8 +409,8 @@ impl Recent {
 
 /// The forces' change `df = N h(d)`, `h(d) = -1/2 N^T A^T d`, of a change `d` of the
 /// multipliers, in the scratch buffers `(g, h)`.
-fn direction_forces(p: &Problem, per_contact: usize, d: &[f64], (g, h): (&mut [f64], &mut [f64]), df: &mut [f64]) {
-    reduced(p, per_contact, d, g, h);
+fn direction_forces(p: &Problem, slots: &[usize], d: &[f64], (g, h): (&mut [f64], &mut [f64]), df: &mut [f64]) {
+    reduced(p, slots, d, g, h);
     df.fill(0.0);
     p.add_null_combination(h, df);
 }

@@ -13,7 +13,6 @@ pub(crate) mod warm_map;
 
 pub(crate) use outcome::Outcome;
 
-use crate::geometry::layout::Layout;
 use crate::problem::Problem;
 use crate::report::Status;
 use crate::settings::{FrictionModel, Method, Settings};
@@ -55,14 +54,14 @@ pub(crate) struct Gradient {
 }
 
 impl Methods {
-    /// The methods for contacts laid out as `layout` and these (validated) settings, all their
-    /// buffers allocated.
-    pub(crate) fn new(layout: &Layout, settings: &Settings) -> Self {
-        let cols = layout.num_forces();
+    /// The methods for the problem's contacts and these (validated) settings, all their buffers
+    /// allocated.
+    pub(crate) fn new(p: &Problem, settings: &Settings) -> Self {
+        let (layout, cols) = (p.layout(), p.layout().num_forces());
         let cone = settings.friction_model == FrictionModel::ExactCone;
         match settings.method {
             Method::DualGradient | Method::AdaptiveGradient => Methods::DualGradient(Box::new(Gradient {
-                gradient: DualGradient::new(layout, settings.pyramid_faces as usize),
+                gradient: DualGradient::new(p),
                 certificate: ActiveSet::new(cols),
                 scratch: vec![0.0; cols],
                 adaptive: settings.method == Method::AdaptiveGradient,

@@ -100,7 +100,7 @@ impl WarmMap {
         // Row j of A P, and of the offsets -rhs.
         for (j, c) in active.iter().enumerate() {
             self.l[j] = [0.0; 6];
-            for (k, &ak) in c.a.iter().enumerate() {
+            for (k, &ak) in c.a[..c.width].iter().enumerate() {
                 axpy6(ak, &pinv[c.offset + k], &mut self.l[j]);
             }
             self.l0[j] = -c.rhs;
