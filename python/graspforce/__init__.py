@@ -456,3 +456,9 @@ def _options(options: Optional[Options]) -> _capi.GfOptions:
             f"options: expected graspforce.Options (from graspforce.options()), got {type(options).__name__}"
         )
     return (options or _DEFAULT_OPTIONS)._to_c()
+
+
+# Grasp files (docs/grasp-format.md). Imported last: the module builds on Solver and options above.
+from .grasps import Case, Grasp, GraspFormatError, Limits, Model, dump, dumps, load, loads  # noqa: E402
+
+__all__ += ["Case", "Grasp", "GraspFormatError", "Limits", "Model", "dump", "dumps", "load", "loads"]
