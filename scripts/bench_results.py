@@ -3,15 +3,15 @@
 
 Reads criterion's median point estimates (target/criterion/**/new/{benchmark,estimates}.json)
 and the side files of the bench programs (target/graspforce-bench/*.json: iteration counts,
-Example 3 per-step timings, the peers' accuracy). Python standard library only; the plot uses
-matplotlib when it is installed and is written by hand otherwise.
+Example 3 per-step timings, the peers' accuracy). The tables need the Python standard library
+only; the plot needs matplotlib (scripts/bench runs this script in a virtual environment that
+has it).
 
 Usage: python3 scripts/bench_results.py   (run by scripts/bench after the benchmarks)
 """
 
 import glob
 import json
-import math
 import os
 import subprocess
 import sys
@@ -383,106 +383,55 @@ class Report:
 # Plot: time vs n per solver, log-log
 # ----------------------------------------------------------------------------------------------
 
+# label, benchmark id prefix, colour, dashed (the solve phase alone)
 SERIES = [
-    ("graspforce exact m=4", "scaling/gf_m4", "#1f77b4", ""),
-    ("graspforce exact m=64", "scaling/gf_m64", "#0b3d91", ""),
-    ("graspforce exact cone", "scaling/gf_cone", "#17becf", ""),
-    ("Clarabel QP m=64", "scaling_peers/clarabel_qp_m64", "#d62728", ""),
-    ("Clarabel QP m=64, solve phase", "scaling_peers/clarabel_qp_solve_m64", "#d62728", "5,4"),
-    ("Clarabel SOCP", "scaling_peers/clarabel_socp_cone", "#ff7f0e", ""),
-    ("OSQP QP m=64", "scaling_peers/osqp_qp_m64", "#2ca02c", ""),
-    ("OSQP QP m=64, solve phase", "scaling_peers/osqp_qp_solve_m64", "#2ca02c", "5,4"),
+    ("graspforce exact m=4", "scaling/gf_m4", "#1f77b4", False),
+    ("graspforce exact m=64", "scaling/gf_m64", "#0b3d91", False),
+    ("graspforce exact cone", "scaling/gf_cone", "#17becf", False),
+    ("Clarabel QP m=64", "scaling_peers/clarabel_qp_m64", "#d62728", False),
+    ("Clarabel QP m=64, solve phase", "scaling_peers/clarabel_qp_solve_m64", "#d62728", True),
+    ("Clarabel SOCP", "scaling_peers/clarabel_socp_cone", "#ff7f0e", False),
+    ("OSQP QP m=64", "scaling_peers/osqp_qp_m64", "#2ca02c", False),
+    ("OSQP QP m=64, solve phase", "scaling_peers/osqp_qp_solve_m64", "#2ca02c", True),
 ]
 
 
 def series_points(rep):
     out = []
-    for label, prefix, color, dash in SERIES:
+    for label, prefix, color, dashed in SERIES:
         pts = [(n, rep.get(f"{prefix}/{n}")) for n in CONTACTS]
         pts = [(n, t / 1e3) for n, t in pts if t]
         if pts:
-            out.append((label, pts, color, dash))
+            out.append((label, pts, color, dashed))
     return out
 
 
-def plot(rep):
+def plot(rep, path=SVG):
+    """Time against n, log-log, one line per series, as SVG at `path` (nothing without data)."""
     data = series_points(rep)
     if not data:
         return
     try:
         import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        fig, ax = plt.subplots(figsize=(8, 5))
-        for label, pts, color, dash in data:
-            ax.loglog([p[0] for p in pts], [p[1] for p in pts], marker="o", color=color, label=label,
-                      linestyle="--" if dash else "-")
-        ax.set_xlabel("contacts n")
-        ax.set_ylabel("median time per cold solve (µs)")
-        ax.set_xticks(CONTACTS, [str(n) for n in CONTACTS])
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8)
-        fig.savefig(SVG)
     except ImportError:
-        with open(SVG, "w") as f:
-            f.write(svg(data))
-    print(f"wrote {SVG}")
+        sys.exit("bench_results.py: the plot needs matplotlib (scripts/bench installs it in a virtual environment)")
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
 
-
-def svg(data):
-    width, height = 820, 500
-    left, right, top, bottom = 70, 260, 30, 55
-    pw, ph = width - left - right, height - top - bottom
-    times = [t for _, pts, _, _ in data for _, t in pts]
-    lo, hi = math.floor(math.log10(min(times))), math.ceil(math.log10(max(times)))
-    if hi == lo:
-        hi += 1
-    xlo, xhi = math.log10(CONTACTS[0] * 0.9), math.log10(CONTACTS[-1] * 1.1)
-
-    def x(n):
-        return left + pw * (math.log10(n) - xlo) / (xhi - xlo)
-
-    def y(t):
-        return top + ph * (hi - math.log10(t)) / (hi - lo)
-
-    e = [
-        f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
-        f'viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="12">',
-        f'<rect width="{width}" height="{height}" fill="white"/>',
-        f'<rect x="{left}" y="{top}" width="{pw}" height="{ph}" fill="none" stroke="black"/>',
-    ]
-    for d in range(lo, hi + 1):
-        yy = y(10**d)
-        e.append(f'<line x1="{left}" y1="{yy:.1f}" x2="{left + pw}" y2="{yy:.1f}" stroke="#ccc"/>')
-        label = f"{10**d:g}" if -1 <= d <= 4 else f"1e{d}"
-        e.append(f'<text x="{left - 6}" y="{yy + 4:.1f}" text-anchor="end">{label}</text>')
-        if d < hi:
-            for k in range(2, 10):
-                yk = y(k * 10**d)
-                e.append(f'<line x1="{left}" y1="{yk:.1f}" x2="{left + 5}" y2="{yk:.1f}" stroke="black"/>')
-    for n in CONTACTS:
-        xx = x(n)
-        e.append(f'<line x1="{xx:.1f}" y1="{top}" x2="{xx:.1f}" y2="{top + ph}" stroke="#eee"/>')
-        e.append(f'<text x="{xx:.1f}" y="{top + ph + 18}" text-anchor="middle">{n}</text>')
-    e.append(f'<text x="{left + pw / 2}" y="{height - 12}" text-anchor="middle">contacts n (log scale)</text>')
-    e.append(
-        f'<text x="18" y="{top + ph / 2}" text-anchor="middle" transform="rotate(-90 18 {top + ph / 2})">'
-        "median time per cold solve (µs, log scale)</text>"
-    )
-    for i, (label, pts, color, dash) in enumerate(data):
-        path = " ".join(f"{'M' if j == 0 else 'L'}{x(n):.1f},{y(t):.1f}" for j, (n, t) in enumerate(pts))
-        da = f' stroke-dasharray="{dash}"' if dash else ""
-        e.append(f'<path d="{path}" fill="none" stroke="{color}" stroke-width="2"{da}/>')
-        for n, t in pts:
-            e.append(f'<circle cx="{x(n):.1f}" cy="{y(t):.1f}" r="3" fill="{color}"/>')
-        ly = top + 10 + 20 * i
-        lx = left + pw + 15
-        e.append(f'<line x1="{lx}" y1="{ly}" x2="{lx + 28}" y2="{ly}" stroke="{color}" stroke-width="2"{da}/>')
-        e.append(f'<text x="{lx + 34}" y="{ly + 4}">{label}</text>')
-    e.append("</svg>\n")
-    return "\n".join(e)
+    # Reproducible SVG: fixed element ids and no date, so the same results give the same file.
+    matplotlib.rcParams["svg.hashsalt"] = "graspforce-bench"
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for label, pts, color, dashed in data:
+        ax.loglog([p[0] for p in pts], [p[1] for p in pts], marker="o", color=color, label=label,
+                  linestyle="--" if dashed else "-")
+    ax.set_xlabel("contacts n")
+    ax.set_ylabel("median time per cold solve (µs)")
+    ax.set_xticks(CONTACTS, [str(n) for n in CONTACTS])
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.savefig(path, metadata={"Date": None}, bbox_inches="tight")
+    plt.close(fig)
+    print(f"wrote {path}")
 
 
 if __name__ == "__main__":
