@@ -11,50 +11,49 @@
 //!
 //!     cargo run --release --example figure6_values
 
-use graspforce::{Settings, Solver, Status};
+// The paper's grasp and Example 3's turn as the Rust tests build them (tests/paper.rs checks the
+// same turn against Table 1).
+#[path = "../tests/common/mod.rs"]
+mod common;
 
-const S3: f64 = 1.7320508075688772;
-
-/// The paper's grasp matrix with exact entries, row by row (contact 3's frame is the paper's
-/// left-handed one).
-const ROWS: [[f64; 9]; 6] = [
-    [-S3 / 2.0, 0.5, 0.0, 1.0, 0.0, 0.0, -S3 / 2.0, 0.5, 0.0],
-    [-0.5, -S3 / 2.0, 0.0, 0.0, 1.0, 0.0, 0.5, S3 / 2.0, 0.0],
-    [0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0],
-    [0.0, 0.0, 1.5 * S3, 0.0, 0.0, 0.0, 0.0, 0.0, -1.5 * S3],
-    [0.0, 0.0, -0.5, 0.0, 0.0, 1.0, 0.0, 0.0, -0.5],
-    [2.0, -S3, 0.0, 0.0, -1.0, 0.0, -2.0, S3, 0.0],
-];
+use common::{example3_rotation, report_solver};
+use graspforce::{Settings, SolveReport, Status};
 
 /// The number of steps of the turn.
 const STEPS: usize = 100;
 
+/// The turn solved cold: `reset_warm_start` before every step.
+fn cold_rotation(settings: &Settings) -> (Vec<Vec<f64>>, Vec<SolveReport>) {
+    let mut solver = report_solver(settings);
+    let (mut forces, mut reports) = (vec![], vec![]);
+    for k in 0..STEPS {
+        let a = 2.0 * std::f64::consts::PI * k as f64 / STEPS as f64;
+        solver.reset_warm_start();
+        solver
+            .set_wrench(&[a.cos(), a.sin(), 0.0, 0.0, 0.0, 0.0])
+            .expect("a finite wrench");
+        let report = solver.solve();
+        assert_eq!(report.status, Status::Optimal, "cold step {k}: {report:?}");
+        forces.push(solver.forces().expect("solved").to_vec());
+        reports.push(report);
+    }
+    (forces, reports)
+}
+
 fn main() {
-    let grasp_matrix: Vec<f64> = (0..9).flat_map(|c| ROWS.map(|row| row[c])).collect();
     for (method, settings) in [("exact", Settings::default()), ("dual_gradient", Settings::paper())] {
-        for (mode, warm) in [("warm", true), ("cold", false)] {
-            let mut solver = Solver::from_grasp_matrix(&grasp_matrix, &[0.3; 3], &settings).expect("the paper's grasp");
-            for k in 0..STEPS {
-                let a = 2.0 * std::f64::consts::PI * k as f64 / STEPS as f64;
-                if !warm {
-                    solver.reset_warm_start();
-                }
-                solver
-                    .set_wrench(&[a.cos(), a.sin(), 0.0, 0.0, 0.0, 0.0])
-                    .expect("a finite wrench");
-                let report = solver.solve();
-                assert_eq!(report.status, Status::Optimal, "{method} {mode} step {k}: {report:?}");
-                let forces: Vec<String> = solver
-                    .forces()
-                    .expect("solved")
-                    .iter()
-                    .map(|f| format!("{f:?}"))
-                    .collect();
+        for (mode, (forces, reports)) in [
+            ("warm", example3_rotation(&settings)),
+            ("cold", cold_rotation(&settings)),
+        ] {
+            assert_eq!(reports.len(), STEPS);
+            for (k, (f, report)) in forces.iter().zip(&reports).enumerate() {
+                let f: Vec<String> = f.iter().map(|x| format!("{x:?}")).collect();
                 println!(
                     "{method} {mode} {k} {} {:?} {}",
                     report.iterations,
                     report.force_norm,
-                    forces.join(" ")
+                    f.join(" ")
                 );
             }
         }
