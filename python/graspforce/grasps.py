@@ -111,6 +111,11 @@ def _vectors(value: Any, shape: Tuple[int, ...], where: str) -> np.ndarray:
     return np.array([_number(x, where) for x in array.ravel()], dtype=np.float64).reshape(shape)
 
 
+def _set(value: Any, field: str, content: Any) -> None:
+    """Sets a field of a frozen dataclass while it checks itself (in __post_init__)."""
+    object.__setattr__(value, field, content)
+
+
 def _unique(names: Iterable[str], where: str, what: str) -> None:
     seen = set()
     for name in names:
@@ -131,18 +136,19 @@ class Model:
         self._check("model")
 
     def _check(self, where: str) -> None:
-        if self.kind not in _MODEL_KINDS:
+        """The format's rules first, then whether this library version solves the kind."""
+        if not isinstance(self.kind, str) or self.kind not in _MODEL_KINDS:
             raise _fail(where, f"unknown contact model {self.kind!r} (one of {sorted(_MODEL_KINDS)})")
+        if (self.torsion is not None) != ("torsion" in _MODEL_KINDS[self.kind][0]):
+            raise _fail(where, f"torsion is {'required' if self.torsion is None else 'undefined'} for a {self.kind} contact")
+        if self.torsion is not None and not _number(self.torsion, f"{where}/torsion") > 0:
+            raise _fail(f"{where}/torsion", "must be > 0")
         if self.kind not in _SUPPORTED_MODELS:
             raise _fail(
                 where,
                 f"contact model {self.kind!r} is not supported by this version of graspforce "
                 f"(it solves {', '.join(sorted(_SUPPORTED_MODELS))} contacts)",
             )
-        if (self.torsion is not None) != ("torsion" in _MODEL_KINDS[self.kind][0]):
-            raise _fail(where, f"torsion is {'required' if self.torsion is None else 'undefined'} for a {self.kind} contact")
-        if self.torsion is not None and not _number(self.torsion, f"{where}/torsion") > 0:
-            raise _fail(f"{where}/torsion", "must be > 0")
 
     @property
     def components(self) -> int:
@@ -152,12 +158,12 @@ class Model:
     @classmethod
     def _read(cls, obj: Any, where: str) -> "Model":
         kind = _object(obj, ("kind", "torsion"), where).get("kind")
-        if kind not in _MODEL_KINDS:
+        if not isinstance(kind, str) or kind not in _MODEL_KINDS:
             raise _fail(f"{where}/kind", f"unknown contact model {kind!r} (one of {sorted(_MODEL_KINDS)})")
         _object(obj, ("kind",) + _MODEL_KINDS[kind][0], where)
         model = object.__new__(cls)
-        object.__setattr__(model, "kind", kind)
-        object.__setattr__(model, "torsion", obj.get("torsion"))
+        _set(model, "kind", kind)
+        _set(model, "torsion", obj.get("torsion"))
         model._check(where)
         return model
 
@@ -240,23 +246,22 @@ class Case:
 
     def _check(self, grasp: str, components: Optional[int]) -> None:
         where = f"{grasp}/{_name(self.name, f'{grasp}/name')}"
-        set_ = lambda key, value: object.__setattr__(self, key, value)  # noqa: E731
-        set_("wrench", _vectors(self.wrench, (6,), f"{where}/wrench"))
+        _set(self, "wrench", _vectors(self.wrench, (6,), f"{where}/wrench"))
         if self.status not in STATUSES.values():
             raise _fail(f"{where}/expect/status", f"expected optimal or infeasible, found {self.status!r}")
-        set_("status", Status(self.status))
+        _set(self, "status", Status(self.status))
         figures = self.force_norm is not None or self.forces is not None
         if figures and self.status != Status.OK:
             raise _fail(f"{where}/expect", "an infeasible case has neither force_norm nor forces")
         if figures != (self.tolerance is not None):
             raise _fail(f"{where}/expect/tolerance", "required with force_norm or forces, and only with them")
         if self.force_norm is not None:
-            set_("force_norm", _number(self.force_norm, f"{where}/expect/force_norm"))
+            _set(self, "force_norm", _number(self.force_norm, f"{where}/expect/force_norm"))
         if self.tolerance is not None:
-            set_("tolerance", _number(self.tolerance, f"{where}/expect/tolerance"))
+            _set(self, "tolerance", _number(self.tolerance, f"{where}/expect/tolerance"))
         if self.forces is not None:
             count = np.size(self.forces) if components is None else components
-            set_("forces", _vectors(self.forces, (count,), f"{where}/expect/forces"))
+            _set(self, "forces", _vectors(self.forces, (count,), f"{where}/expect/forces"))
 
     def __eq__(self, other: object) -> bool:
         return isinstance(other, Case) and _fields_equal(self, other)
@@ -279,7 +284,7 @@ class Case:
             "tolerance": expect.get("tolerance"),
         }
         for key, value in values.items():
-            object.__setattr__(case, key, value)
+            _set(case, key, value)
         return case
 
     def _json(self, grasp: str) -> Dict[str, Any]:
@@ -319,27 +324,26 @@ class Grasp:
 
     def __post_init__(self) -> None:
         where = _name(self.name, "grasp/name")
-        set_ = lambda key, value: object.__setattr__(self, key, value)  # noqa: E731
         if (self.positions is None) == (self.grasp_matrix is None):
             raise _fail(where, "give either contacts (positions, normals) or grasp_matrix")
         friction = np.array(self.friction, dtype=object)
         if friction.ndim != 1 or len(friction) == 0:
             raise _fail(f"{where}/friction", f"expected one coefficient per contact, found shape {friction.shape}")
         n = len(friction)
-        set_("friction", _vectors(friction, (n,), f"{where}/friction"))
+        _set(self, "friction", _vectors(friction, (n,), f"{where}/friction"))
         if not (self.friction > 0).all():
             raise _fail(f"{where}/friction", f"mu must be > 0, found {self.friction.min()}")
         models = (HARD,) * n if self.models is None else tuple(self.models)
         if len(models) != n or not all(isinstance(m, Model) for m in models):
             raise _fail(f"{where}/models", f"expected one Model per contact ({n})")
-        set_("models", models)
+        _set(self, "models", models)
         if self.positions is not None:
             if self.normals is None:
                 raise _fail(f"{where}/contacts", "normals are required with positions")
-            set_("positions", _vectors(self.positions, (n, 3), f"{where}/contacts/position"))
-            set_("normals", _vectors(self.normals, (n, 3), f"{where}/contacts/normal"))
+            _set(self, "positions", _vectors(self.positions, (n, 3), f"{where}/contacts/position"))
+            _set(self, "normals", _vectors(self.normals, (n, 3), f"{where}/contacts/normal"))
             tangents = np.zeros((n, 3)) if self.tangents is None else self.tangents
-            set_("tangents", _vectors(tangents, (n, 3), f"{where}/contacts/tangent"))
+            _set(self, "tangents", _vectors(tangents, (n, 3), f"{where}/contacts/tangent"))
             zero = np.flatnonzero(~self.normals.any(axis=1))
             if len(zero):
                 raise _fail(f"{where}/contacts/{zero[0]}/normal", "a normal needs a non-zero length")
@@ -347,12 +351,12 @@ class Grasp:
             if self.normals is not None or self.tangents is not None:
                 raise _fail(where, "normals and tangents belong to contacts, not to a grasp matrix")
             columns = sum(m.components for m in models)
-            set_("grasp_matrix", _vectors(self.grasp_matrix, (6, columns), f"{where}/grasp_matrix"))
+            _set(self, "grasp_matrix", _vectors(self.grasp_matrix, (6, columns), f"{where}/grasp_matrix"))
         if self.limits is not None:
             if not isinstance(self.limits, Limits):
                 raise _fail(f"{where}/normal_force_limits", "expected a graspforce.Limits")
-            set_("limits", self.limits._checked(n, f"{where}/normal_force_limits"))
-        set_("options", _checked_options(self.options, f"{where}/options"))
+            _set(self, "limits", self.limits._checked(n, f"{where}/normal_force_limits"))
+        _set(self, "options", _checked_options(self.options, f"{where}/options"))
         cases = tuple(self.cases)
         if not cases or not all(isinstance(c, Case) for c in cases):
             raise _fail(f"{where}/cases", "a grasp needs a non-empty list of Case")
@@ -360,7 +364,7 @@ class Grasp:
         components = self.components
         for case in cases:
             case._check(where, components)
-        set_("cases", cases)
+        _set(self, "cases", cases)
 
     @property
     def num_contacts(self) -> int:
