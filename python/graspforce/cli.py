@@ -5,7 +5,7 @@
     python -m graspforce plot grasp.json -o grasp.svg [--grasp NAME] [--case NAME]
 
 Exit status 0 on success, 2 for a bad command line or a file that is not a readable grasp file
-(with a one-line message on stderr naming the file, grasp and key).
+(with a one-line message on stderr naming the file, grasp and key), 1 without matplotlib.
 """
 
 from __future__ import annotations
@@ -51,12 +51,16 @@ def plot(args: argparse.Namespace) -> int:
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
-    """Runs one command; returns the exit status."""
+    """Runs one command; returns the exit status (1 when matplotlib is missing)."""
     args = parser().parse_args(argv)
-    if args.command == "figure6":
-        from .figures import write_figure6
+    try:
+        if args.command == "figure6":
+            from .figures import write_figure6
 
-        for path in write_figure6(args.output):
-            print(f"wrote {path}")
-        return 0
-    return plot(args)
+            for path in write_figure6(args.output):
+                print(f"wrote {path}")
+            return 0
+        return plot(args)
+    except ImportError as error:
+        print(f"graspforce {args.command}: {error}", file=sys.stderr)
+        return 1

@@ -102,13 +102,17 @@ def test_the_figure_is_committed_and_shown_in_the_readme():
     assert "docs/figures/figure6.png" in (ROOT / "README.md").read_text()
 
 
-def test_the_package_and_the_values_need_no_matplotlib():
+def test_the_package_and_the_values_need_no_matplotlib(tmp_path):
     code = (
         "import sys; sys.modules['matplotlib'] = None\n"
         "import graspforce, graspforce.figures as f\n"
         "assert len(f.example3('exact').iterations['warm']) == 100\n"
         "try:\n    f.pyplot()\nexcept ImportError as e:\n    print(e)\n"
+        "import graspforce.cli\n"
+        "assert graspforce.cli.main(['figure6', '-o', sys.argv[1]]) == 1\n"
     )
-    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    run = subprocess.run([sys.executable, "-c", code, str(tmp_path)], capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
     assert "pip install 'graspforce[plot]'" in run.stdout
+    assert run.stderr.startswith("graspforce figure6: graspforce's pictures need matplotlib")
+    assert not list(tmp_path.iterdir())
