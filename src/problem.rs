@@ -89,6 +89,9 @@ pub(crate) struct Scan {
 pub(crate) struct Problem {
     layout: Layout,
     models: Vec<ContactModel>,
+    /// Of the models: fixed at creation, asked on the hot paths.
+    all_hard: bool,
+    has_torsion: bool,
     /// `gamma / mu` of each soft contact (1 for the others): the torsion is `tau = k tau'`, and
     /// its grasp-matrix column is `k` times the model's.
     torsion_scale: Vec<f64>,
@@ -134,6 +137,8 @@ impl Problem {
             })
             .collect();
         let mut p = Problem {
+            all_hard: layout.all_hard(),
+            has_torsion: models.iter().any(|m| matches!(m, ContactModel::Soft { .. })),
             layout,
             models: models.to_vec(),
             torsion_scale: vec![1.0; models.len()],
@@ -191,13 +196,19 @@ impl Problem {
 
     /// Whether every contact is hard (what the exact cone's methods take).
     pub(crate) fn all_hard(&self) -> bool {
-        self.layout.all_hard()
+        self.all_hard
     }
 
-    /// The equilibrium columns of contact `i` among [`Problem::range_rows`]' columns.
-    pub(crate) fn contact_columns(&self, i: usize) -> &[[f64; 6]; 3] {
+    /// Whether some contact is a soft finger, whose torsion the solver holds scaled.
+    pub(crate) fn has_torsion(&self) -> bool {
+        self.has_torsion
+    }
+
+    /// The equilibrium columns of contact `i` among [`Problem::range_rows`]' columns (one per
+    /// component).
+    pub(crate) fn contact_columns(&self, i: usize) -> &[[f64; 6]] {
         let (columns, _) = self.red.range_rows();
-        Layout::hard_columns(columns, self.layout.offset(i))
+        &columns[self.layout.range(i)]
     }
 
     /// Every contact's friction set (coefficient, limits), in contact order.
@@ -291,6 +302,9 @@ impl Problem {
     }
 
     fn convert_torsion(&self, f: &mut [f64], op: impl Fn(f64, f64) -> f64) {
+        if !self.has_torsion {
+            return;
+        }
         for (i, &k) in self.torsion_scale.iter().enumerate() {
             if self.layout.components(i) == 4 {
                 let c = self.layout.offset(i) + 3;
@@ -460,7 +474,8 @@ impl Problem {
         };
         let mut squares = 0.0;
         for (i, (lim, &o)) in self.sets.iter().zip(self.layout.starts()).enumerate() {
-            let e = if lim.shape == Shape::Hard {
+            // Hard contacts' own path first: the common case, and the shortest.
+            let e = if self.all_hard || lim.shape == Shape::Hard {
                 let fi = Layout::hard(f, o);
                 squares += fi[0] * fi[0] + fi[1] * fi[1] + fi[2] * fi[2];
                 self.friction.examine(lim, fi)
@@ -492,18 +507,20 @@ impl Problem {
         self.friction.row(kind, &self.sets[i])
     }
 
-    /// [`Problem::row`] of a hard contact.
-    pub(crate) fn hard_row(&self, i: usize, kind: Kind) -> ([f64; 3], f64) {
-        self.friction.hard_row(kind, &self.sets[i])
-    }
-
     /// Constraint `kind` of contact `i` with its row.
+    #[inline]
     pub(crate) fn constraint(&self, i: usize, kind: Kind) -> Constraint {
-        let (a, rhs) = self.row(i, kind);
+        let lim = &self.sets[i];
+        let (a, rhs) = if lim.shape == Shape::Hard {
+            let (a, rhs) = self.friction.hard_row(kind, lim);
+            ([a[0], a[1], a[2], 0.0], rhs)
+        } else {
+            self.friction.row(kind, lim)
+        };
         Constraint {
             contact: i,
             offset: self.layout.offset(i),
-            width: self.layout.components(i),
+            width: lim.shape.components(),
             kind,
             a,
             rhs,

@@ -9,7 +9,7 @@ use crate::methods::Methods;
 use crate::methods::dual_gradient::DualGradient;
 use crate::problem::Problem;
 use crate::report::{Evaluation, SolveReport, Status};
-use crate::settings::{FrictionModel, Settings};
+use crate::settings::Settings;
 
 /// Minimum-force grasp solver for a fixed number of contacts.
 ///
@@ -43,12 +43,6 @@ impl Solver {
             model.validate().map_err(|e| e.prefixed(&format!("contact {i}")))?;
         }
         let problem = Problem::new(models, settings);
-        if settings.friction_model == FrictionModel::ExactCone && !problem.all_hard() {
-            return invalid(
-                "the exact cone takes hard contacts only in this version: solve soft and frictionless \
-                 contacts with a pyramid model",
-            );
-        }
         let cols = problem.layout().num_forces();
         Ok(Solver {
             settings: *settings,
@@ -218,8 +212,10 @@ impl Solver {
         if scale != 1.0 {
             self.forces.iter_mut().for_each(|x| *x /= scale);
         }
-        self.output.copy_from_slice(&self.forces);
-        self.problem.solver_to_model_forces(&mut self.output);
+        if self.problem.has_torsion() {
+            self.output.copy_from_slice(&self.forces);
+            self.problem.solver_to_model_forces(&mut self.output);
+        }
         self.report = SolveReport {
             status,
             iterations: outcome.iterations,
@@ -263,9 +259,19 @@ impl Solver {
     /// The optimal local forces `[fn, ft1, ft2]` per contact, only after a successful solve.
     pub fn forces(&self) -> Result<&[f64], Error> {
         match self.held {
-            Status::Optimal => Ok(&self.output),
+            Status::Optimal => Ok(self.model_forces()),
             Status::NotSolved => Err(Error::NotSolved),
             other => Err(other.result().unwrap_err()),
+        }
+    }
+
+    /// The held forces as the contact models define them (the methods' own when no contact is
+    /// soft: the copy is made only where the torsion needs converting).
+    fn model_forces(&self) -> &[f64] {
+        if self.problem.has_torsion() {
+            &self.output
+        } else {
+            &self.forces
         }
     }
 
@@ -274,7 +280,7 @@ impl Solver {
     pub fn last_iterate(&self) -> Result<(&[f64], Status), Error> {
         match self.held {
             Status::NotSolved => Err(Error::NotSolved),
-            s => Ok((&self.output, s)),
+            s => Ok((self.model_forces(), s)),
         }
     }
 

@@ -80,12 +80,16 @@ enum Verdict {
     Unclear(SolverStatus),
 }
 
-/// `min sum fn^2 + ft^2 + (mu tau / gamma)^2  s.t.  G f = -w`, the pyramid rows of every model
-/// and the normal-force limits, solved by clarabel on the grasp matrix `g` (6 x columns).
+/// `min sum fn^2 + ft^2 + (mu tau / gamma)^2  s.t.  G f = -w`, every model's set (pyramid rows,
+/// or with the exact cone `(mu fn, ft1, ft2[, mu tau / gamma])` in a second-order cone) and the
+/// normal-force limits, solved by clarabel on the grasp matrix `g` (6 x columns).
 fn reference(grasp: &Grasp, g: &[f64], tol: f64) -> Verdict {
     let s = &grasp.settings;
     let m = s.pyramid_faces;
     let inner = s.friction_model == FrictionModel::InnerPyramid;
+    let cone = s.friction_model == FrictionModel::ExactCone;
+    // Second-order cones, appended after the linear rows: (columns, their coefficients).
+    let mut socs: Vec<Vec<(usize, f64)>> = vec![];
     let cols = g.len() / 6;
     let scale = grasp.wrench.iter().fold(0.0f64, |a, x| a.max(x.abs())).max(1e-300);
     let (mut ri, mut ci, mut vi, mut b) = (vec![], vec![], vec![], vec![]);
@@ -114,6 +118,11 @@ fn reference(grasp: &Grasp, g: &[f64], tol: f64) -> Verdict {
     for (contact, model) in grasp.contacts.iter().zip(&grasp.models) {
         let mu = contact.friction;
         match *model {
+            ContactModel::Hard if cone => socs.push(vec![(o, mu), (o + 1, 1.0), (o + 2, 1.0)]),
+            ContactModel::Soft { torsion } if cone => {
+                socs.push(vec![(o, mu), (o + 1, 1.0), (o + 2, 1.0), (o + 3, mu / torsion)]);
+                weights[o + 3] = (mu / torsion).powi(2);
+            }
             ContactModel::Hard => {
                 let mu_face = if inner { mu * (PI / f64::from(m)).cos() } else { mu };
                 for k in 0..m {
@@ -151,12 +160,23 @@ fn reference(grasp: &Grasp, g: &[f64], tol: f64) -> Verdict {
         }
         o += model.components();
     }
+    let mut cones = vec![SupportedConeT::ZeroConeT(6), SupportedConeT::NonnegativeConeT(rows - 6)];
+    for soc in &socs {
+        // The slack -A f = (mu fn, ft1, ...) lies in the cone.
+        for &(c, v) in soc {
+            ri.push(rows);
+            ci.push(c);
+            vi.push(-v);
+            b.push(0.0);
+            rows += 1;
+        }
+        cones.push(SupportedConeT::SecondOrderConeT(soc.len()));
+    }
     let a = CscMatrix::new_from_triplets(rows, cols, ri, ci, vi);
     let mut p = CscMatrix::identity(cols);
     for (x, w) in p.nzval.iter_mut().zip(&weights) {
         *x = 2.0 * w;
     }
-    let cones = [SupportedConeT::ZeroConeT(6), SupportedConeT::NonnegativeConeT(rows - 6)];
     let settings = DefaultSettings {
         verbose: false,
         max_iter: 400,
@@ -220,11 +240,11 @@ fn random_grasp(seed: u64) -> Grasp {
     let contacts = random_contacts(&mut rng, &object, n, (0.4, 1.2));
     let models = (0..n).map(|_| random_model(&mut rng)).collect();
     let mut settings = Settings {
-        friction_model: if rng.chance(0.5) {
-            FrictionModel::OuterPyramid
-        } else {
-            FrictionModel::InnerPyramid
-        },
+        friction_model: [
+            FrictionModel::OuterPyramid,
+            FrictionModel::InnerPyramid,
+            FrictionModel::ExactCone,
+        ][rng.int(0, 2)],
         pyramid_faces: [3, 4, 6, 8, 12][rng.int(0, 4)],
         ..Settings::default()
     };
@@ -256,11 +276,12 @@ fn random_grasp(seed: u64) -> Grasp {
 #[test]
 fn mixed_grasps_agree_with_clarabel() {
     const CASES: u64 = 500;
-    let (mut optimal, mut infeasible, mut unclear) = (0, 0, 0);
+    let (mut optimal, mut infeasible, mut unclear, mut elliptic) = (0, 0, 0, 0);
     let mut failures = vec![];
     for seed in 0..CASES {
         let grasp = random_grasp(seed);
         let g = grasp_matrix(&grasp);
+        elliptic += usize::from(grasp.settings.friction_model == FrictionModel::ExactCone);
         let mut solver = Solver::with_models(&grasp.contacts, &grasp.models, &grasp.settings).expect("valid grasp");
         assert_eq!(solver.num_forces(), components(&grasp.models));
         assert_eq!(solver.grasp_matrix().len(), g.len());
@@ -305,7 +326,8 @@ fn mixed_grasps_agree_with_clarabel() {
         failures.join("\n")
     );
     assert!(unclear <= 5, "{unclear} cases clarabel could not decide");
-    eprintln!("{optimal} optimal, {infeasible} infeasible, {unclear} undecided by clarabel");
+    eprintln!("{optimal} optimal, {infeasible} infeasible, {unclear} undecided by clarabel; {elliptic} exact cone");
+    assert!(elliptic > 100, "{elliptic} grasps on the exact cone");
     assert_eq!(optimal + infeasible + unclear, CASES as usize);
     assert!((20..=150).contains(&infeasible), "{infeasible} infeasible of {CASES}");
 }
@@ -345,6 +367,7 @@ fn soft_pinch_holds_a_moment_about_its_axis() {
     for (model, factor) in [
         (FrictionModel::OuterPyramid, 1.0),
         (FrictionModel::InnerPyramid, 1.0 / soft_inner_scale(8)),
+        (FrictionModel::ExactCone, 1.0),
     ] {
         let settings = Settings {
             friction_model: model,
@@ -381,27 +404,27 @@ fn soft_pinch_holds_a_moment_about_its_axis() {
     assert!(matches!(solver.solve().status, Status::Infeasible(_)));
 }
 
-/// Squeezing with `F` (minimum normal force), the outer pyramid's pinch holds moments about its
-/// axis up to `2 gamma F` and no more.
+/// Squeezing with `F` (the normal force held at `F`), the elliptic model's and the outer
+/// pyramid's pinch hold moments about its axis up to `2 gamma F` and no more.
 #[test]
 fn soft_pinch_moment_limit_is_two_gamma_f() {
     let (gamma, squeeze) = (0.05, 2.0);
-    let settings = Settings {
-        pyramid_faces: 8,
-        min_normal_force: squeeze,
-        max_normal_force: squeeze,
-        ..Settings::default()
-    };
-    let mut solver = pinch(gamma, &settings);
-    let limit = 2.0 * gamma * squeeze;
-    solver
-        .set_wrench(&[0.0, 0.0, 0.0, limit * (1.0 - 1e-9), 0.0, 0.0])
-        .unwrap();
-    assert_eq!(solver.solve().status, Status::Optimal);
-    solver
-        .set_wrench(&[0.0, 0.0, 0.0, limit * (1.0 + 1e-6), 0.0, 0.0])
-        .unwrap();
-    assert!(matches!(solver.solve().status, Status::Infeasible(_)));
+    for model in [FrictionModel::OuterPyramid, FrictionModel::ExactCone] {
+        let settings = Settings {
+            friction_model: model,
+            pyramid_faces: 8,
+            min_normal_force: squeeze,
+            max_normal_force: squeeze,
+            ..Settings::default()
+        };
+        let mut solver = pinch(gamma, &settings);
+        let limit = 2.0 * gamma * squeeze;
+        let twist = |s: f64| [0.0, 0.0, 0.0, limit * s, 0.0, 0.0];
+        solver.set_wrench(&twist(1.0 - 1e-9)).unwrap();
+        assert_eq!(solver.solve().status, Status::Optimal, "{model:?}");
+        solver.set_wrench(&twist(1.0 + 1e-6)).unwrap();
+        assert!(matches!(solver.solve().status, Status::Infeasible(_)), "{model:?}");
+    }
 }
 
 /// Frictionless contacts hold `w` exactly when `-w` is a non-negative combination of their

@@ -126,8 +126,6 @@ fn bad_model_arguments_get_their_status_and_message() {
     let contacts = contacts_c();
     let good = [model(0, 0.0), model(1, 0.02), model(2, 0.0)];
     let options = gf_options_default();
-    let mut cone = gf_options_default();
-    cone.friction_model = 2;
     type Case = (
         &'static str,
         Vec<GfContactModel>,
@@ -202,15 +200,6 @@ fn bad_model_arguments_get_their_status_and_message() {
             &options,
             INVALID,
             "torsion inf",
-        ),
-        (
-            "soft with the exact cone",
-            good.to_vec(),
-            false,
-            3,
-            &cone,
-            INVALID,
-            "exact cone takes hard contacts only",
         ),
         (
             "unknown kind before bad options",

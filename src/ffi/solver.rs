@@ -113,9 +113,8 @@ pub unsafe extern "C" fn gf_solver_create(
 /// `gf_solver_num_forces` components, each contact's in its model's order, contacts in order.
 /// An unknown kind, or a soft contact whose torsion is not finite and positive, is
 /// `GF_INVALID_ARGUMENT` naming the contact; a frictionless contact's `friction` is not read.
-/// This version solves soft and frictionless contacts with the pyramid models (with
-/// `GF_FRICTION_MODEL_EXACT_CONE`: `GF_INVALID_ARGUMENT`). Ownership and failure as for
-/// `gf_solver_create`.
+/// Every friction model and method takes every contact model (with the exact cone a soft
+/// finger's set is the elliptic one). Ownership and failure as for `gf_solver_create`.
 ///
 /// # Safety
 /// `contacts` and `models` are each NULL or point to `num_contacts` readable values (read only

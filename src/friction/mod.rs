@@ -54,9 +54,9 @@ pub(crate) enum Kind {
     /// Face `k` of the pyramid: `cos(theta_k) ft1 + sin(theta_k) ft2 - mu' fn <= 0`,
     /// `theta_k = 2 pi k / m` (hard contacts); face `k` of [`SoftFaces`] (soft contacts).
     Face(u32),
-    /// Tangent plane of the Coulomb cone along the unit tangential direction `(c, s)`:
-    /// `c ft1 + s ft2 - mu fn <= 0`.
-    ConePlane { c: f64, s: f64 },
+    /// Tangent plane of the Coulomb cone along the unit tangential direction `(c, s, t)`:
+    /// `c ft1 + s ft2 + t tau' - mu fn <= 0` (`t = 0` for a hard contact).
+    ConePlane { c: f64, s: f64, t: f64 },
     /// `fn >= fmin`, i.e. `-fn <= -fmin` (for a frictionless contact also when `fmin = 0`).
     MinNormal,
     /// `fn <= fmax`.
@@ -98,6 +98,16 @@ impl FrictionSet {
     }
     pub(crate) fn has_max(&self) -> bool {
         self.fmax.is_finite()
+    }
+
+    /// The coefficient of the contact's round cone: `mu`, 0 for a frictionless contact (whose
+    /// set is the cone of no tangential force).
+    pub(crate) fn cone_mu(&self) -> f64 {
+        if self.shape == Shape::Frictionless {
+            0.0
+        } else {
+            self.mu
+        }
     }
 }
 
@@ -172,6 +182,7 @@ impl Friction {
     /// The friction constraint of largest value at `f`: nearest pyramid face, or the cone's
     /// tangent plane along the tangential force (any plane when that force is zero).
     /// Returns it with its value `a . f - rhs` and the Coulomb cone's violation.
+    #[inline(always)]
     fn worst_friction(&self, lim: &FrictionSet, f: &[f64; 3]) -> (Kind, f64, f64) {
         if self.cone {
             let rho = tangential_norm(f);
@@ -182,7 +193,7 @@ impl Friction {
                 (1.0, 0.0)
             };
             let raw = rho - lim.mu * f[0];
-            (Kind::ConePlane { c, s }, raw, raw.max(0.0))
+            (Kind::ConePlane { c, s, t: 0.0 }, raw, raw.max(0.0))
         } else {
             let (k, tangential) = self.worst_face(f);
             (
@@ -200,7 +211,7 @@ impl Friction {
                 let k = k as usize;
                 ([-self.mu_scale * lim.mu, self.cos[k], self.sin[k]], 0.0)
             }
-            Kind::ConePlane { c, s } => ([-lim.mu, c, s], 0.0),
+            Kind::ConePlane { c, s, .. } => ([-lim.mu, c, s], 0.0),
             Kind::MinNormal => ([-1.0, 0.0, 0.0], -lim.fmin),
             Kind::MaxNormal => ([1.0, 0.0, 0.0], lim.fmax),
         }
@@ -213,6 +224,7 @@ impl Friction {
                 let c = self.soft.direction(k, &self.cos, &self.sin);
                 ([-self.soft.mu_scale() * lim.mu, c[0], c[1], c[2]], 0.0)
             }
+            (Shape::Soft, Kind::ConePlane { c, s, t }) => ([-lim.mu, c, s, t], 0.0),
             _ => {
                 let (a, rhs) = self.hard_row(kind, lim);
                 ([a[0], a[1], a[2], 0.0], rhs)
@@ -222,6 +234,10 @@ impl Friction {
 
     /// Value `a . f - rhs` of a constraint (positive: violated) at a contact's local force.
     pub(crate) fn value(&self, kind: Kind, lim: &FrictionSet, f: &[f64]) -> f64 {
+        if lim.shape == Shape::Hard {
+            let (a, rhs) = self.hard_row(kind, lim);
+            return a[0] * f[0] + a[1] * f[1] + a[2] * f[2] - rhs;
+        }
         let (a, rhs) = self.row(kind, lim);
         a.iter().zip(f).map(|(a, f)| a * f).sum::<f64>() - rhs
     }
@@ -231,6 +247,8 @@ impl Friction {
     /// half the face spacing for every `m <= 4096`) names a face to within one, and the exact
     /// values of that face and its two neighbours decide.
     /// Returns the face with its tangential part `cos ft1 + sin ft2`.
+    // Inlined into the per-contact scans (hard and soft), as it was when it had one caller.
+    #[inline(always)]
     pub(crate) fn worst_face(&self, f: &[f64; 3]) -> (u32, f64) {
         let m = self.faces();
         // In [-m/2, m/2]: one wrap-around step brings any neighbour into [0, m).
@@ -272,9 +290,28 @@ impl Friction {
             Shape::Hard => self.examine(lim, Layout::hard(f, o)),
             Shape::Soft => {
                 let fi: &[f64; 4] = f[o..o + 4].try_into().expect("four components");
-                let (face, raw) = self.soft.worst(fi, |t| self.worst_face(t), lim.mu);
                 let tangential = (fi[1] * fi[1] + fi[2] * fi[2] + fi[3] * fi[3]).sqrt();
-                self.with_limits(lim, fi[0], face, raw, max(0.0, tangential - lim.mu * fi[0]))
+                let cone_violation = max(0.0, tangential - lim.mu * fi[0]);
+                let (face, raw) = if self.cone {
+                    // The tangent plane along the tangential force (any plane when it is zero).
+                    let u = if tangential > 0.0 {
+                        let inv = 1.0 / tangential;
+                        [fi[1] * inv, fi[2] * inv, fi[3] * inv]
+                    } else {
+                        [1.0, 0.0, 0.0]
+                    };
+                    (
+                        Kind::ConePlane {
+                            c: u[0],
+                            s: u[1],
+                            t: u[2],
+                        },
+                        tangential - lim.mu * fi[0],
+                    )
+                } else {
+                    self.soft.worst(fi, |t| self.worst_face(t), lim.mu)
+                };
+                self.with_limits(lim, fi[0], face, raw, cone_violation)
             }
             Shape::Frictionless => self.with_limits(lim, f[o], Kind::MinNormal, f64::NEG_INFINITY, max(0.0, -f[o])),
         }

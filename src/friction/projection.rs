@@ -2,11 +2,13 @@
 //! cut by its normal-force limits, with the piece of the set it lands on and that piece's
 //! multipliers (what the cone's dual Newton method evaluates per contact).
 
-use super::{FrictionSet, Kind, tangential_norm};
+use super::{FrictionSet, Kind};
 
 /// Where the projection of a point onto a contact's friction set lands (see
 /// [`project_onto_cone`]), with the multipliers that write the point minus its projection as a
-/// combination of the active rows' normals `a` of [`Friction::row`].
+/// combination of the active rows' normals `a` of [`Friction::row`]. Tangential vectors have
+/// three entries (a hard contact's third is zero), points four (zero beyond the contact's
+/// components).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) enum Piece {
     /// The point is in the set.
@@ -15,10 +17,10 @@ pub(crate) enum Piece {
     Limit { kind: Kind, lambda: f64 },
     /// On the cone's smooth surface, along the unit tangential direction `u`, with the
     /// tangential force shrunk by `ratio = ||ft|| / ||vt||`.
-    Surface { u: [f64; 2], ratio: f64, lambda: f64 },
+    Surface { u: [f64; 3], ratio: f64, lambda: f64 },
     /// On the circle where the cone meets a limit: both rows active.
     Rim {
-        u: [f64; 2],
+        u: [f64; 3],
         ratio: f64,
         lambda: f64,
         kind: Kind,
@@ -26,14 +28,18 @@ pub(crate) enum Piece {
     },
     /// At the apex (no minimum normal force): the point `v` lies in the polar cone, and is the
     /// multiplier vector of the non-smooth apex.
-    Apex { v: [f64; 3] },
+    Apex { v: [f64; 4] },
 }
 
 impl Piece {
     /// The active rows with their multipliers, `v - f = sum lambda a`, and their count (none
     /// inside the set and at the apex, whose multipliers are `v` itself).
     pub(crate) fn rows(&self) -> ([(Kind, f64); 2], usize) {
-        let cone = |u: [f64; 2]| Kind::ConePlane { c: u[0], s: u[1] };
+        let cone = |u: [f64; 3]| Kind::ConePlane {
+            c: u[0],
+            s: u[1],
+            t: u[2],
+        };
         let none = (Kind::MinNormal, 0.0);
         match *self {
             Piece::Inside | Piece::Apex { .. } => ([none; 2], 0),
@@ -46,33 +52,44 @@ impl Piece {
     }
 }
 
-/// The Euclidean projection of `v` onto a contact's friction set for the exact cone: the
-/// Coulomb cone `||ft|| <= mu fn` cut by the normal-force limits `fmin <= fn <= fmax`, a solid of
-/// revolution about the normal. So it is the projection of `(vn, ||vt||)` onto a trapezoid in a
-/// plane, in closed form, with one square root and at most one division.
+/// The Euclidean projection of a contact's local point `v` (`W` components: 3 hard, 4 soft with
+/// the scaled torsion, 1 frictionless) onto its friction set for the exact cone: the round cone
+/// `||vt|| <= mu fn` cut by the normal-force limits `fmin <= fn <= fmax` (a frictionless
+/// contact's cone has `mu = 0`), a solid of revolution about the normal. So it is the
+/// projection of `(vn, ||vt||)` onto a trapezoid in a plane, in closed form, with one square root
+/// and at most one division.
 // Inlined: as a call, returning its force and piece through memory costs more time than its
 // arithmetic.
 #[inline(always)]
-pub(crate) fn project_onto_cone(lim: &FrictionSet, v: &[f64; 3]) -> ([f64; 3], Piece) {
-    let (mu, vn, rho) = (lim.mu, v[0], tangential_norm(v));
-    let held = |kind: Kind, level: f64, lambda: f64| ([level, v[1], v[2]], Piece::Limit { kind, lambda });
+pub(crate) fn project_onto_cone<const W: usize>(lim: &FrictionSet, v: &[f64; W]) -> ([f64; W], Piece) {
+    let (mu, vn) = (lim.cone_mu(), v[0]);
+    let rho = v[1..].iter().map(|x| x * x).sum::<f64>().sqrt();
+    let held = |kind: Kind, level: f64, lambda: f64| {
+        let mut f = *v;
+        f[0] = level;
+        (f, Piece::Limit { kind, lambda })
+    };
+    // The unit tangential direction (padded to three) and the point with its tangential part
+    // scaled by `ratio` and normal force `level`.
+    let direction = |inv: f64| -> [f64; 3] { std::array::from_fn(|k| if k + 1 < W { v[k + 1] * inv } else { 0.0 }) };
+    let shrunk =
+        |level: f64, ratio: f64| -> [f64; W] { std::array::from_fn(|k| if k == 0 { level } else { ratio * v[k] }) };
     // On a rim at normal force `level`: the tangential force scaled onto the cone, and the
     // multipliers from `v - f = limit a_limit + lambda a_cone`.
     let rim = |kind: Kind, level: f64| {
         let inv = 1.0 / rho;
-        let u = [v[1] * inv, v[2] * inv];
         let ratio = mu * level * inv;
         let lambda = rho - mu * level;
         let side = if kind == Kind::MaxNormal { 1.0 } else { -1.0 };
         let limit = side * (vn - level + mu * lambda);
         let piece = Piece::Rim {
-            u,
+            u: direction(inv),
             ratio,
             lambda,
             kind,
             limit,
         };
-        ([level, ratio * v[1], ratio * v[2]], piece)
+        (shrunk(level, ratio), piece)
     };
     if rho <= mu * vn {
         // Inside the unlimited cone: at most a limit is violated.
@@ -93,7 +110,9 @@ pub(crate) fn project_onto_cone(lim: &FrictionSet, v: &[f64; 3]) -> ([f64; 3], P
     let s = (vn + mu * rho) * lim.inv_row_norm * lim.inv_row_norm;
     if s <= lim.fmin {
         if !lim.has_min() {
-            ([0.0; 3], Piece::Apex { v: *v })
+            let mut polar = [0.0; 4];
+            polar[..W].copy_from_slice(v);
+            ([0.0; W], Piece::Apex { v: polar })
         } else if rho <= mu * lim.fmin {
             held(Kind::MinNormal, lim.fmin, lim.fmin - vn)
         } else {
@@ -103,10 +122,16 @@ pub(crate) fn project_onto_cone(lim: &FrictionSet, v: &[f64; 3]) -> ([f64; 3], P
         rim(Kind::MaxNormal, lim.fmax)
     } else {
         let inv = 1.0 / rho;
-        let u = [v[1] * inv, v[2] * inv];
         let ratio = mu * s * inv;
         let lambda = (rho - mu * vn) * lim.inv_row_norm * lim.inv_row_norm;
-        ([s, ratio * v[1], ratio * v[2]], Piece::Surface { u, ratio, lambda })
+        (
+            shrunk(s, ratio),
+            Piece::Surface {
+                u: direction(inv),
+                ratio,
+                lambda,
+            },
+        )
     }
 }
 
@@ -170,7 +195,7 @@ mod tests {
                 let (rows, count) = piece.rows();
                 rows[..count].iter().for_each(|&(kind, lambda)| take(kind, lambda));
                 if let Piece::Apex { v: polar } = piece {
-                    assert_eq!(polar, v);
+                    assert_eq!(polar[..3], v);
                     assert!(
                         mu * (v[1] * v[1] + v[2] * v[2]).sqrt() <= -v[0] + 1e-14,
                         "{v:?} not polar"

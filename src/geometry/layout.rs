@@ -82,18 +82,6 @@ impl Layout {
     pub(crate) fn hard(f: &[f64], offset: usize) -> &[f64; HARD] {
         f[offset..offset + HARD].try_into().expect("three components")
     }
-
-    /// The three equilibrium columns at `offset` (a hard contact's) of a per-component table.
-    #[inline(always)]
-    pub(crate) fn hard_columns(columns: &[[f64; 6]], offset: usize) -> &[[f64; 6]; HARD] {
-        columns[offset..offset + HARD].try_into().expect("three components")
-    }
-
-    /// [`Layout::hard`], mutable.
-    #[inline(always)]
-    pub(crate) fn hard_mut(f: &mut [f64], offset: usize) -> &mut [f64; HARD] {
-        (&mut f[offset..offset + HARD]).try_into().expect("three components")
-    }
 }
 
 #[cfg(test)]

@@ -32,7 +32,7 @@ use super::kkt::Kkt;
 use super::outcome::Optimum;
 use crate::friction::{FrictionSet, Kind, Piece, project_onto_cone};
 use crate::geometry::layout::Layout;
-use crate::linalg::{add_outer6, axpy6, dot3, dot6, ldl, ldl_solve};
+use crate::linalg::{add_outer6, axpy, axpy6, dot6, ldl, ldl_solve};
 use crate::problem::Problem;
 
 /// Newton steps at most: well above what converging solves take from `f_p` (a handful), so a
@@ -174,10 +174,8 @@ impl Plane {
 }
 
 impl ConeDual {
-    /// State for contacts laid out as `layout`, which must all be hard (the cone's friction set
-    /// is that of a point contact).
+    /// State for contacts laid out as `layout`.
     pub(crate) fn new(layout: &Layout) -> Self {
-        assert!(layout.all_hard(), "the exact cone's dual method takes hard contacts");
         let (n, cols) = (layout.num_contacts(), layout.num_forces());
         ConeDual {
             warm: None,
@@ -400,14 +398,21 @@ impl ConeDual {
                 1.0
             };
         }
-        for (i, ((lim, piece), plane)) in p
-            .friction_sets()
-            .iter()
-            .zip(&self.pieces)
-            .zip(&mut self.planes)
-            .enumerate()
-        {
-            *plane = lose_curvature(piece, lim, p.contact_columns(i), &mut m);
+        let contacts = p.friction_sets().iter().zip(&self.pieces).zip(&mut self.planes);
+        if p.all_hard() {
+            let (columns, _) = p.range_rows();
+            for (((lim, piece), plane), g) in contacts.zip(Layout::hard_contacts(columns)) {
+                *plane = lose_curvature(piece, lim, g, &mut m);
+            }
+            return m;
+        }
+        for (i, ((lim, piece), plane)) in contacts.enumerate() {
+            let g = p.contact_columns(i);
+            *plane = match g.len() {
+                3 => lose_curvature::<3>(piece, lim, fixed(g), &mut m),
+                4 => lose_curvature::<4>(piece, lim, fixed(g), &mut m),
+                _ => lose_curvature::<1>(piece, lim, fixed(g), &mut m),
+            };
         }
         m
     }
@@ -428,17 +433,21 @@ impl ConeDual {
         };
         let mut squares = 0.0;
         let (columns, _) = p.range_rows();
-        // The cone's contacts are hard ([`ConeDual::new`]).
-        let contacts = Layout::hard_contacts(columns).iter().zip(Layout::hard_contacts_mut(f));
-        for (((g, fi), piece), lim) in contacts.zip(pieces.iter_mut()).zip(p.friction_sets()) {
-            let v = [dot6(&g[0], &z), dot6(&g[1], &z), dot6(&g[2], &z)];
-            let (x, pc) = project_onto_cone(lim, &v);
-            for k in 0..3 {
-                axpy6(-x[k], &g[k], &mut point.r);
+        if p.all_hard() {
+            let contacts = Layout::hard_contacts(columns).iter().zip(Layout::hard_contacts_mut(f));
+            for (((g, fi), piece), lim) in contacts.zip(pieces.iter_mut()).zip(p.friction_sets()) {
+                squares += project_contact(lim, g, &z, fi, piece, &mut point.r);
             }
-            squares += dot3(&x, &x);
-            *fi = x;
-            *piece = pc;
+        } else {
+            for (i, (piece, lim)) in pieces.iter_mut().zip(p.friction_sets()).enumerate() {
+                let range = p.layout().range(i);
+                let (g, fi) = (&columns[range.clone()], &mut f[range]);
+                squares += match g.len() {
+                    3 => project_contact::<3>(lim, fixed(g), &z, fixed_mut(fi), piece, &mut point.r),
+                    4 => project_contact::<4>(lim, fixed(g), &z, fixed_mut(fi), piece, &mut point.r),
+                    _ => project_contact::<1>(lim, fixed(g), &z, fixed_mut(fi), piece, &mut point.r),
+                };
+            }
         }
         point.theta = dot6(&z, &self.target) - 0.5 * squares;
         point.size = squares.sqrt();
@@ -457,21 +466,16 @@ impl ConeDual {
         let mut kkt = Kkt::half();
         for (i, piece) in self.pieces.iter().enumerate() {
             let (rows, count) = piece.rows();
+            let gi = &mut g[p.layout().range(i)];
             for &(kind, lambda) in &rows[..count] {
                 let (a, _) = p.row(i, kind);
-                let gi = Layout::hard_mut(g, p.layout().offset(i));
-                for k in 0..3 {
-                    gi[k] += lambda * a[k];
-                }
+                axpy(lambda, &a, gi);
                 kkt.row(lambda, p.value(i, kind, &self.f));
             }
             if let Piece::Apex { v } = *piece {
                 // Multipliers of `f_i = 0`: `v` itself, which must lie in the polar cone.
-                let gi = Layout::hard_mut(g, p.layout().offset(i));
-                for k in 0..3 {
-                    gi[k] += v[k];
-                }
-                kkt.apex(v, p.friction_set(i).mu, [0.0; 3]);
+                axpy(1.0, &v, gi);
+                kkt.apex(v, p.friction_set(i).mu, [0.0; 4]);
             }
         }
         let (kkt, active) = kkt.residual(p.null_basis(), p.null_dim(), g);
@@ -484,50 +488,118 @@ impl ConeDual {
     }
 }
 
-/// Subtracts `B_i (I - J_i) B_i^T` from `m`: what contact `i` on its set's boundary takes from
-/// the interior's `B_i B_i^T` (the sum of those over all contacts being `diag(sigma^2)`).
-/// Returns the plane of a piece held on one row.
-fn lose_curvature(piece: &Piece, lim: &FrictionSet, g: &[[f64; 6]; 3], m: &mut [[f64; 6]; 6]) -> Option<Plane> {
-    let mut drop = |coef: f64, d: [f64; 3]| {
+/// A contact's part of [`ConeDual::evaluate`]: its force `f_i = P(B_i^T z)` and piece, its
+/// term `-B_i f_i` of the gradient `r`; returns `||f_i||^2`.
+#[inline(always)]
+fn project_contact<const W: usize>(
+    lim: &FrictionSet,
+    g: &[[f64; 6]; W],
+    z: &[f64; 6],
+    fi: &mut [f64; W],
+    piece: &mut Piece,
+    r: &mut [f64; 6],
+) -> f64 {
+    let v: [f64; W] = std::array::from_fn(|k| dot6(&g[k], z));
+    let (x, pc) = project_onto_cone(lim, &v);
+    for k in 0..W {
+        axpy6(-x[k], &g[k], r);
+    }
+    *fi = x;
+    *piece = pc;
+    x.iter().map(|a| a * a).sum()
+}
+
+/// A contact's `W` components (or columns) of a per-component slice of that length.
+fn fixed<const W: usize, T>(values: &[T]) -> &[T; W] {
+    values.try_into().expect("the contact's components")
+}
+
+/// [`fixed`], mutable.
+fn fixed_mut<const W: usize, T>(values: &mut [T]) -> &mut [T; W] {
+    values.try_into().expect("the contact's components")
+}
+
+/// Subtracts `B_i (I - J_i) B_i^T` from `m`: what contact `i` (of `W` components, columns `g`)
+/// on its set's boundary takes from the interior's `B_i B_i^T` (the sum of those over all
+/// contacts being `diag(sigma^2)`). Returns the plane of a piece held on one row.
+#[inline(always)]
+fn lose_curvature<const W: usize>(
+    piece: &Piece,
+    lim: &FrictionSet,
+    g: &[[f64; 6]; W],
+    m: &mut [[f64; 6]; 6],
+) -> Option<Plane> {
+    // `d` is padded to four; entries beyond the contact's components are zero.
+    let mut drop = |coef: f64, d: [f64; 4]| {
         let mut x = [0.0; 6];
-        for (dk, gk) in d.iter().zip(g) {
-            axpy6(*dk, gk, &mut x);
+        for k in 0..W {
+            axpy6(d[k], &g[k], &mut x);
         }
         add_outer6(-coef, &x, m);
         x
     };
+    // The tangential directions orthogonal to `u`, around the cone (one for a hard contact, two
+    // for a soft finger), which the projection onto the surface shrinks by `ratio`.
+    let around = |u: &[f64; 3]| perpendiculars::<W>(u).map(|q| [0.0, q[0], q[1], q[2]]);
+    let turns = W.saturating_sub(2);
     match *piece {
         Piece::Inside => None,
         // `fn` fixed, `ft` free.
         Piece::Limit { kind, lambda } => {
             let sign = if kind == Kind::MinNormal { -1.0 } else { 1.0 };
-            let x = drop(1.0, [sign, 0.0, 0.0]);
+            let x = drop(1.0, [sign, 0.0, 0.0, 0.0]);
             Some(Plane { x, scale: 1.0, lambda })
         }
-        // The surface's normal `(-mu, u) / sqrt(1 + mu^2)` is lost, and the tangential direction
-        // around the cone moves by `ratio` only.
+        // The surface's normal `(-mu, u) / sqrt(1 + mu^2)` is lost, and the tangential directions
+        // around the cone move by `ratio` only.
         Piece::Surface { u, ratio, lambda } => {
             let scale = lim.inv_row_norm * lim.inv_row_norm;
-            let x = drop(scale, [-lim.mu, u[0], u[1]]);
-            drop(1.0 - ratio, [0.0, -u[1], u[0]]);
+            let x = drop(scale, [-lim.mu, u[0], u[1], u[2]]);
+            for q in &around(&u)[..turns] {
+                drop(1.0 - ratio, *q);
+            }
             Some(Plane { x, scale, lambda })
         }
         // Only the motion around the rim is left, scaled by `ratio`.
         Piece::Rim { u, ratio, .. } => {
-            drop(1.0, [1.0, 0.0, 0.0]);
-            drop(1.0, [0.0, u[0], u[1]]);
-            drop(1.0 - ratio, [0.0, -u[1], u[0]]);
+            drop(1.0, [1.0, 0.0, 0.0, 0.0]);
+            drop(1.0, [0.0, u[0], u[1], u[2]]);
+            for q in &around(&u)[..turns] {
+                drop(1.0 - ratio, *q);
+            }
             None
         }
         Piece::Apex { .. } => {
-            for k in 0..3 {
-                let mut d = [0.0; 3];
+            for k in 0..W {
+                let mut d = [0.0; 4];
                 d[k] = 1.0;
                 drop(1.0, d);
             }
             None
         }
     }
+}
+
+/// Unit tangential directions orthogonal to the unit tangential direction `u` and to each
+/// other: `W - 2` of them (one for a hard contact, `(-u2, u1)`; two for a soft finger, from the
+/// axis least aligned with `u`).
+pub(crate) fn perpendiculars<const W: usize>(u: &[f64; 3]) -> [[f64; 3]; 2] {
+    if W < 4 {
+        return [[-u[1], u[0], 0.0], [0.0; 3]];
+    }
+    let k = (0..3).fold(0, |k, j| if u[j].abs() < u[k].abs() { j } else { k });
+    let mut e = [0.0; 3];
+    e[k] = 1.0;
+    let along = u[k];
+    let q: [f64; 3] = std::array::from_fn(|j| e[j] - along * u[j]);
+    let len = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt();
+    let q = q.map(|x| x / len);
+    let r = [
+        u[1] * q[2] - u[2] * q[1],
+        u[2] * q[0] - u[0] * q[2],
+        u[0] * q[1] - u[1] * q[0],
+    ];
+    [q, r]
 }
 
 #[cfg(test)]

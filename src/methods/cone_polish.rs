@@ -16,11 +16,12 @@
 //! in the reduction's basis, `V^T D G`, whose Gram matrix is diagonal, so contacts without rows
 //! add nothing to that system: a step costs `O(n)`, whatever the grasp's size.
 
+use super::cone_dual::perpendiculars;
 use super::kkt::Kkt;
 use super::outcome::Optimum;
 use crate::friction::Kind;
 use crate::geometry::layout::Layout;
-use crate::linalg::{add_outer6, axpy6, dot3, dot6, ldl, ldl_forward, ldl_solve, norm};
+use crate::linalg::{add_outer6, axpy6, dot6, ldl, ldl_forward, ldl_solve, norm};
 use crate::problem::{Constraint, Problem};
 
 /// At most this many Newton steps; from a good start it needs three or four.
@@ -33,16 +34,23 @@ const NEGATIVE: f64 = 1e-12;
 /// cone's apex, where the cone is not smooth: it is held at zero force instead.
 const APEX: f64 = 1e-6;
 
-/// Rows per contact at most: its cone (or the three components at the apex) and its limits.
-const MAX_ROWS: usize = 3;
+/// Rows per contact at most: its cone (or its components at the apex) and its limits.
+const MAX_ROWS: usize = 4;
+
+/// A contact's local vector, padded with zeros beyond its components.
+type Local = [f64; 4];
+
+fn dot4(a: &Local, b: &Local) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3]
+}
 
 /// One equality of the Newton system, of one contact.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Row {
     /// On the cone's smooth surface: `||ft|| - mu fn = 0`.
     Cone,
-    /// Component `k` at the cone's apex: `f_k = 0`. The three multipliers `nu` must satisfy
-    /// `-nu` in the dual cone, `mu ||nu_t|| <= -nu_n`.
+    /// Component `k` at the cone's apex: `f_k = 0`. The multipliers `nu` of every component
+    /// must satisfy `-nu` in the dual cone, `mu ||nu_t|| <= -nu_n`.
     Apex(usize),
     /// An active normal-force limit.
     Limit(Kind),
@@ -52,47 +60,60 @@ enum Row {
 #[derive(Clone, Copy, Debug)]
 struct ContactRows {
     contact: usize,
-    /// The contact's first component in the force vector.
+    /// The contact's first component in the force vector, and its number of components.
     offset: usize,
+    width: usize,
     rows: usize,
     row: [Row; MAX_ROWS],
     lambda: [f64; MAX_ROWS],
     /// Row gradients and values at the current forces.
-    a: [[f64; 3]; MAX_ROWS],
+    a: [Local; MAX_ROWS],
     value: [f64; MAX_ROWS],
-    /// Cone row: `p` and `rho = ||ft||` of the curvature term.
-    perp: [f64; 3],
+    /// Cone row: the tangential directions orthogonal to the force (`perps` of them: one for a
+    /// hard contact, two for a soft finger), whose projector `P` makes the curvature term, and
+    /// `rho = ||ft||`.
+    perp: [Local; 2],
+    perps: usize,
     rho: f64,
-    /// Of a step: `H^{-1} = (I - kappa p p^T) / 2`, `Y = H^{-1} J^T` (one column per row),
+    /// Of a step: `H^{-1} = (I - kappa P) / 2`, `Y = H^{-1} J^T` (one column per row),
     /// the factor `L D L^T` of `T = J Y` (padded to `MAX_ROWS` with the identity, so every
     /// size runs the same unrolled code; `1 / D` on its diagonal), the columns `v_r` of
     /// `Y L^{-T}`, which make `M = H^{-1} - Y T^{-1} Y^T = H^{-1} - sum_r v_r v_r^T / D_r`, and
     /// `u = 2 M f_i + Y T^{-1} g`.
     kappa: f64,
-    y: [[f64; 3]; MAX_ROWS],
+    y: [Local; MAX_ROWS],
     t: [[f64; MAX_ROWS]; MAX_ROWS],
-    v: [[f64; 3]; MAX_ROWS],
-    u: [f64; 3],
+    v: [Local; MAX_ROWS],
+    u: Local,
 }
 
 impl ContactRows {
-    fn new(contact: usize, offset: usize) -> Self {
+    fn new(contact: usize, offset: usize, width: usize) -> Self {
         ContactRows {
             contact,
             offset,
+            width,
             rows: 0,
             row: [Row::Cone; MAX_ROWS],
             lambda: [0.0; MAX_ROWS],
-            a: [[0.0; 3]; MAX_ROWS],
+            a: [[0.0; 4]; MAX_ROWS],
             value: [0.0; MAX_ROWS],
-            perp: [0.0; 3],
+            perp: [[0.0; 4]; 2],
+            perps: 0,
             rho: f64::INFINITY,
             kappa: 0.0,
-            y: [[0.0; 3]; MAX_ROWS],
+            y: [[0.0; 4]; MAX_ROWS],
             t: [[0.0; MAX_ROWS]; MAX_ROWS],
-            v: [[0.0; 3]; MAX_ROWS],
-            u: [0.0; 3],
+            v: [[0.0; 4]; MAX_ROWS],
+            u: [0.0; 4],
         }
+    }
+
+    /// The contact's components in the force vector `f`, padded.
+    fn local(&self, f: &[f64]) -> Local {
+        let mut x = [0.0; 4];
+        x[..self.width].copy_from_slice(&f[self.offset..self.offset + self.width]);
+        x
     }
 
     /// Adds `row` if new; `false` if the contact has no room for it.
@@ -110,29 +131,36 @@ impl ContactRows {
 
     /// Values and gradients of the rows at the contact's force `fi`; `None` on a cone row with
     /// no tangential force (the apex, where the cone is not smooth).
-    fn linearise(&mut self, p: &Problem, fi: &[f64; 3]) -> Option<f64> {
+    fn linearise(&mut self, p: &Problem, fi: &Local) -> Option<f64> {
         let mut worst = 0.0f64;
         for r in 0..self.rows {
             let (a, value) = match self.row[r] {
                 Row::Cone => {
-                    let rho = (fi[1] * fi[1] + fi[2] * fi[2]).sqrt();
+                    let rho = (fi[1] * fi[1] + fi[2] * fi[2] + fi[3] * fi[3]).sqrt();
                     if rho.is_nan() || rho <= 0.0 {
                         return None;
                     }
                     let inv = 1.0 / rho;
-                    let (c, s) = (fi[1] * inv, fi[2] * inv);
+                    let u = [fi[1] * inv, fi[2] * inv, fi[3] * inv];
                     let mu = p.friction_set(self.contact).mu;
-                    (self.perp, self.rho) = ([0.0, -s, c], rho);
-                    ([-mu, c, s], rho - mu * fi[0])
+                    let q = if self.width == 4 {
+                        perpendiculars::<4>(&u)
+                    } else {
+                        perpendiculars::<3>(&u)
+                    };
+                    self.perps = self.width - 2;
+                    self.perp = q.map(|q| [0.0, q[0], q[1], q[2]]);
+                    self.rho = rho;
+                    ([-mu, u[0], u[1], u[2]], rho - mu * fi[0])
                 }
                 Row::Apex(k) => {
-                    let mut a = [0.0; 3];
+                    let mut a = [0.0; 4];
                     a[k] = 1.0;
                     (a, fi[k])
                 }
                 Row::Limit(kind) => {
-                    let (a, rhs) = p.hard_row(self.contact, kind);
-                    (a, dot3(&a, fi) - rhs)
+                    let (a, rhs) = p.row(self.contact, kind);
+                    (a, dot4(&a, fi) - rhs)
                 }
             };
             (self.a[r], self.value[r]) = (a, value);
@@ -141,9 +169,9 @@ impl ContactRows {
         Some(worst)
     }
 
-    /// `kappa = w / (2 + w)` of `H^{-1}`, `w = lambda / rho` of the cone row (Sherman–Morrison).
-    /// A negative multiplier, a transient of the iteration, adds no curvature, keeping `H`
-    /// definite; so does a step without curvature.
+    /// `kappa = w / (2 + w)` of `H^{-1}`, `w = lambda / rho` of the cone row (Sherman–Morrison,
+    /// `P` being a projector). A negative multiplier, a transient of the iteration, adds no
+    /// curvature, keeping `H` definite; so does a step without curvature.
     fn kappa(&self, curvature: bool) -> f64 {
         let cone = self.row[..self.rows].iter().position(|&r| r == Row::Cone);
         let w = match cone {
@@ -154,16 +182,22 @@ impl ContactRows {
     }
 
     /// `H^{-1} x`.
-    fn inverse_hessian(&self, x: &[f64; 3]) -> [f64; 3] {
-        let px = self.kappa * dot3(&self.perp, x);
-        std::array::from_fn(|c| 0.5 * (x[c] - self.perp[c] * px))
+    fn inverse_hessian(&self, x: &Local) -> Local {
+        let mut out = x.map(|c| 0.5 * c);
+        for q in &self.perp[..self.perps] {
+            let qx = 0.5 * self.kappa * dot4(q, x);
+            for (o, qc) in out.iter_mut().zip(q) {
+                *o -= qc * qx;
+            }
+        }
+        out
     }
 
     /// `M x`.
-    fn apply_m(&self, x: &[f64; 3]) -> [f64; 3] {
+    fn apply_m(&self, x: &Local) -> Local {
         let mut out = self.inverse_hessian(x);
         for (r, v) in self.v[..self.rows].iter().enumerate() {
-            let vx = dot3(v, x) * self.t[r][r];
+            let vx = dot4(v, x) * self.t[r][r];
             for (o, vc) in out.iter_mut().zip(v) {
                 *o -= vc * vx;
             }
@@ -174,12 +208,12 @@ impl ContactRows {
     /// Factors the contact's part of a step and sets `u`; `None` if its rows are dependent.
     /// `g` is the rows' values (Newton) or zero (least squares). Rows beyond `self.rows` have
     /// zero gradient and value, so they drop out.
-    fn eliminate(&mut self, fi: &[f64; 3], newton: bool) -> Option<()> {
+    fn eliminate(&mut self, fi: &Local, newton: bool) -> Option<()> {
         self.kappa = self.kappa(newton);
         self.y = self.a.map(|a| self.inverse_hessian(&a));
         if self.rows == 1 {
             // The common case, one row: T is a number and L = 1.
-            let t = dot3(&self.a[0], &self.y[0]);
+            let t = dot4(&self.a[0], &self.y[0]);
             if t.is_nan() || t <= 0.0 {
                 return None;
             }
@@ -195,14 +229,14 @@ impl ContactRows {
                 self.t[r][s] = if r >= self.rows && r == s {
                     1.0
                 } else {
-                    dot3(&self.a[r], &self.y[s])
+                    dot4(&self.a[r], &self.y[s])
                 };
             }
         }
         if !ldl(&mut self.t) {
             return None;
         }
-        for c in 0..3 {
+        for c in 0..4 {
             let mut z = self.y.map(|y| y[c]);
             ldl_forward(&self.t, &mut z);
             for (v, z) in self.v.iter_mut().zip(z) {
@@ -218,10 +252,10 @@ impl ContactRows {
         Some(())
     }
 
-    /// `G_i (M - I/2) G_i^T = -kappa/2 (G_i p)(G_i p)^T - sum_r (G_i v_r)(G_i v_r)^T / D_r`,
-    /// added to `a`.
-    fn add_schur(&self, g: &[[f64; 6]; 3], a: &mut [[f64; 6]; 6]) {
-        let mut rank_one = |coef: f64, x: &[f64; 3]| {
+    /// `G_i (M - I/2) G_i^T = -kappa/2 sum_q (G_i q)(G_i q)^T - sum_r (G_i v_r)(G_i v_r)^T / D_r`,
+    /// added to `a` (`g`: the contact's columns).
+    fn add_schur(&self, g: &[[f64; 6]], a: &mut [[f64; 6]; 6]) {
+        let mut rank_one = |coef: f64, x: &Local| {
             let mut gx = [0.0; 6];
             for (xk, gk) in x.iter().zip(g) {
                 axpy6(*xk, gk, &mut gx);
@@ -229,7 +263,9 @@ impl ContactRows {
             add_outer6(coef, &gx, a);
         };
         if self.kappa > 0.0 {
-            rank_one(-0.5 * self.kappa, &self.perp);
+            for q in &self.perp[..self.perps] {
+                rank_one(-0.5 * self.kappa, q);
+            }
         }
         for (r, v) in self.v[..self.rows].iter().enumerate() {
             rank_one(-self.t[r][r], v);
@@ -237,11 +273,11 @@ impl ContactRows {
     }
 
     /// New multipliers `T^{-1} (g - Y^T (2 f_i + G_i^T nu))` from the step's `x = 2 f_i + G_i^T nu`.
-    fn multipliers(&mut self, x: &[f64; 3], newton: bool) {
+    fn multipliers(&mut self, x: &Local, newton: bool) {
         let g = if newton { self.value } else { [0.0; MAX_ROWS] };
-        let mut l: [f64; MAX_ROWS] = std::array::from_fn(|r| g[r] - dot3(&self.y[r], x));
+        let mut l: [f64; MAX_ROWS] = std::array::from_fn(|r| g[r] - dot4(&self.y[r], x));
         if self.rows == 1 {
-            l = [l[0] * self.t[0][0], 0.0, 0.0];
+            l = [l[0] * self.t[0][0], 0.0, 0.0, 0.0];
         } else {
             ldl_solve(&self.t, &mut l);
         }
@@ -250,7 +286,7 @@ impl ContactRows {
 
     /// Multipliers of inequalities non-negative, at the apex in the dual cone, within `slack`.
     fn dual_feasible(&self, mu: f64, slack: f64) -> bool {
-        let mut nu = [0.0; 3];
+        let mut nu = [0.0; 4];
         let mut apex = false;
         for r in 0..self.rows {
             match self.row[r] {
@@ -262,7 +298,7 @@ impl ContactRows {
                 _ => {}
             }
         }
-        !apex || mu * (nu[1] * nu[1] + nu[2] * nu[2]).sqrt() <= -nu[0] + slack
+        !apex || mu * (nu[1] * nu[1] + nu[2] * nu[2] + nu[3] * nu[3]).sqrt() <= -nu[0] + slack
     }
 }
 
@@ -350,7 +386,8 @@ impl ConePolish {
             let scale = norm(&self.f);
             let mut worst = 0.0f64;
             for l in self.locals.iter_mut() {
-                worst = worst.max(l.linearise(p, Layout::hard(&self.f, l.offset))?);
+                let fi = l.local(&self.f);
+                worst = worst.max(l.linearise(p, &fi)?);
             }
             if *steps == 0 {
                 // The planes' multipliers belong to their polyhedral model: start from those
@@ -374,7 +411,7 @@ impl ConePolish {
     }
 
     /// One `ContactRows` per contact with a positive multiplier on a cone plane or limit: its cone row
-    /// (or three apex rows when its force is negligible) and its limits.
+    /// (or one apex row per component when its force is negligible) and its limits.
     fn gather(&mut self, active: &[Constraint], u: &[f64], f: &[f64]) -> Option<()> {
         self.locals.clear();
         let scale = norm(f);
@@ -383,13 +420,13 @@ impl ConePolish {
             let l = match self.locals.iter().position(|l| l.contact == i) {
                 Some(l) => l,
                 None => {
-                    self.locals.push(ContactRows::new(i, c.offset));
+                    self.locals.push(ContactRows::new(i, c.offset, c.width));
                     self.locals.len() - 1
                 }
             };
             let fits = match c.kind {
-                Kind::ConePlane { .. } if norm(Layout::hard(f, c.offset)) <= APEX * scale => {
-                    (0..3).all(|k| self.locals[l].add(Row::Apex(k)))
+                Kind::ConePlane { .. } if norm(&f[c.offset..c.offset + c.width]) <= APEX * scale => {
+                    (0..c.width).all(|k| self.locals[l].add(Row::Apex(k)))
                 }
                 Kind::ConePlane { .. } => self.locals[l].add(Row::Cone),
                 kind => self.locals[l].add(Row::Limit(kind)),
@@ -413,7 +450,7 @@ impl ConePolish {
         }
         for l in &self.locals {
             for r in 0..l.rows {
-                for k in 0..3 {
+                for k in 0..l.width {
                     let ja = l.lambda[r] * l.a[r][k];
                     self.next[l.offset + k] += ja;
                     self.terms[l.offset + k] += ja.abs();
@@ -439,12 +476,12 @@ impl ConePolish {
             a[j][j] = if gram[j] > 0.0 { 0.5 * gram[j] } else { 1.0 };
         }
         for l in self.locals.iter_mut() {
-            let fi = Layout::hard(&self.f, l.offset);
-            l.eliminate(fi, newton)?;
+            let fi = l.local(&self.f);
+            l.eliminate(&fi, newton)?;
             let g = p.contact_columns(l.contact);
             l.add_schur(g, &mut a);
-            for k in 0..3 {
-                axpy6(fi[k] - l.u[k], &g[k], &mut rhs);
+            for (k, gk) in g.iter().enumerate() {
+                axpy6(fi[k] - l.u[k], gk, &mut rhs);
             }
         }
         if !ldl(&mut a) {
@@ -457,13 +494,18 @@ impl ConePolish {
             *x = -0.5 * dot6(col, &self.nu);
         }
         for l in self.locals.iter_mut() {
-            let o = l.offset;
-            let fi = *Layout::hard(&self.f, o);
-            let gt: [f64; 3] = std::array::from_fn(|k| dot6(&columns[o + k], &self.nu));
-            let x: [f64; 3] = std::array::from_fn(|k| 2.0 * fi[k] + gt[k]);
+            let (o, fi) = (l.offset, l.local(&self.f));
+            let gt: Local = std::array::from_fn(|k| {
+                if k < l.width {
+                    dot6(&columns[o + k], &self.nu)
+                } else {
+                    0.0
+                }
+            });
+            let x: Local = std::array::from_fn(|k| 2.0 * fi[k] + gt[k]);
             l.multipliers(&x, newton);
             let mgt = l.apply_m(&gt);
-            for k in 0..3 {
+            for k in 0..l.width {
                 self.next[o + k] = fi[k] - mgt[k] - l.u[k];
             }
         }
@@ -494,13 +536,13 @@ impl ConePolish {
             *g = 2.0 * fc;
         }
         for l in &self.locals {
-            let (mut nu, mut values, mut apex) = ([0.0; 3], [0.0; 3], false);
+            let (mut nu, mut values, mut apex) = ([0.0; 4], [0.0; 4], false);
             for r in 0..l.rows {
                 match l.row[r] {
                     Row::Apex(k) => (nu[k], values[k], apex) = (l.lambda[r], l.value[r], true),
                     _ => kkt.row(l.lambda[r], l.value[r]),
                 }
-                for k in 0..3 {
+                for k in 0..l.width {
                     self.next[l.offset + k] += l.lambda[r] * l.a[r][k];
                 }
             }

@@ -47,15 +47,16 @@ impl Kkt {
         self.active += u32::from(lambda > 0.0);
     }
 
-    /// A contact held at its cone's apex (`f_i = 0`) with the multipliers `nu` of its three
-    /// components, which must lie in the polar of its cone of friction
+    /// A contact held at its cone's apex (`f_i = 0`) with the multipliers `nu` of its
+    /// components (zero beyond them), which must lie in the polar of its cone of friction
     /// coefficient `mu`: `mu ||nu_t|| + nu_n <= 0`; `values` are the components' values.
-    pub(crate) fn apex(&mut self, nu: [f64; 3], mu: f64, values: [f64; 3]) {
+    pub(crate) fn apex(&mut self, nu: [f64; 4], mu: f64, values: [f64; 4]) {
         for (l, v) in nu.iter().zip(values) {
             self.complementarity = max(self.complementarity, (l * v).abs());
         }
-        self.dual = max(self.dual, mu * (nu[1] * nu[1] + nu[2] * nu[2]).sqrt() + nu[0]);
-        self.active += u32::from(nu != [0.0; 3]);
+        let tangential = (nu[1] * nu[1] + nu[2] * nu[2] + nu[3] * nu[3]).sqrt();
+        self.dual = max(self.dual, mu * tangential + nu[0]);
+        self.active += u32::from(nu != [0.0; 4]);
     }
 
     /// The residual with stationarity `||basis^T g||` for `g = 2f + A^T lambda` (`f + A^T u`
@@ -99,18 +100,28 @@ mod tests {
     #[test]
     fn apex_multipliers_outside_the_polar_cone_count() {
         let zero = [0.0; 3];
-        let residual = |nu: [f64; 3]| {
+        let residual = |nu: [f64; 4]| {
             let mut k = Kkt::paper();
-            k.apex(nu, 0.5, zero);
+            k.apex(nu, 0.5, [0.0; 4]);
             k.residual(&BASIS, 2, &zero)
         };
-        assert_eq!(residual([-1.0, 0.0, 0.0]), (0.0, 1));
-        assert_eq!(residual([-0.5, 0.6, -0.8]), (0.0, 1), "on the polar cone's surface");
-        assert_eq!(residual([-0.25, 1.0, 0.0]), (0.25, 1));
-        assert_eq!(residual([1.0, 0.0, 0.0]), (1.0, 1));
-        assert_eq!(residual(zero), (0.0, 0));
+        assert_eq!(residual([-1.0, 0.0, 0.0, 0.0]), (0.0, 1));
+        assert_eq!(
+            residual([-0.5, 0.6, -0.8, 0.0]),
+            (0.0, 1),
+            "on the polar cone's surface"
+        );
+        assert_eq!(
+            residual([-0.5, 0.0, 0.6, 0.8]),
+            (0.0, 1),
+            "a soft finger's, on its surface"
+        );
+        assert_eq!(residual([-0.25, 1.0, 0.0, 0.0]), (0.25, 1));
+        assert_eq!(residual([-0.25, 0.0, 0.0, 1.0]), (0.25, 1));
+        assert_eq!(residual([1.0, 0.0, 0.0, 0.0]), (1.0, 1));
+        assert_eq!(residual([0.0; 4]), (0.0, 0));
         let mut k = Kkt::half();
-        k.apex([1.0, 0.0, 0.0], 0.5, [0.0, 3.0, 0.0]);
+        k.apex([1.0, 0.0, 0.0, 0.0], 0.5, [0.0, 3.0, 0.0, 0.0]);
         assert_eq!(
             k.residual(&BASIS, 2, &zero),
             (2.0, 1),
