@@ -521,3 +521,50 @@ fn warm_and_cold_solves_agree_on_mixed_grasps() {
         }
     }
 }
+
+/// A soft pinch holding a load that twists it about the fingers' axis and pulls it sideways:
+/// the outer pyramids' optima rise to the elliptic one as `m` doubles (nested face sets), the
+/// inner ones fall to it. Prints the table of docs/design.md §8 with `--nocapture`.
+#[test]
+fn soft_pyramid_optima_move_monotonically_to_the_elliptic_one() {
+    let wrench = [0.0, 0.3, -1.0, 0.02, 0.0, 0.0];
+    let norm = |model: FrictionModel, m: u32| {
+        let settings = Settings {
+            friction_model: model,
+            pyramid_faces: m,
+            ..Settings::default()
+        };
+        let mut solver = pinch(0.02, &settings);
+        solver.set_wrench(&wrench).unwrap();
+        let report = solver.solve();
+        assert_eq!(report.status, Status::Optimal, "{model:?} m = {m}");
+        report.force_norm
+    };
+    let elliptic = norm(FrictionModel::ExactCone, 12);
+    println!("| m | faces | outer pyramid | inner pyramid |");
+    println!("|---|---|---|---|");
+    let (mut outer_before, mut inner_before) = (0.0, f64::INFINITY);
+    for m in [4u32, 8, 16, 32, 64, 128, 256] {
+        let (outer, inner) = (
+            norm(FrictionModel::OuterPyramid, m),
+            norm(FrictionModel::InnerPyramid, m),
+        );
+        println!("| {m} | {} | {outer:.10} | {inner:.10} |", soft_faces(m).len());
+        let slack = 1e-12 * elliptic;
+        assert!(
+            outer_before <= outer + slack && outer <= elliptic + slack,
+            "outer m = {m}: {outer}"
+        );
+        assert!(
+            inner_before + slack >= inner && inner + slack >= elliptic,
+            "inner m = {m}: {inner}"
+        );
+        (outer_before, inner_before) = (outer, inner);
+    }
+    println!("| elliptic | | {elliptic:.10} | {elliptic:.10} |");
+    // The finest pyramids bracket the elliptic optimum to 1e-3 of it.
+    assert!(
+        (inner_before - outer_before) < 1e-3 * elliptic,
+        "{outer_before} .. {inner_before}"
+    );
+}
