@@ -25,6 +25,7 @@
 // Index loops read like the matrix formulas they implement.
 #![allow(clippy::needless_range_loop)]
 
+mod batch;
 mod domain;
 mod error;
 pub mod ffi;
@@ -49,6 +50,9 @@ pub use report::Evaluation;
 pub use report::{SolveReport, Status};
 pub use settings::{FrictionModel, Method, Settings};
 pub use solver::Solver;
+
+// Many grasps in parallel.
+pub use batch::{Batch, MAX_THREADS};
 
 /// Force components per hard-finger contact: `[fn, ft1, ft2]`.
 #[deprecated(since = "0.2.0", note = "contacts may differ in components: use `Solver::layout`")]

@@ -280,6 +280,66 @@ impl Solver {
     }
 }
 
+/// One grasp, many wrenches: a whole trajectory in one call.
+impl Solver {
+    /// Solves for each wrench in order, warm-started from the previous one, as a loop of
+    /// [`Solver::set_wrench`] and [`Solver::solve`] would, with one rule added: after a solve
+    /// that is not [`Status::Optimal`] the warm start is reset, so the next wrench starts cold.
+    ///
+    /// Wrench `k`'s forces go to `forces_out[k * nf .. (k + 1) * nf]` (`nf` =
+    /// [`Solver::num_forces`]) as [`Solver::last_iterate`] holds them (the optimum, or the last
+    /// iterate after [`Status::MaxIterations`] / [`Status::Diverged`]); a wrench whose solve
+    /// holds no forces (infeasible, numerical failure) gets NaN in its block, so stale values can
+    /// never pass for forces. Its report goes to `reports_out[k]`. Afterwards the solver holds
+    /// the last wrench's solution, report and warm start, exactly as after that loop.
+    ///
+    /// Arguments are checked before any solve (buffer lengths, then every wrench's values);
+    /// on an `Err` nothing is written and the solver is unchanged. Per-wrench outcomes are the
+    /// reports' statuses, not errors. Allocates nothing (argument errors excepted).
+    pub fn solve_sequence(
+        &mut self,
+        wrenches: &[[f64; 6]],
+        forces_out: &mut [f64],
+        reports_out: &mut [SolveReport],
+    ) -> Result<(), Error> {
+        let nf = self.num_forces();
+        check_len(forces_out.len(), wrenches.len().saturating_mul(nf))?;
+        check_len(reports_out.len(), wrenches.len())?;
+        check_wrenches(wrenches)?;
+        for ((w, f), r) in wrenches.iter().zip(forces_out.chunks_exact_mut(nf)).zip(reports_out) {
+            self.set_wrench(w)?;
+            *r = self.solve_step(f);
+        }
+        Ok(())
+    }
+
+    /// One step of a sequence: solves, writes the held forces into `out` (NaN when none are
+    /// held) and resets the warm start after any outcome but [`Status::Optimal`].
+    pub(crate) fn solve_step(&mut self, out: &mut [f64]) -> SolveReport {
+        let report = self.solve();
+        match self.last_iterate() {
+            Ok((f, _)) => out.copy_from_slice(f),
+            Err(_) => out.fill(f64::NAN),
+        }
+        if report.status != Status::Optimal {
+            self.reset_warm_start();
+        }
+        report
+    }
+}
+
+/// `InvalidArgument` naming the first wrench that is not finite and at most
+/// [`crate::MAX_MAGNITUDE`] in magnitude, by its index.
+pub(crate) fn check_wrenches(wrenches: &[[f64; 6]]) -> Result<(), Error> {
+    match wrenches
+        .iter()
+        .position(|w| crate::domain::check_magnitude(w, "wrench").is_err())
+    {
+        Some(k) => crate::domain::check_magnitude(&wrenches[k], &format!("wrench {k}")),
+        None => Ok(()),
+    }
+}
+
 /// `BufferTooSmall` unless `given >= needed`.
 pub(crate) fn check_len(given: usize, needed: usize) -> Result<(), Error> {
     if given < needed {

@@ -1,5 +1,5 @@
 //! The solve path allocates nothing after construction: `set_wrench`, `solve`, `forces`,
-//! `object_forces`, `set_contacts` / `set_grasp_matrix` (same count) and `reset_warm_start`, for
+//! `object_forces`, `set_contacts` / `set_grasp_matrix` (same count) and `reset_warm_start` (and `solve_sequence`), for
 //! both methods and both pyramids (and the exact method on the exact cone), on the report's grasp and on a 20-contact grasp with 64 faces.
 //!
 //! A counting global allocator (this file is its own test binary) counts the allocations of the
@@ -302,5 +302,31 @@ fn twenty_contacts_sixty_four_faces_solve_without_allocating() {
         } else {
             assert!(t.optimal > 0 && t.other > 0, "{name}: both stop paths exercised");
         }
+    }
+}
+
+/// `solve_sequence` allocates nothing either: the report's wrenches (feasible and infeasible,
+/// so the sequence writes NaN blocks and resets) in one call per settings, buffers sized before.
+#[test]
+fn a_sequence_solves_without_allocating() {
+    let wrenches = report_wrenches();
+    for settings in all_settings() {
+        let settings = Settings {
+            max_normal_force: REPORT_FMAX,
+            ..settings
+        };
+        let mut solver = Solver::new(&report_contacts(), &settings).unwrap();
+        let mut forces = vec![0.0; solver.num_forces() * wrenches.len()];
+        let mut reports = vec![graspforce::SolveReport::default(); wrenches.len()];
+        let (ops, result) = heap_operations(|| solver.solve_sequence(&wrenches, &mut forces, &mut reports));
+        result.unwrap();
+        let name = format!("sequence, {:?}/{:?}", settings.method, settings.friction_model);
+        assert_eq!(ops, 0, "{name}: {ops} heap operations");
+        let optimal = reports.iter().filter(|r| r.status == Status::Optimal).count();
+        let nan_blocks = forces.chunks(solver.num_forces()).filter(|f| f[0].is_nan()).count();
+        assert!(
+            optimal >= 50 && nan_blocks >= 5,
+            "{name}: {optimal} optimal, {nan_blocks} NaN blocks"
+        );
     }
 }
