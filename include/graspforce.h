@@ -52,6 +52,17 @@
 #define GF_MAX_MAGNITUDE 1e100
 
 /**
+ * Largest `num_threads` of `gf_batch_create`.
+ */
+#define GF_MAX_THREADS 256
+
+/**
+ * Largest `num_wrenches` of `gf_solver_solve_sequence` and `num_grasps` of `gf_batch_solve`
+ * (`2^32 - 1`), so that every length derived from them fits a `size_t`.
+ */
+#define GF_MAX_BATCH_SIZE 4294967295
+
+/**
  * Status of every fallible call. A 32-bit unsigned value; the numbers are stable and part of
  * the ABI. Functions return it; report fields and `gf_status_string` take it as `uint32_t`
  * (the library never reads a C integer as this type: new statuses may be added).
@@ -188,6 +199,15 @@ typedef enum GfMethod GfMethod;
 typedef uint32_t GfMethod;
 #endif // __STDC_VERSION__ >= 202311L
 #endif // __cplusplus
+
+/**
+ * An opaque batch handle: a thread pool and its workers' solvers, for solving many grasps at
+ * once with one set of options. Created by `gf_batch_create`, released by `gf_batch_destroy`.
+ *
+ * Thread safety: as `GfSolver`, one thread at a time per handle (every call may update its
+ * message); the handle's own threads are its business. Distinct handles are independent.
+ */
+typedef struct GfBatch GfBatch;
 
 /**
  * An opaque solver handle. Created by `gf_solver_create*`, released by `gf_solver_destroy`.
@@ -542,6 +562,126 @@ uint32_t gf_version_number(void);
  * again after it (destroying a handle twice is undefined behaviour).
  */
 void gf_solver_destroy(struct GfSolver *solver);
+
+/**
+ * Solves the solver's grasp for each of `num_wrenches` wrenches in order (`wrenches`: 6 values
+ * each), warm-started from the previous one, as a loop of `gf_solver_set_wrench` and
+ * `gf_solver_solve` would, with one rule added: after a solve that does not return `GF_OK` the
+ * warm start is reset (`gf_solver_reset_warm_start`), so the next wrench starts cold. Allocates
+ * nothing.
+ *
+ * Wrench `k`'s forces go to `out_forces[k nf .. (k + 1) nf]` (`nf = 3 num_contacts`, as
+ * `gf_solver_forces` lays them out) as `gf_solver_forces` would give them after its solve: the
+ * optimum, or the last iterate after `GF_MAX_ITERATIONS` / `GF_DIVERGED`; a wrench whose solve
+ * holds no forces (`GF_INFEASIBLE`, `GF_NUMERICAL_ERROR`) gets NaN in its block. Its report
+ * goes to `out_reports[k]`, whose `status` is that wrench's outcome. Afterwards the handle holds
+ * the last wrench's wrench, solution, report and warm start, exactly as after that loop.
+ *
+ * Returns `GF_OK` when the arguments pass (checked before any solve: `num_wrenches` at most
+ * `GF_MAX_BATCH_SIZE`, `forces_len >= num_wrenches nf`, `reports_len >= num_wrenches`, then
+ * every wrench's values as `gf_solver_set_wrench` checks them), whatever the wrenches'
+ * outcomes; when one failed, `gf_solver_last_error` names the first (`"wrench 17: infeasible:
+ * ..."`), otherwise the message is unchanged. On any other status nothing was written and the
+ * handle is unchanged. `num_wrenches = 0` does nothing.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `wrenches` is NULL or points to `6 num_wrenches` readable
+ * doubles; `out_forces` is NULL or writable for `forces_len` doubles, `out_reports` NULL or for
+ * `reports_len` `GfReport`s (each read only once `num_wrenches` and the lengths pass).
+ */
+GfStatus gf_solver_solve_sequence(struct GfSolver *solver,
+                                  const double *wrenches,
+                                  size_t num_wrenches,
+                                  double *out_forces,
+                                  size_t forces_len,
+                                  struct GfReport *out_reports,
+                                  size_t reports_len);
+
+/**
+ * Creates a batch: a pool of `num_threads` threads (0: rayon's default, the `RAYON_NUM_THREADS`
+ * environment variable or else one per logical CPU; at most `GF_MAX_THREADS`) solving every
+ * grasp with `options` (NULL: the defaults). On success `*out_batch` receives a new handle,
+ * owned by the caller and released with `gf_batch_destroy`; on failure it is left untouched
+ * and `gf_batch_last_error(NULL)` tells why (`GF_INTERNAL_ERROR` if the system cannot start the
+ * threads).
+ *
+ * # Safety
+ * `options` is NULL or points to a readable `GfOptions`; `out_batch` is NULL or writable.
+ */
+GfStatus gf_batch_create(size_t num_threads,
+                         const struct GfOptions *options,
+                         struct GfBatch **out_batch);
+
+/**
+ * Writes the batch's thread count to `out_num_threads`.
+ *
+ * # Safety
+ * `batch` is NULL or a live handle; `out_num_threads` is NULL or writable.
+ */
+GfStatus gf_batch_num_threads(const struct GfBatch *batch, size_t *out_num_threads);
+
+/**
+ * Solves `num_grasps` grasps in parallel, each cold, with the batch's options. Grasp `g` has
+ * the contacts `contacts[offsets[g] .. offsets[g + 1]]` and the wrench
+ * `wrenches[6 g .. 6 g + 6]`; `offsets` holds `num_grasps + 1` entries, starts at 0, never
+ * decreases, ends at `num_contacts` and gives every grasp 1 to `GF_MAX_CONTACTS` contacts.
+ * Results are bitwise those of solving each grasp alone with a new `gf_solver_create` handle
+ * (`gf_solver_set_wrench`, `gf_solver_solve`, `gf_solver_forces`), whatever the thread count.
+ *
+ * Outputs, per grasp: its forces at `out_forces[3 offsets[g] .. 3 offsets[g + 1]]` (every
+ * contact's `[fn, ft1, ft2]`; NaN when its solve holds none, as `gf_solver_solve_sequence`
+ * writes them), its report at `out_reports[g]`, its status at `out_statuses[g]` (a `GfStatus`
+ * value: the solve's, or `GF_INVALID_ARGUMENT` for a grasp whose contacts or wrench are
+ * refused, whose report is then the no-solve one: `GF_NOT_SOLVED`, all zero).
+ *
+ * Returns `GF_OK` when the call's arguments pass, whatever each grasp's outcome; when a grasp
+ * failed, `gf_batch_last_error` names the first (lowest index: `"grasp 12: infeasible: ..."`),
+ * otherwise the message is unchanged. Checked before any work, in this order: the NULL
+ * pointers, `num_grasps <= GF_MAX_BATCH_SIZE` and `num_contacts <= GF_MAX_CONTACTS num_grasps`,
+ * `forces_len >= 3 num_contacts`, `reports_len >= num_grasps`, `statuses_len >= num_grasps`,
+ * the offsets' values; on any status but `GF_OK` nothing was written.
+ *
+ * # Safety
+ * `batch` is NULL or a live handle; `contacts` is NULL or points to `num_contacts` readable
+ * `GfContact`s, `offsets` to `num_grasps + 1` readable `size_t`, `wrenches` to `6 num_grasps`
+ * readable doubles; `out_forces`, `out_reports` and `out_statuses` are NULL or writable for
+ * `forces_len`, `reports_len` and `statuses_len` values (each read only once the counts and
+ * lengths pass).
+ */
+GfStatus gf_batch_solve(struct GfBatch *batch,
+                        const struct GfContact *contacts,
+                        size_t num_contacts,
+                        const size_t *offsets,
+                        size_t num_grasps,
+                        const double *wrenches,
+                        double *out_forces,
+                        size_t forces_len,
+                        struct GfReport *out_reports,
+                        size_t reports_len,
+                        uint32_t *out_statuses,
+                        size_t statuses_len);
+
+/**
+ * The message of the last failed call on `batch` (or of the first failed grasp of its last
+ * `gf_batch_solve`), or, for `batch == NULL`, of the calling thread's last failed call that
+ * had no handle (creation, NULL handle): the thread slot `gf_solver_last_error(NULL)` reads.
+ * Empty if none; owned by the library, valid until the next call on the same handle (or
+ * thread); never NULL.
+ *
+ * # Safety
+ * `batch` is NULL or a live handle.
+ */
+const char *gf_batch_last_error(const struct GfBatch *batch);
+
+/**
+ * Releases a batch and its threads (they finish in the background). NULL is a no-op. The handle
+ * must not be used afterwards.
+ *
+ * # Safety
+ * `batch` is NULL or a live handle, not used by another thread during the call and never again
+ * after it.
+ */
+void gf_batch_destroy(struct GfBatch *batch);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -53,9 +53,7 @@ impl Batch {
     /// [`MAX_THREADS`]. Settings are validated as [`Solver::new`] does; a pool the operating
     /// system cannot start is [`Error::Internal`].
     pub fn new(num_threads: usize, settings: &Settings) -> Result<Self, Error> {
-        if num_threads > MAX_THREADS {
-            return invalid(format!("num_threads = {num_threads} (must be 0..={MAX_THREADS})"));
-        }
+        check_thread_count(num_threads)?;
         settings.validate()?;
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(num_threads)
@@ -93,6 +91,7 @@ impl Batch {
     /// error [`crate::Status::result`] gives, or the [`Error::InvalidArgument`] of a grasp whose
     /// contacts or wrench are refused (its report is then the default, no-solve one).
     ///
+    /// Returns the first grasp whose outcome is an `Err` (`None` when every grasp is optimal).
     /// `Err` only for the call's own arguments, checked before any work in this order: the
     /// count of `offsets`, the output lengths (`3 contacts.len()` forces, one report and one
     /// outcome per grasp), the offsets' values. Nothing is written then.
@@ -104,7 +103,7 @@ impl Batch {
         forces_out: &mut [f64],
         reports_out: &mut [SolveReport],
         outcomes_out: &mut [Result<(), Error>],
-    ) -> Result<(), Error> {
+    ) -> Result<Option<usize>, Error> {
         let grasps = Grasps {
             num_contacts: contacts.len(),
             contact: |i: usize| contacts[i],
@@ -121,7 +120,7 @@ impl Batch {
         forces_out: &mut [f64],
         reports_out: &mut [SolveReport],
         outcomes_out: &mut [Result<(), Error>],
-    ) -> Result<(), Error> {
+    ) -> Result<Option<usize>, Error> {
         let Grasps {
             num_contacts,
             ref contact,
@@ -171,7 +170,7 @@ impl Batch {
                     };
                 })
         });
-        Ok(())
+        Ok(outcomes_out[..num_grasps].iter().position(Result::is_err))
     }
 
     /// Solves one grasp cold on this worker's solver of its size; `Err` for refused inputs.
@@ -215,6 +214,14 @@ impl Batch {
             cache
         })
     }
+}
+
+/// `InvalidArgument` unless `num_threads <=` [`MAX_THREADS`].
+pub(crate) fn check_thread_count(num_threads: usize) -> Result<(), Error> {
+    if num_threads > MAX_THREADS {
+        return invalid(format!("num_threads = {num_threads} (must be 0..={MAX_THREADS})"));
+    }
+    Ok(())
 }
 
 /// `InvalidArgument` unless `offsets` starts at 0, ends at `num_contacts` and gives every grasp 1

@@ -293,24 +293,35 @@ impl Solver {
     /// never pass for forces. Its report goes to `reports_out[k]`. Afterwards the solver holds
     /// the last wrench's solution, report and warm start, exactly as after that loop.
     ///
+    /// Reports are written as any type made from a [`SolveReport`] (the report itself, or the C
+    /// layer's struct), so no buffer is needed in between. Returns the first wrench whose solve
+    /// was not optimal, with its status (`None` when all were): per-wrench outcomes are the
+    /// reports' statuses, not errors.
+    ///
     /// Arguments are checked before any solve (buffer lengths, then every wrench's values);
-    /// on an `Err` nothing is written and the solver is unchanged. Per-wrench outcomes are the
-    /// reports' statuses, not errors. Allocates nothing (argument errors excepted).
-    pub fn solve_sequence(
+    /// on an `Err` nothing is written and the solver is unchanged. Allocates nothing (argument
+    /// errors excepted).
+    pub fn solve_sequence<R: From<SolveReport>>(
         &mut self,
         wrenches: &[[f64; 6]],
         forces_out: &mut [f64],
-        reports_out: &mut [SolveReport],
-    ) -> Result<(), Error> {
+        reports_out: &mut [R],
+    ) -> Result<Option<(usize, Status)>, Error> {
         let nf = self.num_forces();
         check_len(forces_out.len(), wrenches.len().saturating_mul(nf))?;
         check_len(reports_out.len(), wrenches.len())?;
         check_wrenches(wrenches)?;
-        for ((w, f), r) in wrenches.iter().zip(forces_out.chunks_exact_mut(nf)).zip(reports_out) {
+        let mut first_failure = None;
+        let blocks = forces_out.chunks_exact_mut(nf).zip(reports_out);
+        for (k, (w, (f, r))) in wrenches.iter().zip(blocks).enumerate() {
             self.set_wrench(w)?;
-            *r = self.solve_step(f);
+            let report = self.solve_step(f);
+            if report.status != Status::Optimal && first_failure.is_none() {
+                first_failure = Some((k, report.status));
+            }
+            *r = R::from(report);
         }
-        Ok(())
+        Ok(first_failure)
     }
 
     /// One step of a sequence: solves, writes the held forces into `out` (NaN when none are

@@ -99,10 +99,14 @@ fn a_sequence_equals_the_loop_of_single_solves_bit_for_bit() {
             let nf = seq.num_forces();
             let mut forces = vec![7.0; nf * wrenches.len()];
             let mut reports = vec![SolveReport::default(); wrenches.len()];
-            seq.solve_sequence(&wrenches, &mut forces, &mut reports).unwrap();
+            let first_failure = seq.solve_sequence(&wrenches, &mut forces, &mut reports).unwrap();
             let mut expected = vec![0.0; nf];
+            let mut expected_failure = None;
             for (k, w) in wrenches.iter().enumerate() {
                 let r = loop_step(&mut one, w, &mut expected);
+                if r.status != Status::Optimal && expected_failure.is_none() {
+                    expected_failure = Some((k, r.status));
+                }
                 let name = format!("{settings:?}, {} contacts, wrench {k}", contacts.len());
                 assert_eq!(bits(&reports[k]), bits(&r), "{name}");
                 assert_eq!(
@@ -116,6 +120,7 @@ fn a_sequence_equals_the_loop_of_single_solves_bit_for_bit() {
                     _ => 2,
                 }] += 1;
             }
+            assert_eq!(first_failure, expected_failure);
             // The handle holds the last wrench's solution and warm start, as after the loop.
             assert_eq!(bits(seq.report()), bits(one.report()));
             assert_eq!(format!("{:?}", seq.last_iterate()), format!("{:?}", one.last_iterate()));
@@ -150,7 +155,7 @@ fn a_sequence_checks_its_arguments_before_any_solve() {
         assert!(s.forces().is_ok(), "the held solution is kept");
     }
     // No wrench: nothing to do, nothing changes.
-    s.solve_sequence(&[], &mut [], &mut []).unwrap();
+    assert_eq!(s.solve_sequence::<SolveReport>(&[], &mut [], &mut []), Ok(None));
     assert_eq!(bits(s.report()), bits(&before));
 }
 
@@ -212,10 +217,11 @@ fn a_batch_equals_fresh_solvers_one_by_one_on_one_and_two_threads() {
                 let mut f = vec![7.0; forces.len()];
                 let mut r = vec![SolveReport::default(); c.num_grasps()];
                 let mut o = vec![Ok(()); c.num_grasps()];
-                batch
+                let first = batch
                     .solve(&c.contacts, &c.offsets, &c.wrenches, &mut f, &mut r, &mut o)
                     .unwrap();
                 let name = format!("{settings:?}, {threads} threads, call {call}");
+                assert_eq!(first, outcomes.iter().position(Result::is_err), "{name}");
                 assert_eq!(force_bits(&f), force_bits(&forces), "{name}");
                 for g in 0..c.num_grasps() {
                     assert_eq!(bits(&r[g]), bits(&reports[g]), "{name}, grasp {g}");
@@ -338,7 +344,7 @@ fn offsets_and_output_lengths_are_checked_before_any_work() {
         .unwrap_err();
     assert!(e.to_string().contains("grasp 0 must have 1..=256"), "{e}");
     // No grasp at all is a valid, empty call.
-    batch.solve(&[], &[0], &[], &mut [], &mut [], &mut []).unwrap();
+    assert_eq!(batch.solve(&[], &[0], &[], &mut [], &mut [], &mut []), Ok(None));
 }
 
 #[test]
@@ -353,4 +359,125 @@ fn a_batch_checks_its_thread_count_and_settings() {
     let default = Batch::new(0, &Settings::default()).unwrap();
     assert!(default.num_threads() >= 1);
     assert_eq!(default.settings(), &Settings::default());
+}
+
+/// The C ABI gives the Rust API's results bit for bit: `gf_batch_solve` (statuses the numbers of
+/// the outcomes, reports converted) and `gf_solver_solve_sequence`.
+#[test]
+fn through_the_c_abi_a_batch_and_a_sequence_give_the_same_bits() {
+    use graspforce::ffi::*;
+    let c = candidates(0xcab1, 200, (1, 8), true);
+    let settings = settings_cases()[0];
+    let options = GfOptions {
+        max_normal_force: settings.max_normal_force,
+        ..gf_options_default()
+    };
+    let (forces, reports, outcomes) = one_by_one(&c, &settings);
+    let contacts: Vec<GfContact> = c
+        .contacts
+        .iter()
+        .map(|k| GfContact {
+            position: k.position,
+            normal: k.normal,
+            tangent: k.tangent,
+            friction: k.friction,
+        })
+        .collect();
+    let status_of = |o: &Result<(), Error>| match o {
+        Ok(()) => GfStatus::GfOk as u32,
+        Err(Error::InvalidArgument(_)) => GfStatus::GfInvalidArgument as u32,
+        Err(Error::Infeasible(_)) => GfStatus::GfInfeasible as u32,
+        Err(e) => panic!("unexpected outcome {e:?}"),
+    };
+    for threads in [1, 2] {
+        let (ng, nc) = (c.num_grasps(), c.contacts.len());
+        let (mut f, mut r, mut s) = (vec![0.0; 3 * nc], vec![GfReport::default(); ng], vec![99u32; ng]);
+        let mut b = std::ptr::null_mut();
+        // SAFETY: every buffer holds the length passed with it; the handle lives until destroyed.
+        unsafe {
+            assert_eq!(gf_batch_create(threads, &options, &mut b), GfStatus::GfOk);
+            let status = gf_batch_solve(
+                b,
+                contacts.as_ptr(),
+                nc,
+                c.offsets.as_ptr(),
+                ng,
+                c.wrenches.as_ptr().cast(),
+                f.as_mut_ptr(),
+                f.len(),
+                r.as_mut_ptr(),
+                r.len(),
+                s.as_mut_ptr(),
+                s.len(),
+            );
+            assert_eq!(status, GfStatus::GfOk);
+            let first = outcomes.iter().position(Result::is_err).unwrap();
+            let msg = std::ffi::CStr::from_ptr(gf_batch_last_error(b))
+                .to_string_lossy()
+                .into_owned();
+            assert!(msg.starts_with(&format!("grasp {first}: ")), "{msg}");
+            gf_batch_destroy(b);
+        }
+        assert_eq!(force_bits(&f), force_bits(&forces), "{threads} threads");
+        for g in 0..ng {
+            assert_eq!(
+                format!("{:?}", r[g]),
+                format!("{:?}", GfReport::from(&reports[g])),
+                "grasp {g}"
+            );
+            assert_eq!(s[g], status_of(&outcomes[g]), "grasp {g}");
+        }
+    }
+
+    // One grasp's trajectory through the C ABI and through Rust.
+    let contacts = report_contacts();
+    let wrenches = trajectory(&contacts, &mut SplitMix::new(17));
+    let mut rust = Solver::new(&contacts, &settings).unwrap();
+    let mut rust_f = vec![0.0; 9 * wrenches.len()];
+    let mut rust_r = vec![SolveReport::default(); wrenches.len()];
+    let first = rust
+        .solve_sequence(&wrenches, &mut rust_f, &mut rust_r)
+        .unwrap()
+        .unwrap();
+    let (mut f, mut r) = (vec![0.0; rust_f.len()], vec![GfReport::default(); wrenches.len()]);
+    let c_contacts: Vec<GfContact> = contacts
+        .iter()
+        .map(|k| GfContact {
+            position: k.position,
+            normal: k.normal,
+            tangent: k.tangent,
+            friction: k.friction,
+        })
+        .collect();
+    // SAFETY: every buffer holds the length passed with it; the handle lives until destroyed.
+    unsafe {
+        let mut h = std::ptr::null_mut();
+        assert_eq!(
+            gf_solver_create(c_contacts.as_ptr(), 3, &options, &mut h),
+            GfStatus::GfOk
+        );
+        let status = gf_solver_solve_sequence(
+            h,
+            wrenches.as_ptr().cast(),
+            wrenches.len(),
+            f.as_mut_ptr(),
+            f.len(),
+            r.as_mut_ptr(),
+            r.len(),
+        );
+        assert_eq!(status, GfStatus::GfOk);
+        let msg = std::ffi::CStr::from_ptr(gf_solver_last_error(h))
+            .to_string_lossy()
+            .into_owned();
+        assert!(msg.starts_with(&format!("wrench {}: infeasible", first.0)), "{msg}");
+        gf_solver_destroy(h);
+    }
+    assert_eq!(force_bits(&f), force_bits(&rust_f));
+    for k in 0..wrenches.len() {
+        assert_eq!(
+            format!("{:?}", r[k]),
+            format!("{:?}", GfReport::from(&rust_r[k])),
+            "wrench {k}"
+        );
+    }
 }

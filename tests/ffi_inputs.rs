@@ -1032,3 +1032,371 @@ fn the_first_mistake_in_the_documented_order_decides_status_and_message() {
     // SAFETY: the live handle of the test, destroyed once.
     unsafe { gf_solver_destroy(h) };
 }
+
+// ---------------------------------------------------------------------------------------------
+// Batch functions: gf_solver_solve_sequence and the gf_batch_ family
+// ---------------------------------------------------------------------------------------------
+
+/// The pointer arguments of `gf_batch_solve`, in argument order, for the cases that set some NULL.
+const BATCH_POINTERS: [&str; 6] = [
+    "contacts",
+    "offsets",
+    "wrenches",
+    "out_forces",
+    "out_reports",
+    "out_statuses",
+];
+
+/// `gf_batch_solve` on two grasps of the report's three contacts (offsets `offsets`, counts and
+/// lengths as given, the pointers named in `nulls` NULL), with sentinel-filled outputs large
+/// enough for any length given: a call that does not return `GF_OK` must leave them untouched.
+fn batch_call(
+    b: *mut GfBatch,
+    nulls: &[&str],
+    num_contacts: usize,
+    offsets: &[usize],
+    num_grasps: usize,
+    wrench: [f64; 6],
+    lengths: [usize; 3],
+) -> GfStatus {
+    let contacts: Vec<GfContact> = report_contacts_c().into_iter().cycle().take(6).collect();
+    let wrenches = [EX1, wrench];
+    let (mut f, mut r, mut s) = (vec![7.0; 18], vec![GfReport::default(); 2], vec![99u32; 2]);
+    let pick = |name: &str, p: *const u8| if nulls.contains(&name) { null() } else { p };
+    // SAFETY: every pointer is NULL or a buffer at least as long as the length passed with it
+    // (18 forces, 2 reports, 2 statuses; the cases' lengths never exceed them); `b` is live or NULL.
+    let status = unsafe {
+        gf_batch_solve(
+            b,
+            pick("contacts", contacts.as_ptr().cast()).cast(),
+            num_contacts,
+            pick("offsets", offsets.as_ptr().cast()).cast(),
+            num_grasps,
+            pick("wrenches", wrenches.as_ptr().cast()).cast(),
+            pick("out_forces", f.as_mut_ptr().cast()).cast_mut().cast(),
+            lengths[0],
+            pick("out_reports", r.as_mut_ptr().cast()).cast_mut().cast(),
+            lengths[1],
+            pick("out_statuses", s.as_mut_ptr().cast()).cast_mut().cast(),
+            lengths[2],
+        )
+    };
+    if status != OK {
+        assert!(f.iter().all(|&x| x == 7.0), "forces written on failure");
+        assert!(
+            r.iter().all(|x| *x == GfReport::default()),
+            "reports written on failure"
+        );
+        assert!(s.iter().all(|&x| x == 99), "statuses written on failure");
+    }
+    status
+}
+
+/// `gf_solver_solve_sequence` on two wrenches (the second given), pointers named in `nulls` NULL;
+/// a failure must leave the outputs untouched.
+fn sequence_call(
+    h: *mut GfSolver,
+    nulls: &[&str],
+    num_wrenches: usize,
+    wrench: [f64; 6],
+    lengths: [usize; 2],
+) -> GfStatus {
+    let wrenches = [EX1, wrench];
+    let (mut f, mut r) = (vec![7.0; 18], vec![GfReport::default(); 2]);
+    let pick = |name: &str, p: *const u8| if nulls.contains(&name) { null() } else { p };
+    // SAFETY: as in `batch_call`: 2 wrenches, 18 forces, 2 reports, lengths never above them.
+    let status = unsafe {
+        gf_solver_solve_sequence(
+            h,
+            pick("wrenches", wrenches.as_ptr().cast()).cast(),
+            num_wrenches,
+            pick("out_forces", f.as_mut_ptr().cast()).cast_mut().cast(),
+            lengths[0],
+            pick("out_reports", r.as_mut_ptr().cast()).cast_mut().cast(),
+            lengths[1],
+        )
+    };
+    if status != OK {
+        assert!(f.iter().all(|&x| x == 7.0), "forces written on failure");
+        assert!(
+            r.iter().all(|x| *x == GfReport::default()),
+            "reports written on failure"
+        );
+    }
+    status
+}
+
+type BatchCase = (
+    &'static str,
+    GfStatus,
+    Slot,
+    &'static str,
+    Box<dyn Fn(*mut GfBatch, *mut GfSolver) -> GfStatus>,
+);
+
+fn batch_message(b: *const GfBatch) -> String {
+    // SAFETY: `b` is NULL or live; the message is a NUL-terminated string the library owns.
+    unsafe { CStr::from_ptr(gf_batch_last_error(b)) }
+        .to_string_lossy()
+        .into_owned()
+}
+
+/// Every batch function's mistakes, one or several at once: the first in the documented order
+/// (the handle, NULL pointers in argument order, counts and lengths, values) decides the status
+/// and the message. `Slot::Handle` is the batch's message for `gf_batch_*`, the solver's for the
+/// sequence.
+fn batch_cases() -> Vec<BatchCase> {
+    let good = [0usize, 3, 6];
+    let big = GF_MAX_BATCH_SIZE + 1;
+    let nan = [0.0, f64::NAN, 0.0, 0.0, 0.0, 0.0];
+    let all_null = &BATCH_POINTERS[..];
+    let bad_options = GfOptions {
+        friction_model: 7,
+        ..gf_options_default()
+    };
+    let mut v: Vec<BatchCase> = vec![
+        (
+            "sequence: NULL handle before NULL buffers",
+            NULL,
+            Slot::Thread,
+            "`solver`",
+            Box::new(|_, _| sequence_call(null_mut(), &["wrenches", "out_forces", "out_reports"], 2, EX2, [18, 2])),
+        ),
+        (
+            "sequence: NULL wrenches before NULL outputs",
+            NULL,
+            Slot::Handle,
+            "`wrenches`",
+            Box::new(|_, h| sequence_call(h, &["wrenches", "out_reports"], 2, EX2, [18, 2])),
+        ),
+        (
+            "sequence: NULL out_forces",
+            NULL,
+            Slot::Handle,
+            "`out_forces`",
+            Box::new(|_, h| sequence_call(h, &["out_forces"], 2, EX2, [18, 2])),
+        ),
+        (
+            "sequence: NULL out_reports before a count",
+            NULL,
+            Slot::Handle,
+            "`out_reports`",
+            Box::new(move |_, h| sequence_call(h, &["out_reports"], big, EX2, [18, 2])),
+        ),
+        (
+            "sequence: count before lengths",
+            INVALID,
+            Slot::Handle,
+            "num_wrenches = 4294967296",
+            Box::new(move |_, h| sequence_call(h, &[], big, EX2, [0, 0])),
+        ),
+        (
+            "sequence: forces length before reports length",
+            GfStatus::GfBufferTooSmall,
+            Slot::Handle,
+            "18 values needed, 17 given",
+            Box::new(|_, h| sequence_call(h, &[], 2, EX2, [17, 1])),
+        ),
+        (
+            "sequence: reports length",
+            GfStatus::GfBufferTooSmall,
+            Slot::Handle,
+            "2 values needed, 1 given",
+            Box::new(|_, h| sequence_call(h, &[], 2, EX2, [18, 1])),
+        ),
+        (
+            "sequence: lengths before wrench values",
+            GfStatus::GfBufferTooSmall,
+            Slot::Handle,
+            "17 given",
+            Box::new(move |_, h| sequence_call(h, &[], 2, nan, [17, 2])),
+        ),
+        (
+            "sequence: wrench values",
+            INVALID,
+            Slot::Handle,
+            "wrench 1 contains NaN",
+            Box::new(move |_, h| sequence_call(h, &[], 2, nan, [18, 2])),
+        ),
+        (
+            "sequence: a failed wrench is an outcome",
+            OK,
+            Slot::Handle,
+            "wrench 1: infeasible",
+            Box::new(|_, h| {
+                // SAFETY: the live solver, 3 limits each.
+                unsafe { gf_solver_set_normal_force_limits(h, [0.0; 3].as_ptr(), [10.0; 3].as_ptr(), 3) };
+                let s = sequence_call(h, &[], 2, [1e3, 0.0, 0.0, 0.0, 0.0, 0.0], [18, 2]);
+                // SAFETY: as above.
+                unsafe { gf_solver_set_normal_force_limits(h, [0.0; 3].as_ptr(), [f64::INFINITY; 3].as_ptr(), 3) };
+                s
+            }),
+        ),
+        // SAFETY (this and the next three): NULL or writable outputs, readable options.
+        (
+            "create: NULL out_batch before count and options",
+            NULL,
+            Slot::Thread,
+            "`out_batch`",
+            Box::new(move |_, _| unsafe { gf_batch_create(GF_MAX_THREADS + 1, &bad_options, null_mut()) }),
+        ),
+        (
+            "create: thread count before options",
+            INVALID,
+            Slot::Thread,
+            "num_threads = 257",
+            Box::new(move |_, _| unsafe { gf_batch_create(GF_MAX_THREADS + 1, &bad_options, &mut null_mut()) }),
+        ),
+        (
+            "create: options",
+            INVALID,
+            Slot::Thread,
+            "friction_model = 7",
+            Box::new(move |_, _| unsafe { gf_batch_create(1, &bad_options, &mut null_mut()) }),
+        ),
+        (
+            "num_threads: NULL handle before NULL output",
+            NULL,
+            Slot::Thread,
+            "`batch`",
+            Box::new(|_, _| unsafe { gf_batch_num_threads(null(), null_mut()) }),
+        ),
+        (
+            "num_threads: NULL output",
+            NULL,
+            Slot::Handle,
+            "`out_num_threads`",
+            Box::new(|b, _| unsafe { gf_batch_num_threads(b, null_mut()) }),
+        ),
+        (
+            "solve: NULL handle before NULL buffers",
+            NULL,
+            Slot::Thread,
+            "`batch`",
+            Box::new(move |_, _| batch_call(null_mut(), all_null, 6, &good, 2, EX2, [18, 2, 2])),
+        ),
+        (
+            "solve: NULL out_statuses before a count",
+            NULL,
+            Slot::Handle,
+            "`out_statuses`",
+            Box::new(move |b, _| batch_call(b, &["out_statuses"], 6, &good, big, EX2, [18, 2, 2])),
+        ),
+        (
+            "solve: grasp count before contact count and lengths",
+            INVALID,
+            Slot::Handle,
+            "num_grasps = 4294967296",
+            Box::new(move |b, _| batch_call(b, &[], 600, &good, big, EX2, [0, 0, 0])),
+        ),
+        (
+            "solve: contact count before lengths",
+            INVALID,
+            Slot::Handle,
+            "num_contacts = 600",
+            Box::new(move |b, _| batch_call(b, &[], 600, &good, 2, EX2, [0, 0, 0])),
+        ),
+        (
+            "solve: forces length first",
+            GfStatus::GfBufferTooSmall,
+            Slot::Handle,
+            "18 values needed, 17 given",
+            Box::new(move |b, _| batch_call(b, &[], 6, &good, 2, EX2, [17, 1, 1])),
+        ),
+        (
+            "solve: reports length before statuses length",
+            GfStatus::GfBufferTooSmall,
+            Slot::Handle,
+            "2 values needed, 1 given",
+            Box::new(move |b, _| batch_call(b, &[], 6, &good, 2, EX2, [18, 1, 1])),
+        ),
+        (
+            "solve: statuses length before offsets",
+            GfStatus::GfBufferTooSmall,
+            Slot::Handle,
+            "1 given",
+            Box::new(|b, _| batch_call(b, &[], 6, &[1, 3, 6], 2, EX2, [18, 2, 1])),
+        ),
+        (
+            "solve: offsets not from 0",
+            INVALID,
+            Slot::Handle,
+            "offsets[0] = 1",
+            Box::new(|b, _| batch_call(b, &[], 6, &[1, 3, 6], 2, EX2, [18, 2, 2])),
+        ),
+        (
+            "solve: an empty grasp",
+            INVALID,
+            Slot::Handle,
+            "grasp 1 must have 1..=256",
+            Box::new(|b, _| batch_call(b, &[], 6, &[0, 3, 3], 2, EX2, [18, 2, 2])),
+        ),
+        (
+            "solve: offsets not ending at num_contacts",
+            INVALID,
+            Slot::Handle,
+            "offsets[2] = 5",
+            Box::new(|b, _| batch_call(b, &[], 6, &[0, 3, 5], 2, EX2, [18, 2, 2])),
+        ),
+        (
+            "solve: a refused grasp is an outcome",
+            OK,
+            Slot::Handle,
+            "grasp 1: invalid argument: wrench contains NaN",
+            Box::new(move |b, _| batch_call(b, &[], 6, &good, 2, nan, [18, 2, 2])),
+        ),
+    ];
+    // Each pointer NULL alone, and with every later one NULL too: the first NULL one is named.
+    for (k, name) in BATCH_POINTERS.iter().enumerate() {
+        v.push((
+            name,
+            NULL,
+            Slot::Handle,
+            name,
+            Box::new(move |b, _| batch_call(b, &BATCH_POINTERS[k..], 6, &good, 2, EX2, [18, 2, 2])),
+        ));
+    }
+    v
+}
+
+#[test]
+fn batch_functions_check_in_the_documented_order_and_write_nothing_on_failure() {
+    let (s, h) = create(&report_contacts_c(), &gf_options_default());
+    assert_eq!(s, OK);
+    let mut b = null_mut();
+    // SAFETY: valid options, writable output; the handles are live until destroyed below.
+    unsafe {
+        assert_eq!(gf_batch_create(2, null(), &mut b), OK);
+        let mut threads = 0usize;
+        assert_eq!(gf_batch_num_threads(b, &mut threads), OK);
+        assert_eq!(threads, 2);
+    }
+    let cases = batch_cases();
+    for (name, want, slot, names, call) in &cases {
+        // SAFETY: the live solver, 6 values.
+        assert_eq!(unsafe { gf_solver_set_wrench(h, EX1.as_ptr()) }, OK);
+        let got = call(b, h);
+        let msg = match slot {
+            Slot::Thread => message(null()),
+            Slot::Handle if name.starts_with("sequence") => message(h),
+            Slot::Handle => batch_message(b),
+        };
+        assert_eq!(got, *want, "{name}: {msg}");
+        assert!(
+            msg.contains(names),
+            "{name}: the {slot:?} message {msg:?} does not name {names:?}"
+        );
+        assert_still_solves(h);
+        assert_eq!(
+            batch_call(b, &[], 6, &[0, 3, 6], 2, EX2, [18, 2, 2]),
+            OK,
+            "{name}: the batch still solves"
+        );
+    }
+    println!("{} batch cases", cases.len());
+    // SAFETY: live handles, destroyed once; NULL is a no-op.
+    unsafe {
+        gf_batch_destroy(b);
+        gf_batch_destroy(null_mut());
+    }
+}

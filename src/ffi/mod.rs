@@ -16,6 +16,10 @@ mod types;
 pub use solver::*;
 pub use types::*;
 
+// Many grasps in parallel, and their handle.
+mod batch;
+pub use batch::*;
+
 use crate::error::Error;
 use std::cell::RefCell;
 use std::fmt::Display;
@@ -86,12 +90,25 @@ impl Failure for NullArgument {
 }
 
 /// Records a failure in the handle's message slot, or the thread's when there is no handle.
-pub(crate) fn fail(handle: Option<&GfSolver>, failure: &dyn Failure) -> GfStatus {
-    match handle {
-        Some(h) => h.message.set(failure),
+pub(crate) fn fail<'a>(handle: impl MessageSlot<'a>, failure: &dyn Failure) -> GfStatus {
+    match handle.message() {
+        Some(m) => m.set(failure),
         None => THREAD_MESSAGE.with(|m| m.set(failure)),
     }
     failure.status()
+}
+
+/// Where [`fail`] records a message: a solver's slot (`Some(&solver)`), the thread's (`None`), or
+/// another handle's (`&GfBatch`).
+pub(crate) trait MessageSlot<'a> {
+    /// The handle's message, or `None` for the thread's.
+    fn message(self) -> Option<&'a Message>;
+}
+
+impl<'a> MessageSlot<'a> for Option<&'a GfSolver> {
+    fn message(self) -> Option<&'a Message> {
+        self.map(|h| &h.message)
+    }
 }
 
 /// What a caught panic leaves behind, by the mutability of the handle the function took.
@@ -110,7 +127,7 @@ impl Recover for *mut GfSolver {
         match unsafe { self.as_mut() } {
             Some(h) => {
                 h.solver.discard_solution();
-                fail(Some(h), err)
+                fail(Some(&*h), err)
             }
             None => fail(None, err),
         }

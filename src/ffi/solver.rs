@@ -30,7 +30,7 @@ pub extern "C" fn gf_options_default() -> GfOptions {
 ///
 /// # Safety
 /// `options` is NULL (the defaults) or points to a readable `GfOptions`.
-unsafe fn settings_from(options: *const GfOptions) -> Result<Settings, Error> {
+pub(super) unsafe fn settings_from(options: *const GfOptions) -> Result<Settings, Error> {
     // SAFETY: as the caller promises.
     match unsafe { options.as_ref() } {
         None => Ok(Settings::default()),
