@@ -330,3 +330,53 @@ fn a_sequence_solves_without_allocating() {
         );
     }
 }
+
+/// Through the C ABI too: `gf_solver_solve_sequence` writes `GfReport`s straight from the core's
+/// reports and records the first failure's message in place.
+#[test]
+fn a_sequence_through_the_c_abi_allocates_nothing() {
+    use graspforce::ffi::*;
+    let wrenches = report_wrenches();
+    let contacts: Vec<GfContact> = report_contacts()
+        .iter()
+        .map(|c| GfContact {
+            position: c.position,
+            normal: c.normal,
+            tangent: c.tangent,
+            friction: c.friction,
+        })
+        .collect();
+    let options = GfOptions {
+        max_normal_force: REPORT_FMAX,
+        ..gf_options_default()
+    };
+    let mut forces = vec![0.0; 9 * wrenches.len()];
+    let mut reports = vec![GfReport::default(); wrenches.len()];
+    // SAFETY: every buffer holds the length passed with it; the handle lives until destroyed.
+    unsafe {
+        let mut h = std::ptr::null_mut();
+        assert_eq!(gf_solver_create(contacts.as_ptr(), 3, &options, &mut h), GfStatus::GfOk);
+        let (ops, status) = heap_operations(|| {
+            gf_solver_solve_sequence(
+                h,
+                wrenches.as_ptr().cast(),
+                wrenches.len(),
+                forces.as_mut_ptr(),
+                forces.len(),
+                reports.as_mut_ptr(),
+                reports.len(),
+            )
+        });
+        assert_eq!(status, GfStatus::GfOk);
+        assert_eq!(ops, 0, "{ops} heap operations");
+        let infeasible = reports
+            .iter()
+            .filter(|r| r.status == GfStatus::GfInfeasible as u32)
+            .count();
+        assert!(
+            infeasible >= 5,
+            "the first failure's message was recorded: {infeasible}"
+        );
+        gf_solver_destroy(h);
+    }
+}

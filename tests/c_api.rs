@@ -88,28 +88,43 @@ fn header_compiles_alone_and_twice_as_c99_and_cxx17() {
     }
 }
 
-#[test]
-fn c_program_links_against_the_cdylib_and_solves_example_1() {
-    let dir = scratch("smoke");
+/// Builds `tests/c/<name>.c` as C99 against the cdylib, runs it and returns its output, which
+/// must hold no `FAILED` line.
+fn run_c_program(name: &str) -> String {
+    let dir = scratch(name);
     // The executable records the soname (libgraspforce.so.0); cargo writes only libgraspforce.so.
     let soname = dir.join("libgraspforce.so.0");
     let _ = std::fs::remove_file(&soname);
     std::os::unix::fs::symlink(cdylib(), &soname).unwrap();
-    let exe = dir.join("smoke");
+    let exe = dir.join(name);
     let mut build = compiler(false, "c99");
     build
-        .arg(root().join("tests/c/smoke.c"))
+        .arg(root().join(format!("tests/c/{name}.c")))
         .arg(&soname)
         .arg("-lm")
         .arg("-o")
         .arg(&exe);
     run(build);
 
-    let mut smoke = Command::new(&exe);
-    smoke.env("LD_LIBRARY_PATH", &dir);
-    let out = run(smoke);
+    let mut program = Command::new(&exe);
+    program.env("LD_LIBRARY_PATH", &dir);
+    let out = run(program);
     assert!(!out.contains("FAILED"), "{out}");
+    out
+}
+
+#[test]
+fn c_program_links_against_the_cdylib_and_solves_example_1() {
+    let out = run_c_program("smoke");
     assert!(out.contains("ex1 norm 2.4872326232"), "{out}");
+}
+
+/// The batch functions from C (`tests/c/batch.c`): a batch on two threads and a sequence, each
+/// bitwise equal to the one-at-a-time calls.
+#[test]
+fn c_program_solves_a_batch_and_a_sequence_as_one_at_a_time() {
+    let out = run_c_program("batch");
+    assert!(out.contains("batch and sequence equal"), "{out}");
 }
 
 /// `cargo build --lib` never enables the `fault-injection` feature (only this package's tests,
