@@ -21,7 +21,7 @@ use std::path::PathBuf;
 
 /// The report's fixtures, shared with the tests: one definition of the report's grasp.
 #[path = "../../tests/common/mod.rs"]
-mod fixtures;
+pub mod fixtures;
 // Each bench binary uses its own subset of the shared items.
 #[allow(unused_imports)]
 pub use fixtures::{EX1, EX2, SplitMix, report_grasp_matrix};

@@ -1,8 +1,9 @@
 //! A grasp planner's candidate grasps, seeded: contacts on random objects, all grasps' contacts in
 //! one array with offsets, one wrench per grasp. Shared by `tests/batch.rs` and
-//! `benches/batch.rs` (which includes this file and `tests/common/mod.rs` by path).
+//! `benches/batch.rs` (which includes this file by path); both import the fixtures of
+//! `tests/common` into their crate root, where `use super::*` finds them.
 
-use crate::common::*;
+use super::*;
 use graspforce::{Contact, FrictionModel};
 
 /// Normal-force limit of the candidates' settings: wrenches far above it are infeasible.
