@@ -131,5 +131,57 @@ TEST(Wrapper, GraspMatrixFactoryWarmStartAndGeometryUpdates) {
   EXPECT_EQ(error_of([&] { graspforce::Solver::from_grasp_matrix(g.data(), 0, mu); }).status(), GF_INVALID_ARGUMENT);
 }
 
+// Batch solving through the wrapper: a sequence equals single solves with the reset rule, a
+// batch equals one Solver per grasp, bit for bit; usage errors throw, outcomes do not.
+static_assert(!std::is_copy_constructible_v<graspforce::Batch>, "Batch owns its handle");
+static_assert(std::is_nothrow_move_constructible_v<graspforce::Batch>, "movable into containers");
+
+TEST(Wrapper, SolveSequenceEqualsSingleSolves) {
+  graspforce::Solver seq(contacts());
+  graspforce::Solver one(contacts());
+  const std::array<double, 18> wrenches = {0, 0, -1, 0, 0, 0, 1, -2, 5, -4, 1, 2, 0, 0, 0, 0, 0, 0};
+  std::vector<double> forces(27);
+  std::vector<GfReport> reports(3);
+  seq.solve_sequence(wrenches.data(), 3, forces.data(), forces.size(), reports.data(), reports.size());
+  for (std::size_t k = 0; k < 3; ++k) {
+    one.set_wrench(wrenches.data() + 6 * k);
+    const GfReport r = one.solve();
+    ASSERT_EQ(r.status, GF_OK);
+    EXPECT_EQ(r.force_norm, reports[k].force_norm) << k;
+    EXPECT_EQ(r.iterations, reports[k].iterations) << k;
+    EXPECT_EQ(one.forces(), std::vector<double>(forces.begin() + 9 * k, forces.begin() + 9 * (k + 1))) << k;
+  }
+  EXPECT_EQ(error_of([&] { seq.solve_sequence(wrenches.data(), 3, forces.data(), 26, reports.data(), 3); }).status(),
+            GF_BUFFER_TOO_SMALL);
+}
+
+TEST(Wrapper, BatchEqualsOneSolverPerGrasp) {
+  std::vector<GfContact> all = contacts();
+  const std::vector<GfContact> more = contacts();
+  all.insert(all.end(), more.begin(), more.end());
+  all.push_back(more[0]);
+  all.back().normal[0] = all.back().normal[1] = all.back().normal[2] = 0.0;  // refused
+  const std::vector<std::size_t> offsets = {0, 3, 6, 7};
+  const std::vector<std::array<double, 6>> wrenches = {kEx1Wrench, kEx2Wrench, kEx1Wrench};
+  graspforce::Batch batch(2);
+  EXPECT_EQ(batch.num_threads(), 2u);
+  const graspforce::BatchResult r = batch.solve(all, offsets, wrenches);
+  ASSERT_EQ(r.statuses, (std::vector<std::uint32_t>{GF_OK, GF_OK, GF_INVALID_ARGUMENT}));
+  EXPECT_NE(batch.last_error().find("grasp 2: invalid argument"), std::string::npos) << batch.last_error();
+  for (std::size_t g = 0; g < 2; ++g) {
+    graspforce::Solver solver(contacts());
+    solver.set_wrench(wrenches[g]);
+    EXPECT_EQ(solver.solve().force_norm, r.reports[g].force_norm) << g;
+    EXPECT_EQ(solver.forces(), std::vector<double>(r.forces.begin() + 9 * g, r.forces.begin() + 9 * (g + 1))) << g;
+  }
+  EXPECT_TRUE(batch.solve({}, {0}, {}).statuses.empty());
+  EXPECT_EQ(error_of([&] { batch.solve(all, {0, 3, 6, 6}, wrenches); }).status(), GF_INVALID_ARGUMENT);
+  EXPECT_EQ(error_of([&] { batch.solve(all, {0, 3}, wrenches); }).status(), GF_INVALID_ARGUMENT);
+  graspforce::Batch moved = std::move(batch);
+  EXPECT_EQ(moved.num_threads(), 2u);
+  EXPECT_EQ(error_of([&] { batch.num_threads(); }).status(), GF_NULL_POINTER);
+  EXPECT_EQ(error_of([&] { graspforce::Batch(GF_MAX_THREADS + 1); }).status(), GF_INVALID_ARGUMENT);
+}
+
 }  // namespace
 }  // namespace gftest

@@ -25,6 +25,11 @@
  *
  * Real time: set_wrench(), solve() and forces(out, len) allocate nothing (gf_* guarantees).
  * Threads: as GfSolver, one thread at a time per Solver; distinct Solvers are independent.
+ *
+ * Batches: Solver::solve_sequence() runs one grasp through many wrenches in one call; a
+ * graspforce::Batch (move-only, owning a GfBatch and its thread pool) solves many grasps in
+ * parallel, bitwise as one new Solver per grasp would. Both throw only for usage errors: each
+ * wrench's or grasp's outcome is its report's (or status array's) value.
  */
 
 #ifndef GRASPFORCE_HPP
@@ -34,6 +39,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -177,6 +183,18 @@ class Solver {
     return out;
   }
 
+  /**
+   * Solves for num_wrenches wrenches (6 values each) in order, warm-started, writing each one's
+   * forces (num_forces() values, NaN when none are held) and report: gf_solver_solve_sequence.
+   * Per-wrench outcomes are the reports' statuses; throws only for usage errors. No allocation.
+   */
+  void solve_sequence(const double* wrenches, std::size_t num_wrenches, double* out_forces, std::size_t forces_len,
+                      GfReport* out_reports, std::size_t reports_len) {
+    detail::require_ok(
+        gf_solver_solve_sequence(handle_, wrenches, num_wrenches, out_forces, forces_len, out_reports, reports_len),
+        handle_);
+  }
+
   /** The C handle, for the functions this wrapper does not cover; still owned by this Solver. */
   GfSolver* handle() noexcept { return handle_; }
   const GfSolver* handle() const noexcept { return handle_; }
@@ -186,6 +204,95 @@ class Solver {
 
   GfSolver* handle_ = nullptr;
   std::size_t num_contacts_ = 0;
+};
+
+/** What Batch::solve returns for every grasp: forces (3 per contact), reports, statuses. */
+struct BatchResult {
+  std::vector<double> forces;
+  std::vector<GfReport> reports;
+  /** GfStatus values: GF_OK, a solve's outcome, or GF_INVALID_ARGUMENT for refused inputs. */
+  std::vector<std::uint32_t> statuses;
+};
+
+/**
+ * Many grasps solved in parallel on a thread pool the batch owns (see GfBatch): move-only, like
+ * Solver; a moved-from Batch throws GF_NULL_POINTER. Usage errors throw graspforce::Error with
+ * the batch's message; each grasp's outcome is its status, not an exception.
+ */
+class Batch {
+ public:
+  /** A pool of num_threads threads (0: rayon's default) solving with `options`. */
+  explicit Batch(std::size_t num_threads = 0, const GfOptions& options = gf_options_default()) {
+    check(gf_batch_create(num_threads, &options, &handle_), nullptr);
+  }
+
+  ~Batch() { gf_batch_destroy(handle_); }
+
+  Batch(Batch&& other) noexcept : handle_(std::exchange(other.handle_, nullptr)) {}
+
+  Batch& operator=(Batch&& other) noexcept {
+    if (this != &other) {
+      gf_batch_destroy(handle_);
+      handle_ = std::exchange(other.handle_, nullptr);
+    }
+    return *this;
+  }
+
+  Batch(const Batch&) = delete;
+  Batch& operator=(const Batch&) = delete;
+
+  std::size_t num_threads() const {
+    std::size_t n = 0;
+    check(gf_batch_num_threads(handle_, &n), handle_);
+    return n;
+  }
+
+  /** gf_batch_solve into caller-owned buffers (no allocation by the wrapper). */
+  void solve(const GfContact* contacts, std::size_t num_contacts, const std::size_t* offsets, std::size_t num_grasps,
+             const double* wrenches, double* out_forces, std::size_t forces_len, GfReport* out_reports,
+             std::size_t reports_len, std::uint32_t* out_statuses, std::size_t statuses_len) {
+    check(gf_batch_solve(handle_, contacts, num_contacts, offsets, num_grasps, wrenches, out_forces, forces_len,
+                         out_reports, reports_len, out_statuses, statuses_len),
+          handle_);
+  }
+
+  /**
+   * Grasp g is contacts[offsets[g] .. offsets[g + 1]) under wrenches[g]; offsets has one entry
+   * more than wrenches. Throws GF_INVALID_ARGUMENT when they disagree (before any C call).
+   */
+  BatchResult solve(const std::vector<GfContact>& contacts, const std::vector<std::size_t>& offsets,
+                    const std::vector<std::array<double, 6>>& wrenches) {
+    if (offsets.size() != wrenches.size() + 1) {
+      throw Error(GF_INVALID_ARGUMENT, "invalid argument: offsets must hold one entry more than wrenches");
+    }
+    BatchResult r{std::vector<double>(3 * contacts.size()), std::vector<GfReport>(wrenches.size()),
+                  std::vector<std::uint32_t>(wrenches.size())};
+    if (wrenches.empty() && contacts.empty() && offsets[0] == 0) {
+      return r;  // no grasp (empty vectors may hold no buffer to pass)
+    }
+    static_assert(sizeof(std::array<double, 6>) == 6 * sizeof(double), "wrenches are 6 packed doubles");
+    solve(contacts.data(), contacts.size(), offsets.data(), wrenches.size(),
+          reinterpret_cast<const double*>(wrenches.data()),
+          r.forces.data(), r.forces.size(), r.reports.data(), r.reports.size(), r.statuses.data(),
+          r.statuses.size());
+    return r;
+  }
+
+  /** The message of the last failure (or of the last solve's first failed grasp). */
+  std::string last_error() const { return gf_batch_last_error(handle_); }
+
+  /** The C handle; still owned by this Batch. */
+  GfBatch* handle() noexcept { return handle_; }
+
+ private:
+  /** Throws for every status but GF_OK, with the batch's message (the thread's for NULL). */
+  static void check(GfStatus status, const GfBatch* batch) {
+    if (status != GF_OK) {
+      throw Error(status, gf_batch_last_error(batch));
+    }
+  }
+
+  GfBatch* handle_ = nullptr;
 };
 
 }  // namespace graspforce
