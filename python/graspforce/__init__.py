@@ -29,6 +29,8 @@ from . import _capi
 from ._capi import FrictionModel, Method, Status
 
 __all__ = [
+    "Batch",
+    "BatchResult",
     "Evaluation",
     "FrictionModel",
     "GraspforceError",
@@ -449,6 +451,29 @@ class Solver:
             self._check(_capi.lib.gf_solver_evaluate(self._handle, _doubles(f), count, ctypes.byref(out)))
         return _from_c(Evaluation, out)
 
+    def solve_sequence(self, wrenches: ArrayLike) -> Tuple[np.ndarray, list]:
+        """Solves for each row of `wrenches` (`k x 6`) in order, warm-started from the previous
+        one, in one C call (`gf_solver_solve_sequence`); after a solve that is not OK the next
+        one starts cold. Returns `(forces, reports)`: forces `k x len(forces())`, row `j` the
+        optimum of wrench `j`, its last iterate after MAX_ITERATIONS / DIVERGED, or NaN when
+        the solve holds none; reports a list of k `Report`s whose `status` is each outcome.
+        Afterwards the solver holds the last wrench's solution, as after a loop of `set_wrench`
+        and `solve`. Raises only for usage errors (before any solve)."""
+        raw = _asarray(wrenches, "wrenches")
+        k = raw.shape[0] if raw.ndim == 2 else -1
+        w = _array(raw, (k, 6) if k >= 0 else (0, 6), "wrenches")
+        count = int(self.offsets[-1])
+        forces = np.empty((len(w), count))
+        reports = (_capi.GfReport * max(len(w), 1))()
+        with self._lock:
+            self._check(
+                _capi.lib.gf_solver_solve_sequence(
+                    self._handle, _doubles(w), len(w), _doubles(forces), forces.size, reports, len(w)
+                )
+            )
+            self._inputs["wrench"] = w[-1] if len(w) else self._inputs["wrench"]
+        return forces, [self._report(reports[j]) for j in range(len(w))]
+
 
 def _options(options: Optional[Options]) -> _capi.GfOptions:
     if options is not None and not isinstance(options, Options):
@@ -456,3 +481,130 @@ def _options(options: Optional[Options]) -> _capi.GfOptions:
             f"options: expected graspforce.Options (from graspforce.options()), got {type(options).__name__}"
         )
     return (options or _DEFAULT_OPTIONS)._to_c()
+
+
+@dataclasses.dataclass(frozen=True)
+class BatchResult:
+    """What `Batch.solve` returns for g grasps of n contacts in all.
+
+    forces: flat, 3 per contact (`[fn, ft1, ft2]`); grasp i's are
+    `forces[3 * offsets[i]:3 * offsets[i + 1]]`, NaN where its solve holds none.
+    reports: g `Report`s. statuses: g `uint32` values of `Status` (compare with `Status.OK`):
+    each grasp's outcome, `INVALID_ARGUMENT` for a grasp whose contacts or wrench the library
+    refused (its report is then the no-solve one)."""
+
+    forces: np.ndarray
+    reports: list
+    statuses: np.ndarray
+
+
+class Batch:
+    """Owns one `GfBatch` handle: a thread pool that solves many grasps at once, each cold, with
+    one set of options, bitwise as a new `Solver` per grasp would.
+
+    The call into the library runs without the GIL: ctypes releases it around every call of a
+    `ctypes.CDLL` library (graspforce._capi loads the library that way), so other Python threads
+    run meanwhile. Every method takes the batch's lock, as `Solver` does. Use it as a context
+    manager or call `close()`; a closed batch raises `GraspforceError` (GF_NULL_POINTER)."""
+
+    def __init__(self, num_threads: int = 0, options: Optional[Options] = None) -> None:
+        """A pool of `num_threads` threads (0: the default, one per CPU or `RAYON_NUM_THREADS`;
+        at most 256) solving with `options` (None: the defaults)."""
+        opts = _options(options)
+        handle = _capi.BatchHandle()
+        threads = _uint32(num_threads, "num_threads")
+        status = _capi.lib.gf_batch_create(threads, ctypes.byref(opts), ctypes.byref(handle))
+        if status != Status.OK:
+            raise GraspforceError(status, _capi.lib.gf_batch_last_error(None).decode())
+        self._handle = handle
+        self._lock = threading.RLock()
+
+    def _check(self, status: int) -> None:
+        if status != Status.OK:
+            raise GraspforceError(status, _capi.lib.gf_batch_last_error(self._handle).decode())
+
+    @property
+    def num_threads(self) -> int:
+        """Threads of the pool."""
+        n = ctypes.c_size_t()
+        with self._lock:
+            self._check(_capi.lib.gf_batch_num_threads(self._handle, ctypes.byref(n)))
+        return n.value
+
+    def last_error(self) -> str:
+        """The message of the last failure, or of the last `solve`'s first failed grasp."""
+        with self._lock:
+            return _capi.lib.gf_batch_last_error(self._handle).decode()
+
+    def solve(
+        self,
+        offsets: ArrayLike,
+        wrenches: ArrayLike,
+        positions: ArrayLike,
+        normals: ArrayLike,
+        tangents: Optional[ArrayLike] = None,
+        friction: ArrayLike = 0.5,
+    ) -> BatchResult:
+        """Solves g grasps in parallel: grasp i has the contacts `offsets[i]:offsets[i + 1]` of
+        `positions`, `normals`, `tangents` (each `n x 3`; tangents None: chosen by the library)
+        and `friction` (one for all or n), and the wrench `wrenches[i]` (`g x 6`). `offsets` holds
+        g + 1 non-negative integers from 0 to n, each grasp 1 to 256 contacts (else
+        GraspforceError, INVALID_ARGUMENT). Arrays are checked as `Solver.from_contacts` checks
+        them (non-finite values raise ValueError); a grasp the library refuses is its status."""
+        raw = _asarray(offsets, "offsets")
+        if raw.ndim != 1 or raw.shape[0] < 1 or raw.dtype.kind not in "iu":
+            raise ValueError(f"offsets: expected a 1-D integer array of g + 1 entries, got {raw.dtype} {raw.shape}")
+        if (raw < 0).any():
+            raise ValueError("offsets: entries must be non-negative")
+        offs = np.array(raw, dtype=np.uintp)
+        g = len(offs) - 1
+        w = _array(wrenches, (g, 6), "wrenches")
+        shape = _asarray(positions, "positions").shape
+        if len(shape) != 2:
+            raise ValueError(f"positions: expected shape (n, 3), got {shape}")
+        n = shape[0]
+        p = _array(positions, (n, 3), "positions")
+        nrm = _array(normals, (n, 3), "normals")
+        t = np.zeros((n, 3)) if tangents is None else _array(tangents, (n, 3), "tangents")
+        mu = _per_contact(friction, n, "friction")
+        # GfContact is 10 packed doubles: position, normal, tangent, friction.
+        contacts = np.ascontiguousarray(np.concatenate([p, nrm, t, mu[:, None]], axis=1))
+        assert ctypes.sizeof(_capi.GfContact) == 10 * 8
+        forces = np.empty(3 * n)
+        reports = (_capi.GfReport * max(g, 1))()
+        statuses = np.empty(g, dtype=np.uint32)
+        with self._lock:
+            self._check(
+                _capi.lib.gf_batch_solve(
+                    self._handle,
+                    contacts.ctypes.data_as(ctypes.POINTER(_capi.GfContact)),
+                    n,
+                    offs.ctypes.data_as(ctypes.POINTER(ctypes.c_size_t)),
+                    g,
+                    _doubles(w),
+                    _doubles(forces),
+                    forces.size,
+                    reports,
+                    g,
+                    statuses.ctypes.data_as(_capi._Uint32s),
+                    g,
+                )
+            )
+        return BatchResult(forces, [Solver._report(reports[i]) for i in range(g)], statuses)
+
+    def close(self) -> None:
+        """Releases the handle and its threads (further calls raise GF_NULL_POINTER)."""
+        with self._lock:
+            if self._handle:
+                _capi.lib.gf_batch_destroy(self._handle)
+            self._handle = _capi.BatchHandle()
+
+    def __enter__(self) -> "Batch":
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self.close()
+
+    def __del__(self) -> None:
+        if getattr(self, "_handle", None):
+            self.close()

@@ -142,6 +142,42 @@ SIGNATURES = {
     "gf_solver_destroy": (None, [Handle]),
 }
 
+# Batch solving: one grasp through many wrenches, and many grasps in parallel (a GfBatch handle).
+MAX_THREADS = 256
+MAX_BATCH_SIZE = 4294967295
+BatchHandle = ctypes.c_void_p  # GfBatch *, opaque
+_Uint32s = ctypes.POINTER(ctypes.c_uint32)
+
+SIGNATURES.update(
+    {
+        "gf_solver_solve_sequence": (
+            _Status,
+            [Handle, _Doubles, _Size, _Doubles, _Size, ctypes.POINTER(GfReport), _Size],
+        ),
+        "gf_batch_create": (_Status, [_Size, ctypes.POINTER(GfOptions), ctypes.POINTER(BatchHandle)]),
+        "gf_batch_num_threads": (_Status, [BatchHandle, ctypes.POINTER(_Size)]),
+        "gf_batch_solve": (
+            _Status,
+            [
+                BatchHandle,
+                ctypes.POINTER(GfContact),
+                _Size,
+                ctypes.POINTER(_Size),
+                _Size,
+                _Doubles,
+                _Doubles,
+                _Size,
+                ctypes.POINTER(GfReport),
+                _Size,
+                _Uint32s,
+                _Size,
+            ],
+        ),
+        "gf_batch_last_error": (ctypes.c_char_p, [BatchHandle]),
+        "gf_batch_destroy": (None, [BatchHandle]),
+    }
+)
+
 
 def _load() -> ctypes.CDLL:
     if not LIBRARY.exists():

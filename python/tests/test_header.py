@@ -30,8 +30,8 @@ def c_type(text):
     base = text.replace("*", "").strip().removeprefix("struct ").strip()
     if base == "char" and stars == 1:
         return ctypes.c_char_p
-    if base == "GfSolver":
-        base_type, stars = _capi.Handle, stars - 1  # the opaque handle is a void pointer
+    if base in ("GfSolver", "GfBatch"):
+        base_type, stars = _capi.Handle, stars - 1  # the opaque handles are void pointers
     elif base == "void":
         return None
     else:
@@ -115,6 +115,8 @@ def test_constants():
     assert int(defines["GF_MAX_CONTACTS"]) == _capi.MAX_CONTACTS
     assert int(defines["GF_MAX_PYRAMID_FACES"]) == _capi.MAX_PYRAMID_FACES
     assert float(defines["GF_MAX_MAGNITUDE"]) == _capi.MAX_MAGNITUDE
+    assert int(defines["GF_MAX_THREADS"]) == _capi.MAX_THREADS
+    assert int(defines["GF_MAX_BATCH_SIZE"]) == _capi.MAX_BATCH_SIZE
     assert re.search(r'#define GF_VERSION "([^"]+)"', CODE).group(1) == gf.__version__
 
 
