@@ -133,16 +133,7 @@ fn main() {
     // SAFETY: readable options, writable output.
     assert_eq!(unsafe { gf_batch_create(1, &options, &mut c_batch) }, GfStatus::GfOk);
     let mut c_out = COutputs {
-        contacts: c
-            .contacts
-            .iter()
-            .map(|k| GfContact {
-                position: k.position,
-                normal: k.normal,
-                tangent: k.tangent,
-                friction: k.friction,
-            })
-            .collect(),
+        contacts: c.contacts.iter().map(GfContact::from).collect(),
         forces: vec![0.0; 3 * c.contacts.len()],
         reports: vec![GfReport::default(); GRASPS],
         statuses: vec![0; GRASPS],

@@ -337,15 +337,7 @@ fn a_sequence_solves_without_allocating() {
 fn a_sequence_through_the_c_abi_allocates_nothing() {
     use graspforce::ffi::*;
     let wrenches = report_wrenches();
-    let contacts: Vec<GfContact> = report_contacts()
-        .iter()
-        .map(|c| GfContact {
-            position: c.position,
-            normal: c.normal,
-            tangent: c.tangent,
-            friction: c.friction,
-        })
-        .collect();
+    let contacts = report_contacts().iter().map(GfContact::from).collect::<Vec<_>>();
     let options = GfOptions {
         max_normal_force: REPORT_FMAX,
         ..gf_options_default()

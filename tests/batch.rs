@@ -61,14 +61,7 @@ fn loop_step(s: &mut Solver, w: &[f64; 6], out: &mut [f64]) -> SolveReport {
 /// random ones mixed in (failures, after which the next wrench starts cold).
 fn trajectory(contacts: &[Contact], rng: &mut SplitMix) -> Vec<[f64; 6]> {
     let g = grasp_matrix_of(contacts);
-    let models: Vec<ContactModel> = contacts
-        .iter()
-        .map(|c| ContactModel {
-            mu_face: face_mu(FrictionModel::InnerPyramid, c.friction, 12),
-            fmin: 0.0,
-            fmax: CANDIDATE_FMAX,
-        })
-        .collect();
+    let models = limited_models(contacts, FrictionModel::InnerPyramid);
     let (a, b) = (interior_forces(rng, &models, 1.0), interior_forces(rng, &models, 1.0));
     (0..120)
         .map(|k| match k % 13 {
@@ -373,16 +366,7 @@ fn through_the_c_abi_a_batch_and_a_sequence_give_the_same_bits() {
         ..gf_options_default()
     };
     let (forces, reports, outcomes) = one_by_one(&c, &settings);
-    let contacts: Vec<GfContact> = c
-        .contacts
-        .iter()
-        .map(|k| GfContact {
-            position: k.position,
-            normal: k.normal,
-            tangent: k.tangent,
-            friction: k.friction,
-        })
-        .collect();
+    let contacts: Vec<GfContact> = c.contacts.iter().map(GfContact::from).collect();
     let status_of = |o: &Result<(), Error>| match o {
         Ok(()) => GfStatus::GfOk as u32,
         Err(Error::InvalidArgument(_)) => GfStatus::GfInvalidArgument as u32,
@@ -440,22 +424,11 @@ fn through_the_c_abi_a_batch_and_a_sequence_give_the_same_bits() {
         .unwrap()
         .unwrap();
     let (mut f, mut r) = (vec![0.0; rust_f.len()], vec![GfReport::default(); wrenches.len()]);
-    let c_contacts: Vec<GfContact> = contacts
-        .iter()
-        .map(|k| GfContact {
-            position: k.position,
-            normal: k.normal,
-            tangent: k.tangent,
-            friction: k.friction,
-        })
-        .collect();
+    let c_grasp = contacts.iter().map(GfContact::from).collect::<Vec<_>>();
     // SAFETY: every buffer holds the length passed with it; the handle lives until destroyed.
     unsafe {
         let mut h = std::ptr::null_mut();
-        assert_eq!(
-            gf_solver_create(c_contacts.as_ptr(), 3, &options, &mut h),
-            GfStatus::GfOk
-        );
+        assert_eq!(gf_solver_create(c_grasp.as_ptr(), 3, &options, &mut h), GfStatus::GfOk);
         let status = gf_solver_solve_sequence(
             h,
             wrenches.as_ptr().cast(),

@@ -1047,6 +1047,11 @@ const BATCH_POINTERS: [&str; 6] = [
     "out_statuses",
 ];
 
+/// NULL for an argument named in `nulls`, `p` otherwise.
+fn nullable(nulls: &[&str], name: &str, p: *const u8) -> *const u8 {
+    if nulls.contains(&name) { null() } else { p }
+}
+
 /// `gf_batch_solve` on two grasps of the report's three contacts (offsets `offsets`, counts and
 /// lengths as given, the pointers named in `nulls` NULL), with sentinel-filled outputs large
 /// enough for any length given: a call that does not return `GF_OK` must leave them untouched.
@@ -1062,7 +1067,7 @@ fn batch_call(
     let contacts: Vec<GfContact> = report_contacts_c().into_iter().cycle().take(6).collect();
     let wrenches = [EX1, wrench];
     let (mut f, mut r, mut s) = (vec![7.0; 18], vec![GfReport::default(); 2], vec![99u32; 2]);
-    let pick = |name: &str, p: *const u8| if nulls.contains(&name) { null() } else { p };
+    let pick = |name: &str, p: *const u8| nullable(nulls, name, p);
     // SAFETY: every pointer is NULL or a buffer at least as long as the length passed with it
     // (18 forces, 2 reports, 2 statuses; the cases' lengths never exceed them); `b` is live or NULL.
     let status = unsafe {
@@ -1103,7 +1108,7 @@ fn sequence_call(
 ) -> GfStatus {
     let wrenches = [EX1, wrench];
     let (mut f, mut r) = (vec![7.0; 18], vec![GfReport::default(); 2]);
-    let pick = |name: &str, p: *const u8| if nulls.contains(&name) { null() } else { p };
+    let pick = |name: &str, p: *const u8| nullable(nulls, name, p);
     // SAFETY: as in `batch_call`: 2 wrenches, 18 forces, 2 reports, lengths never above them.
     let status = unsafe {
         gf_solver_solve_sequence(

@@ -599,12 +599,8 @@ class Batch:
                 _capi.lib.gf_batch_destroy(self._handle)
             self._handle = _capi.BatchHandle()
 
-    def __enter__(self) -> "Batch":
-        return self
-
-    def __exit__(self, *exc: Any) -> None:
-        self.close()
-
-    def __del__(self) -> None:
-        if getattr(self, "_handle", None):
-            self.close()
+    # A context manager closed on exit and when collected, as Solver is (its methods only call
+    # `close` and read `_handle`).
+    __enter__ = Solver.__enter__
+    __exit__ = Solver.__exit__
+    __del__ = Solver.__del__

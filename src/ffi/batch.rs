@@ -110,6 +110,19 @@ impl From<SolveReport> for GfReport {
     }
 }
 
+/// The C view of a contact, for Rust callers of the C ABI (the converse of the core's
+/// `From<&GfContact>`).
+impl From<&Contact> for GfContact {
+    fn from(c: &Contact) -> Self {
+        GfContact {
+            position: c.position,
+            normal: c.normal,
+            tangent: c.tangent,
+            friction: c.friction,
+        }
+    }
+}
+
 /// Solves the solver's grasp for each of `num_wrenches` wrenches in order (`wrenches`: 6 values
 /// each), warm-started from the previous one, as a loop of `gf_solver_set_wrench` and
 /// `gf_solver_solve` would, with one rule added: after a solve that does not return `GF_OK` the

@@ -46,14 +46,7 @@ pub fn candidates(seed: u64, count: usize, sizes: (usize, usize), hostile: bool)
         let mut contacts = random_contacts(&mut rng, &object, n, (0.2, 1.0));
         let kind = rng.uniform();
         let mut wrench = if kind < 0.6 {
-            let models: Vec<ContactModel> = contacts
-                .iter()
-                .map(|c| ContactModel {
-                    mu_face: face_mu(FrictionModel::OuterPyramid, c.friction, 12),
-                    fmin: 0.0,
-                    fmax: CANDIDATE_FMAX,
-                })
-                .collect();
+            let models = limited_models(&contacts, FrictionModel::OuterPyramid);
             wrench_balanced_by(&grasp_matrix_of(&contacts), &interior_forces(&mut rng, &models, 1.0))
         } else if kind < 0.75 {
             let d = rng.unit3();
@@ -76,4 +69,16 @@ pub fn candidates(seed: u64, count: usize, sizes: (usize, usize), hostile: bool)
         c.wrenches.push(wrench);
     }
     c
+}
+
+/// The contacts' pyramids of 12 faces (`model`) with the normal force in `[0, CANDIDATE_FMAX]`.
+pub fn limited_models(contacts: &[Contact], model: FrictionModel) -> Vec<ContactModel> {
+    contacts
+        .iter()
+        .map(|c| ContactModel {
+            mu_face: face_mu(model, c.friction, 12),
+            fmin: 0.0,
+            fmax: CANDIDATE_FMAX,
+        })
+        .collect()
 }
