@@ -34,7 +34,7 @@ const SEED: u64 = 0xca4d_1da7e;
 /// Grasps per call.
 const GRASPS: usize = 10_000;
 /// Alternating rounds of the ratio timing.
-const ROUNDS: usize = 15;
+const ROUNDS: usize = 25;
 
 /// The outputs of one call over every grasp.
 struct Outputs {
