@@ -13,10 +13,11 @@ static int check(int ok, const char *what) {
   return ok;
 }
 
-/* Bitwise equality of two reports, field by field (the struct has padding). */
+/* Bitwise equality of two reports, field by field (the struct has padding): the five doubles
+   from force_norm to kkt_residual as bytes. */
 static int same_report(const GfReport *a, const GfReport *b) {
   return a->status == b->status && a->iterations == b->iterations &&
-         memcmp(&a->force_norm, &b->force_norm, 6 * sizeof(double)) == 0 &&
+         memcmp(&a->force_norm, &b->force_norm, 5 * sizeof(double)) == 0 &&
          a->active_constraints == b->active_constraints;
 }
 
