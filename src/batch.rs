@@ -28,6 +28,26 @@ const CACHED_SOLVERS: usize = 8;
 /// or on which thread took which grasp.
 ///
 /// Calls take `&self`: a batch may be shared between threads, whose calls then share its pool.
+///
+/// ```
+/// use graspforce::{Batch, Contact, Settings, SolveReport, Status};
+/// let finger = |y: f64, ny: f64| Contact { position: [0.0, y, 0.0], normal: [0.0, ny, 0.0], tangent: [0.0; 3], friction: 0.5 };
+/// let palm = Contact { position: [0.05, 0.0, 0.0], normal: [-1.0, 0.0, 0.0], tangent: [0.0; 3], friction: 0.5 };
+/// // Two grasps: three contacts, then the two fingers alone; a weight and a twist about their axis.
+/// let contacts = [finger(0.05, -1.0), finger(-0.05, 1.0), palm, finger(0.05, -1.0), finger(-0.05, 1.0)];
+/// let offsets = [0, 3, 5];
+/// let wrenches = [[0.0, 0.0, -1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 1.0, 0.0]];
+/// let batch = Batch::new(2, &Settings::default())?;
+/// let mut forces = [0.0; 15];
+/// let mut reports = [SolveReport::default(); 2];
+/// let mut outcomes = [Ok(()), Ok(())];
+/// let first_failure = batch.solve(&contacts, &offsets, &wrenches, &mut forces, &mut reports, &mut outcomes)?;
+/// assert_eq!(reports[0].status, Status::Optimal);
+/// assert!(matches!(reports[1].status, Status::Infeasible(_)));
+/// assert_eq!(first_failure, Some(1));
+/// assert!(forces[9..].iter().all(|f| f.is_nan()), "no forces held for the twist");
+/// # Ok::<(), graspforce::Error>(())
+/// ```
 #[derive(Debug)]
 pub struct Batch {
     settings: Settings,
@@ -248,4 +268,50 @@ fn check_offsets(offsets: &[usize], num_contacts: usize) -> Result<(), Error> {
         ));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A worker whose cache a panic left locked (poisoned) empties it and solves on, bitwise as
+    /// before.
+    #[test]
+    fn a_poisoned_worker_cache_is_emptied_and_the_batch_solves_on() {
+        let finger = |y: f64, ny: f64| Contact {
+            position: [0.0, y, 0.0],
+            normal: [0.0, ny, 0.0],
+            tangent: [0.0; 3],
+            friction: 0.5,
+        };
+        let palm = Contact {
+            position: [0.05, 0.0, 0.0],
+            normal: [-1.0, 0.0, 0.0],
+            tangent: [0.0; 3],
+            friction: 0.5,
+        };
+        let contacts = [finger(0.05, -1.0), finger(-0.05, 1.0), palm];
+        let wrench = [[0.1, 0.2, -1.0, 0.01, 0.0, 0.02]];
+        let batch = Batch::new(1, &Settings::default()).unwrap();
+        let solve = || {
+            let (mut f, mut r, mut o) = ([0.0; 9], [SolveReport::default()], [Ok(())]);
+            batch
+                .solve(&contacts, &[0, 3], &wrench, &mut f, &mut r, &mut o)
+                .unwrap();
+            (f.map(f64::to_bits), format!("{r:?}"), o)
+        };
+        let before = solve();
+        assert_eq!(batch.workers[0].lock().unwrap().len(), 1, "the worker keeps its solver");
+        std::thread::scope(|s| {
+            let poisoner = s.spawn(|| {
+                let _cache = batch.workers[0].lock().unwrap();
+                panic!("a solve panicked");
+            });
+            assert!(poisoner.join().is_err());
+        });
+        assert!(batch.workers[0].is_poisoned());
+        assert_eq!(solve(), before);
+        assert!(!batch.workers[0].is_poisoned());
+        assert_eq!(batch.workers[0].lock().unwrap().len(), 1, "one new solver");
+    }
 }

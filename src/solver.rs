@@ -301,6 +301,22 @@ impl Solver {
     /// Arguments are checked before any solve (buffer lengths, then every wrench's values);
     /// on an `Err` nothing is written and the solver is unchanged. Allocates nothing (argument
     /// errors excepted).
+    ///
+    /// ```
+    /// use graspforce::{Contact, Settings, SolveReport, Solver, Status};
+    /// let finger = |y: f64, ny: f64| Contact { position: [0.0, y, 0.0], normal: [0.0, ny, 0.0], tangent: [0.0; 3], friction: 0.5 };
+    /// let mut solver = Solver::new(&[finger(0.05, -1.0), finger(-0.05, 1.0)], &Settings::default())?;
+    /// // A weight, a twist about the fingers' axis (no forces of theirs make it), the weight again.
+    /// let wrenches = [[0.0, 0.0, -1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 1.0, 0.0], [0.0, 0.0, -1.0, 0.0, 0.0, 0.0]];
+    /// let mut forces = [0.0; 18];
+    /// let mut reports = [SolveReport::default(); 3];
+    /// let first_failure = solver.solve_sequence(&wrenches, &mut forces, &mut reports)?;
+    /// assert!(matches!(first_failure, Some((1, Status::Infeasible(_)))));
+    /// assert!(forces[6..12].iter().all(|f| f.is_nan()));
+    /// assert_eq!(reports[2].status, Status::Optimal);
+    /// assert_eq!(solver.forces()?, &forces[12..]); // the handle holds the last solution
+    /// # Ok::<(), graspforce::Error>(())
+    /// ```
     pub fn solve_sequence<R: From<SolveReport>>(
         &mut self,
         wrenches: &[[f64; 6]],
