@@ -1,5 +1,6 @@
 #![no_main]
-//! The C ABI: hostile pointers, lengths and integers, then the same success checks.
+//! The C ABI: hostile pointers, lengths and integers, then the same success checks; then the
+//! batch functions against their one-at-a-time equivalents.
 
 use fuzz_input::{Bytes, check};
 use graspforce::ffi::*;
@@ -65,4 +66,147 @@ fuzz_target!(|data: &[u8]| {
     }
     // SAFETY: the live handle created above, destroyed once.
     unsafe { gf_solver_destroy(h) };
+    batch_calls(&mut b, &contacts[..n], &options);
 });
+
+thread_local! {
+    /// One batch of two threads for every run (a pool per run would be thread churn); it lives
+    /// as long as the fuzzing thread.
+    static BATCH: *mut GfBatch = {
+        let mut batch = null_mut();
+        // SAFETY: default options, a writable output.
+        assert_eq!(unsafe { gf_batch_create(2, null(), &mut batch) }, GfStatus::GfOk);
+        batch
+    };
+}
+
+/// What a caller keeps of one solve: the held forces, NaN when none are held, and the report.
+fn one_solve(h: *mut GfSolver, w: &[f64; 6], forces: &mut [f64]) -> GfReport {
+    let mut report = GfReport::default();
+    // SAFETY: a live handle; 6 wrench values; `forces` is the handle's force count.
+    unsafe {
+        assert_eq!(gf_solver_set_wrench(h, w.as_ptr()), GfStatus::GfOk);
+        gf_solver_solve(h, &mut report);
+        let read = gf_solver_forces(h, forces.as_mut_ptr(), forces.len());
+        if !matches!(read, GfStatus::GfOk | GfStatus::GfMaxIterations | GfStatus::GfDiverged) {
+            forces.fill(f64::NAN);
+        }
+    }
+    report
+}
+
+fn bits(f: &[f64]) -> Vec<u64> {
+    f.iter().map(|x| x.to_bits()).collect()
+}
+
+/// The batch functions on the run's contacts: a sequence of fuzzed wrenches against the loop of
+/// single solves with its reset rule, and the contacts cut into grasps by fuzzed offsets (now
+/// and then invalid ones) against a new handle per grasp, bit for bit; the batch uses the
+/// default options (its handle is shared by the runs).
+fn batch_calls(b: &mut Bytes, contacts: &[GfContact], options: &GfOptions) {
+    let n = contacts.len();
+    let wrenches: Vec<[f64; 6]> = (0..1 + b.byte() % 4).map(|_| b.wrench()).collect();
+    let (mut seq, mut one) = (null_mut(), null_mut());
+    // SAFETY: `contacts` holds n values (n >= 1: the handle above was created from them).
+    unsafe {
+        assert_eq!(gf_solver_create(contacts.as_ptr(), n, options, &mut seq), GfStatus::GfOk);
+        assert_eq!(gf_solver_create(contacts.as_ptr(), n, options, &mut one), GfStatus::GfOk);
+    }
+    let nf = 3 * n;
+    let mut forces = vec![7.0; nf * wrenches.len()];
+    let mut reports = vec![GfReport::default(); wrenches.len()];
+    // SAFETY: live handle; buffers of the lengths passed.
+    let status = unsafe {
+        gf_solver_solve_sequence(
+            seq,
+            wrenches.as_ptr().cast(),
+            wrenches.len(),
+            forces.as_mut_ptr(),
+            forces.len(),
+            reports.as_mut_ptr(),
+            reports.len(),
+        )
+    };
+    if status == GfStatus::GfOk {
+        let mut expected = vec![0.0; nf];
+        for (k, w) in wrenches.iter().enumerate() {
+            let r = one_solve(one, w, &mut expected);
+            if r.status != GfStatus::GfOk as u32 {
+                // SAFETY: the live handle.
+                unsafe { gf_solver_reset_warm_start(one) };
+            }
+            assert_eq!(format!("{r:?}"), format!("{:?}", reports[k]), "wrench {k}");
+            assert_eq!(bits(&expected), bits(&forces[k * nf..(k + 1) * nf]), "wrench {k}");
+        }
+    } else {
+        assert_eq!(status, GfStatus::GfInvalidArgument, "only a wrench's values can be refused");
+        assert!(forces.iter().all(|&x| x == 7.0), "nothing written");
+    }
+    // SAFETY: live handles, destroyed once.
+    unsafe {
+        gf_solver_destroy(seq);
+        gf_solver_destroy(one);
+    }
+
+    let mut offsets = vec![0];
+    while offsets[offsets.len() - 1] < n {
+        let last = offsets[offsets.len() - 1];
+        offsets.push((last + 1 + usize::from(b.byte() % 3)).min(n));
+    }
+    let hostile = b.byte();
+    if hostile == 253 {
+        offsets[1] = 0; // an empty grasp
+    }
+    let grasps = offsets.len() - 1;
+    let wrenches: Vec<[f64; 6]> = (0..grasps).map(|_| b.wrench()).collect();
+    let (mut f, mut r, mut st) = (vec![7.0; nf], vec![GfReport::default(); grasps], vec![99u32; grasps]);
+    let status = BATCH.with(|&batch| {
+        // SAFETY: the thread's live batch; buffers of the lengths passed.
+        unsafe {
+            gf_batch_solve(
+                batch,
+                contacts.as_ptr(),
+                n,
+                offsets.as_ptr(),
+                grasps,
+                wrenches.as_ptr().cast(),
+                f.as_mut_ptr(),
+                f.len(),
+                r.as_mut_ptr(),
+                r.len(),
+                st.as_mut_ptr(),
+                st.len(),
+            )
+        }
+    });
+    if hostile == 253 {
+        assert_eq!(status, GfStatus::GfInvalidArgument);
+        assert!(f.iter().all(|&x| x == 7.0) && st.iter().all(|&s| s == 99), "nothing written");
+        return;
+    }
+    assert_eq!(status, GfStatus::GfOk);
+    for g in 0..grasps {
+        let (a, z) = (offsets[g], offsets[g + 1]);
+        let mut h = null_mut();
+        let mut expected = vec![0.0; 3 * (z - a)];
+        // SAFETY: `z - a` contacts from `a`; NULL options (the batch's defaults).
+        let created = unsafe { gf_solver_create(contacts[a..].as_ptr(), z - a, null(), &mut h) };
+        let report = if created == GfStatus::GfOk {
+            // SAFETY: a valid pointer to 6 values, the live handle.
+            if unsafe { gf_solver_set_wrench(h, wrenches[g].as_ptr()) } == GfStatus::GfOk {
+                one_solve(h, &wrenches[g], &mut expected)
+            } else {
+                expected.fill(f64::NAN);
+                GfReport::default()
+            }
+        } else {
+            expected.fill(f64::NAN);
+            GfReport::default()
+        };
+        // SAFETY: NULL or the live handle, destroyed once.
+        unsafe { gf_solver_destroy(h) };
+        assert_eq!(format!("{report:?}"), format!("{:?}", r[g]), "grasp {g}");
+        assert_eq!(bits(&expected), bits(&f[3 * a..3 * z]), "grasp {g}");
+        assert!(st[g] == report.status || (report.status == GfStatus::GfNotSolved as u32 && st[g] == 3));
+    }
+}
