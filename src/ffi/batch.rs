@@ -161,7 +161,7 @@ pub unsafe extern "C" fn gf_solver_solve_sequence(
         let h = try_handle!(solver);
         require!(Some(&*h), wrenches, out_forces, out_reports);
         try_core!(Some(&*h), check_batch_size(num_wrenches, "num_wrenches"));
-        let needed = num_wrenches * h.solver.num_forces();
+        let needed = num_wrenches.saturating_mul(h.solver.num_forces());
         // SAFETY: non-NULL; `num_wrenches` bounded, so every length fits; readable or writable
         // for at least these many values (the contract: the slices never exceed the lengths
         // given, and the core checks the lengths against what it needs).
@@ -287,7 +287,7 @@ pub unsafe extern "C" fn gf_batch_solve(
                 )),
             );
         }
-        let needed = 3 * num_contacts;
+        let needed = num_contacts.saturating_mul(3);
         try_core!(&*b, check_len(forces_len, needed));
         try_core!(&*b, check_len(reports_len, num_grasps));
         try_core!(&*b, check_len(statuses_len, num_grasps));
