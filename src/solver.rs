@@ -344,6 +344,93 @@ fn check_models(models: usize, contacts: usize) -> Result<(), Error> {
     }
 }
 
+/// One grasp, many wrenches: a whole trajectory in one call.
+impl Solver {
+    /// Solves for each wrench in order, warm-started from the previous one, as a loop of
+    /// [`Solver::set_wrench`] and [`Solver::solve`] would, with one rule added: after a solve
+    /// that is not [`Status::Optimal`] the warm start is reset, so the next wrench starts cold.
+    ///
+    /// Wrench `k`'s forces go to `forces_out[k * nf .. (k + 1) * nf]` (`nf` =
+    /// [`Solver::num_forces`]) as [`Solver::last_iterate`] holds them (the optimum, or the last
+    /// iterate after [`Status::MaxIterations`] / [`Status::Diverged`]); a wrench whose solve
+    /// holds no forces (infeasible, numerical failure) gets NaN in its block, so stale values can
+    /// never pass for forces. Its report goes to `reports_out[k]`. Afterwards the solver holds
+    /// the last wrench's solution, report and warm start, exactly as after that loop.
+    ///
+    /// Reports are written as any type made from a [`SolveReport`] (the report itself, or the C
+    /// layer's struct), so no buffer is needed in between. Returns the first wrench whose solve
+    /// was not optimal, with its status (`None` when all were): per-wrench outcomes are the
+    /// reports' statuses, not errors.
+    ///
+    /// Arguments are checked before any solve (buffer lengths, then every wrench's values);
+    /// on an `Err` nothing is written and the solver is unchanged. Allocates nothing (argument
+    /// errors excepted).
+    ///
+    /// ```
+    /// use graspforce::{Contact, Settings, SolveReport, Solver, Status};
+    /// let finger = |y: f64, ny: f64| Contact { position: [0.0, y, 0.0], normal: [0.0, ny, 0.0], tangent: [0.0; 3], friction: 0.5 };
+    /// let mut solver = Solver::new(&[finger(0.05, -1.0), finger(-0.05, 1.0)], &Settings::default())?;
+    /// // A weight, a twist about the fingers' axis (no forces of theirs make it), the weight again.
+    /// let wrenches = [[0.0, 0.0, -1.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0, 1.0, 0.0], [0.0, 0.0, -1.0, 0.0, 0.0, 0.0]];
+    /// let mut forces = [0.0; 18];
+    /// let mut reports = [SolveReport::default(); 3];
+    /// let first_failure = solver.solve_sequence(&wrenches, &mut forces, &mut reports)?;
+    /// assert!(matches!(first_failure, Some((1, Status::Infeasible(_)))));
+    /// assert!(forces[6..12].iter().all(|f| f.is_nan()));
+    /// assert_eq!(reports[2].status, Status::Optimal);
+    /// assert_eq!(solver.forces()?, &forces[12..]); // the handle holds the last solution
+    /// # Ok::<(), graspforce::Error>(())
+    /// ```
+    pub fn solve_sequence<R: From<SolveReport>>(
+        &mut self,
+        wrenches: &[[f64; 6]],
+        forces_out: &mut [f64],
+        reports_out: &mut [R],
+    ) -> Result<Option<(usize, Status)>, Error> {
+        let nf = self.num_forces();
+        check_len(forces_out.len(), wrenches.len().saturating_mul(nf))?;
+        check_len(reports_out.len(), wrenches.len())?;
+        check_wrenches(wrenches)?;
+        let mut first_failure = None;
+        let blocks = forces_out.chunks_exact_mut(nf).zip(reports_out);
+        for (k, (w, (f, r))) in wrenches.iter().zip(blocks).enumerate() {
+            self.set_wrench(w)?;
+            let report = self.solve_step(f);
+            if report.status != Status::Optimal && first_failure.is_none() {
+                first_failure = Some((k, report.status));
+            }
+            *r = R::from(report);
+        }
+        Ok(first_failure)
+    }
+
+    /// One step of a sequence: solves, writes the held forces into `out` (NaN when none are
+    /// held) and resets the warm start after any outcome but [`Status::Optimal`].
+    pub(crate) fn solve_step(&mut self, out: &mut [f64]) -> SolveReport {
+        let report = self.solve();
+        match self.last_iterate() {
+            Ok((f, _)) => out.copy_from_slice(f),
+            Err(_) => out.fill(f64::NAN),
+        }
+        if report.status != Status::Optimal {
+            self.reset_warm_start();
+        }
+        report
+    }
+}
+
+/// `InvalidArgument` naming the first wrench that is not finite and at most
+/// [`crate::MAX_MAGNITUDE`] in magnitude, by its index.
+pub(crate) fn check_wrenches(wrenches: &[[f64; 6]]) -> Result<(), Error> {
+    match wrenches
+        .iter()
+        .position(|w| crate::domain::check_magnitude(w, "wrench").is_err())
+    {
+        Some(k) => crate::domain::check_magnitude(&wrenches[k], &format!("wrench {k}")),
+        None => Ok(()),
+    }
+}
+
 /// `BufferTooSmall` unless `given >= needed`.
 pub(crate) fn check_len(given: usize, needed: usize) -> Result<(), Error> {
     if given < needed {

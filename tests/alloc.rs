@@ -1,5 +1,5 @@
 //! The solve path allocates nothing after construction: `set_wrench`, `solve`, `forces`,
-//! `object_forces`, `set_contacts` / `set_grasp_matrix` (same count) and `reset_warm_start`, for
+//! `object_forces`, `set_contacts` / `set_grasp_matrix` (same count) and `reset_warm_start` (and `solve_sequence`), for
 //! both methods and both pyramids (and the exact method on the exact cone), on the report's grasp and on a 20-contact grasp with 64 faces.
 //!
 //! A counting global allocator (this file is its own test binary) counts the allocations of the
@@ -302,5 +302,73 @@ fn twenty_contacts_sixty_four_faces_solve_without_allocating() {
         } else {
             assert!(t.optimal > 0 && t.other > 0, "{name}: both stop paths exercised");
         }
+    }
+}
+
+/// `solve_sequence` allocates nothing either: the report's wrenches (feasible and infeasible,
+/// so the sequence writes NaN blocks and resets) in one call per settings, buffers sized before.
+#[test]
+fn a_sequence_solves_without_allocating() {
+    let wrenches = report_wrenches();
+    for settings in all_settings() {
+        let settings = Settings {
+            max_normal_force: REPORT_FMAX,
+            ..settings
+        };
+        let mut solver = Solver::new(&report_contacts(), &settings).unwrap();
+        let mut forces = vec![0.0; solver.num_forces() * wrenches.len()];
+        let mut reports = vec![graspforce::SolveReport::default(); wrenches.len()];
+        let (ops, result) = heap_operations(|| solver.solve_sequence(&wrenches, &mut forces, &mut reports));
+        result.unwrap();
+        let name = format!("sequence, {:?}/{:?}", settings.method, settings.friction_model);
+        assert_eq!(ops, 0, "{name}: {ops} heap operations");
+        let optimal = reports.iter().filter(|r| r.status == Status::Optimal).count();
+        let nan_blocks = forces.chunks(solver.num_forces()).filter(|f| f[0].is_nan()).count();
+        assert!(
+            optimal >= 50 && nan_blocks >= 5,
+            "{name}: {optimal} optimal, {nan_blocks} NaN blocks"
+        );
+    }
+}
+
+/// Through the C ABI too: `gf_solver_solve_sequence` writes `GfReport`s straight from the core's
+/// reports and records the first failure's message in place.
+#[test]
+fn a_sequence_through_the_c_abi_allocates_nothing() {
+    use graspforce::ffi::*;
+    let wrenches = report_wrenches();
+    let contacts = report_contacts().iter().map(GfContact::from).collect::<Vec<_>>();
+    let options = GfOptions {
+        max_normal_force: REPORT_FMAX,
+        ..gf_options_default()
+    };
+    let mut forces = vec![0.0; 9 * wrenches.len()];
+    let mut reports = vec![GfReport::default(); wrenches.len()];
+    // SAFETY: every buffer holds the length passed with it; the handle lives until destroyed.
+    unsafe {
+        let mut h = std::ptr::null_mut();
+        assert_eq!(gf_solver_create(contacts.as_ptr(), 3, &options, &mut h), GfStatus::GfOk);
+        let (ops, status) = heap_operations(|| {
+            gf_solver_solve_sequence(
+                h,
+                wrenches.as_ptr().cast(),
+                wrenches.len(),
+                forces.as_mut_ptr(),
+                forces.len(),
+                reports.as_mut_ptr(),
+                reports.len(),
+            )
+        });
+        assert_eq!(status, GfStatus::GfOk);
+        assert_eq!(ops, 0, "{ops} heap operations");
+        let infeasible = reports
+            .iter()
+            .filter(|r| r.status == GfStatus::GfInfeasible as u32)
+            .count();
+        assert!(
+            infeasible >= 5,
+            "the first failure's message was recorded: {infeasible}"
+        );
+        gf_solver_destroy(h);
     }
 }
