@@ -363,7 +363,9 @@ typedef struct GfReport {
      */
     double model_violation;
     /**
-     * Largest `||ft|| - mu fn` over the contacts (0 if inside every Coulomb cone).
+     * Largest violation of the contacts' exact sets, in force units (0 if inside every one):
+     * `||ft|| - mu fn` (hard), `||(ft1, ft2, mu tau / gamma)|| - mu fn` (soft finger), `-fn`
+     * (frictionless).
      */
     double cone_violation;
     /**
@@ -396,7 +398,7 @@ typedef struct GfEvaluation {
      */
     double model_violation;
     /**
-     * Largest violation of the true Coulomb cone (0 if inside).
+     * Largest violation of the contacts' exact sets, as `GfReport::cone_violation` (0 if inside).
      */
     double cone_violation;
 } GfEvaluation;

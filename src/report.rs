@@ -50,7 +50,9 @@ pub struct SolveReport {
     /// Largest `a . f_i - rhs` over the chosen model's constraints (faces as in docs/design.md §1,
     /// `fmin - fn`, `fn - fmax`), 0 if all hold.
     pub model_violation: f64,
-    /// Largest `||ft|| - mu fn` over the contacts, 0 if all forces lie in their Coulomb cones.
+    /// Largest violation of the contacts' exact sets, 0 if all forces lie in them:
+    /// `||ft|| - mu fn` (hard), `||(ft1, ft2, mu tau / gamma)|| - mu fn` (soft finger), `-fn`
+    /// (frictionless).
     pub cone_violation: f64,
     /// Optimality residual of the reduced problem in the paper's scaling: the largest of
     /// `||2h + R^T lambda||_2` (the 2-norm does not depend on which orthonormal null-space basis
@@ -86,6 +88,6 @@ pub struct Evaluation {
     pub equilibrium_residual: f64,
     /// Largest violation of the solver's friction model.
     pub model_violation: f64,
-    /// Largest violation of the true Coulomb cone.
+    /// Largest violation of the contacts' exact sets (see [`SolveReport::cone_violation`]).
     pub cone_violation: f64,
 }

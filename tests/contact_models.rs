@@ -310,6 +310,12 @@ fn mixed_grasps_agree_with_clarabel() {
                     (report.force_norm - got.sqrt()).abs() <= 1e-12 * got.sqrt(),
                     "seed {seed}"
                 );
+                let exact = exact_set_violation(&grasp, f);
+                let diff = (report.cone_violation - exact).abs();
+                assert!(
+                    diff <= 1e-12 * (1.0 + report.force_norm),
+                    "seed {seed}: {report:?} vs {exact:e}"
+                );
             }
             (Verdict::Infeasible, Status::Infeasible(_)) => infeasible += 1,
             (Verdict::Unclear(st), _) => {
@@ -330,6 +336,24 @@ fn mixed_grasps_agree_with_clarabel() {
     assert!(elliptic > 100, "{elliptic} grasps on the exact cone");
     assert_eq!(optimal + infeasible + unclear, CASES as usize);
     assert!((20..=150).contains(&infeasible), "{infeasible} infeasible of {CASES}");
+}
+
+/// The largest violation of the contacts' exact sets, as the report defines it:
+/// `||ft|| - mu fn`, `||(ft, mu tau / gamma)|| - mu fn`, `-fn`.
+fn exact_set_violation(grasp: &Grasp, f: &[f64]) -> f64 {
+    let mut o = 0;
+    let mut worst = 0.0f64;
+    for (c, model) in grasp.contacts.iter().zip(&grasp.models) {
+        let mu = c.friction;
+        let v = match *model {
+            ContactModel::Hard => f[o + 1].hypot(f[o + 2]) - mu * f[o],
+            ContactModel::Soft { torsion } => f[o + 1].hypot(f[o + 2]).hypot(mu * f[o + 3] / torsion) - mu * f[o],
+            _ => -f[o],
+        };
+        worst = worst.max(v);
+        o += model.components();
+    }
+    worst
 }
 
 /// `sum fn^2 + ft^2 + (mu tau / gamma)^2` of forces in the models' components.

@@ -238,7 +238,9 @@ pub struct GfReport {
     pub equilibrium_residual: f64,
     /// Largest violation of the chosen friction model, in force units (0 if inside).
     pub model_violation: f64,
-    /// Largest `||ft|| - mu fn` over the contacts (0 if inside every Coulomb cone).
+    /// Largest violation of the contacts' exact sets, in force units (0 if inside every one):
+    /// `||ft|| - mu fn` (hard), `||(ft1, ft2, mu tau / gamma)|| - mu fn` (soft finger), `-fn`
+    /// (frictionless).
     pub cone_violation: f64,
     /// Optimality (KKT) residual of the paper's reduced problem `min ||h||^2 s.t. R h + b <= 0`,
     /// with its multipliers `lambda`: the largest of the stationarity `||2h + R^T lambda||`, the
@@ -259,7 +261,7 @@ pub struct GfEvaluation {
     pub equilibrium_residual: f64,
     /// Largest violation of the solver's friction model (0 if inside).
     pub model_violation: f64,
-    /// Largest violation of the true Coulomb cone (0 if inside).
+    /// Largest violation of the contacts' exact sets, as `GfReport::cone_violation` (0 if inside).
     pub cone_violation: f64,
 }
 
