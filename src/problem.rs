@@ -401,6 +401,17 @@ impl Problem {
         self.red.null_dim()
     }
 
+    /// Builds the null-space basis if not done since the grasp changed: the methods that work
+    /// in it (active set, dual gradient) ask for it before they run.
+    pub(crate) fn update_null(&mut self) {
+        self.red.update_null();
+    }
+
+    /// `||N^T g||` without the basis (see [`Reduction::null_part_norm`]); `g` is overwritten.
+    pub(crate) fn null_part_norm(&self, g: &mut [f64]) -> f64 {
+        self.red.null_part_norm(g)
+    }
+
     /// `N^T` (`d x num_forces`, column-major).
     pub(crate) fn null_basis_transpose(&self) -> &[f64] {
         self.red.nt()

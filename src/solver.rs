@@ -167,7 +167,7 @@ impl Solver {
     }
 
     fn geometry_changed(&mut self) {
-        self.methods.geometry_changed(&self.problem);
+        self.methods.geometry_changed(&mut self.problem);
         self.held = Status::NotSolved;
     }
 
@@ -322,13 +322,15 @@ impl Solver {
     /// (leading dimension `d = num_forces - rank`), returned with `d`. With soft contacts, of
     /// the grasp matrix in the methods' coordinates, whose torsion columns are `gamma / mu`
     /// times the model's (the torsion enters as the force `mu tau / gamma`).
-    pub fn null_space_transpose(&self) -> (&[f64], usize) {
+    pub fn null_space_transpose(&mut self) -> (&[f64], usize) {
+        self.problem.update_null();
         (self.problem.null_basis_transpose(), self.problem.null_dim())
     }
 
     /// The dual gradient's step for this grasp (given or automatic), and `||R||_2^2`, whatever
     /// the solver's method (computed here: this allocates).
-    pub fn dual_gradient_step(&self) -> (f64, f64) {
+    pub fn dual_gradient_step(&mut self) -> (f64, f64) {
+        self.problem.update_null();
         let mut g = DualGradient::new(&self.problem);
         g.update(&self.problem);
         (g.step(&self.settings), g.norm_r2())

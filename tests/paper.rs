@@ -141,7 +141,7 @@ fn dual_gradient_auto_step_with_tight_eps_reaches_exact_answer() {
         let (e, _) = solved(&Settings::default(), &w);
         assert!(max_abs_diff(g.forces().unwrap(), e.forces().unwrap()) < 1e-8);
     }
-    let s = report_solver(&settings);
+    let mut s = report_solver(&settings);
     let (alpha, r2) = s.dual_gradient_step();
     assert!((alpha * r2 - graspforce::AUTO_STEP).abs() < 1e-12);
     // The report's 0.7 lies below the stability limit 4/||R||^2 of this grasp.

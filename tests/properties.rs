@@ -34,10 +34,11 @@ proptest! {
         let mut gr = grasp(n, m, seed, pyramid(inner), limits, false);
         let (mut solver, w, _, report, f) = solve_feasible(&mut gr)?;
         let fp = solver.particular_forces().to_vec();
+        let rank = solver.rank();
         let (nt, d) = solver.null_space_transpose();
         let cols = 3 * n;
         prop_assert_eq!(nt.len(), d * cols);
-        prop_assert_eq!(d, cols - solver.rank());
+        prop_assert_eq!(d, cols - rank);
         // N^T as d x cols column-major: column c of N^T is row c of N.
         let col = |a: usize| -> Vec<f64> { (0..cols).map(|c| nt[a + d * c]).collect() };
         for a in 0..d {

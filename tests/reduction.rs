@@ -21,7 +21,7 @@ fn particular_solution_and_null_space_agree_with_nalgebra() {
         for rank in 1..=6.min(3 * n) {
             let cols = 3 * n;
             let g = random_matrix(&mut rng, cols, rank);
-            let s = Solver::from_grasp_matrix(&g, &vec![0.5; n], &Settings::default()).unwrap();
+            let mut s = Solver::from_grasp_matrix(&g, &vec![0.5; n], &Settings::default()).unwrap();
             let gm = DMatrix::from_column_slice(6, cols, &g);
             let svd = gm.clone().svd(true, true);
             let smax = svd.singular_values.max();
@@ -40,7 +40,6 @@ fn particular_solution_and_null_space_agree_with_nalgebra() {
             let x = DVector::from_fn(cols, |_, _| rng.normal());
             let w_in = &gm * &x;
             let w: [f64; 6] = std::array::from_fn(|k| w_in[k]);
-            let mut s = s;
             s.set_wrench(&w).unwrap();
             let pinv = gm.clone().pseudo_inverse(1e-10 * smax).unwrap();
             let fp_ref = -(pinv * DVector::from_column_slice(&w));

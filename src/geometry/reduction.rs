@@ -47,6 +47,9 @@ pub(crate) struct Reduction {
     tau: [f64; 6],
     /// Whether the kept singular values span more than `1 / FACTORED_BELOW`.
     ill_conditioned: bool,
+    /// Whether `N` (and `N^T`) still belong to an earlier grasp: they are built on demand
+    /// ([`Reduction::update_null`]), since the dual Newton methods do without them.
+    null_stale: bool,
 }
 
 impl Reduction {
@@ -66,6 +69,7 @@ impl Reduction {
             scratch: vec![0.0; cols * 6],
             tau: [0.0; 6],
             ill_conditioned: false,
+            null_stale: true,
         }
     }
 
@@ -115,6 +119,16 @@ impl Reduction {
             }
             self.range_gram[j] = sigma[j] * sigma[j];
         }
+        self.null_stale = true;
+    }
+
+    /// Builds `N` and `N^T` for the current grasp if not done since it changed: the orthogonal
+    /// complement of the range basis `u_j` that [`Reduction::compute`] left in `scratch`.
+    pub(crate) fn update_null(&mut self) {
+        if !self.null_stale {
+            return;
+        }
+        let cols = self.cols;
         orthogonal_complement(&mut self.scratch, cols, self.rank, &mut self.tau, &mut self.nt);
         let d = self.null_dim();
         for k in 0..d {
@@ -122,6 +136,20 @@ impl Reduction {
                 self.n[c + cols * k] = self.nt[k + d * c];
             }
         }
+        self.null_stale = false;
+    }
+
+    /// `||N^T g||`, the part of `g` outside the range of `G^T`, without `N`: `g` less its
+    /// components along the range basis `u_j = (D G)^T v_j / sigma_j`, in place (`g` is left
+    /// holding that part).
+    pub(crate) fn null_part_norm(&self, g: &mut [f64]) -> f64 {
+        let cols = self.cols;
+        for j in (0..6).filter(|&j| self.in_range[j]) {
+            let usig = &self.usig[cols * j..cols * (j + 1)];
+            let coef = crate::linalg::dot(usig, g) / self.range_gram[j];
+            axpy(-coef, usig, g);
+        }
+        norm(g)
     }
 
     fn row_scale(&self, row: usize) -> f64 {
@@ -142,13 +170,16 @@ impl Reduction {
         &self.pinv
     }
 
-    /// `N^T`, `d x cols`, column-major with leading dimension `d`.
+    /// `N^T`, `d x cols`, column-major with leading dimension `d` ([`Reduction::update_null`]
+    /// must have run since the grasp changed).
     pub(crate) fn nt(&self) -> &[f64] {
+        debug_assert!(!self.null_stale, "N read before it was built");
         &self.nt[..self.null_dim() * self.cols]
     }
 
-    /// `N`, `cols x d`, column-major.
+    /// `N`, `cols x d`, column-major (as [`Reduction::nt`]).
     pub(crate) fn n(&self) -> &[f64] {
+        debug_assert!(!self.null_stale, "N read before it was built");
         &self.n[..self.null_dim() * self.cols]
     }
 
@@ -231,6 +262,7 @@ pub(crate) mod tests {
         let g = report_g();
         let mut red = Reduction::new(9);
         red.compute(&g);
+        red.update_null();
         assert_eq!(red.rank(), 6);
         assert_eq!(red.null_dim(), 3);
         let nt = red.nt();
@@ -250,6 +282,7 @@ pub(crate) mod tests {
         let g = report_g();
         let mut red = Reduction::new(9);
         red.compute(&g);
+        red.update_null();
         let w = [1.0, -2.0, 5.0, -4.0, 1.0, 2.0];
         let mut fp = vec![0.0; 9];
         assert!(red.outside(&w) < 1e-15);
@@ -271,6 +304,7 @@ pub(crate) mod tests {
         let g = report_g();
         let mut red = Reduction::new(9);
         red.compute(&g);
+        red.update_null();
         assert!(!red.ill_conditioned());
         let w = [1.0, -2.0, 5.0, -4.0, 1.0, 2.0];
         let (mut explicit, mut factored) = (vec![0.0; 9], vec![0.0; 9]);
@@ -303,6 +337,7 @@ pub(crate) mod tests {
         }
         let mut red = Reduction::new(9);
         red.compute(&g);
+        red.update_null();
         assert_eq!(red.rank(), 6);
         assert!(red.ill_conditioned());
         let inside = [1.0, 0.1, -0.1, 1.2, 0.0, 0.2, 0.9, -0.1, 0.0];
@@ -334,6 +369,7 @@ pub(crate) mod tests {
         }
         let mut red = Reduction::new(6);
         red.compute(&g);
+        red.update_null();
         assert_eq!(red.rank(), 5);
         assert_eq!(red.null_dim(), 1);
         assert!(red.outside(&[0.0, 0.0, -1.0, 0.0, 0.0, 0.0]) < 1e-15);

@@ -478,7 +478,8 @@ impl ConeDual {
                 kkt.apex(v, p.friction_set(i).mu, [0.0; 4]);
             }
         }
-        let (kkt, active) = kkt.residual(p.null_basis(), p.null_dim(), g);
+        // Measured against the range basis: this method never needs `N`.
+        let (kkt, active) = kkt.with_stationarity(p.null_part_norm(g));
         Optimum {
             steps,
             kkt,

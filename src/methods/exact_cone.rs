@@ -85,6 +85,7 @@ impl ExactCone {
         mut iterations: u32,
         max_iterations: u32,
     ) -> Outcome {
+        p.update_null();
         self.planes.start(p, f, &mut iterations, max_iterations);
         let (mut handoff, mut attempts) = (HANDOFF, POLISH_ATTEMPTS);
         let polish = &mut self.polish;

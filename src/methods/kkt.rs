@@ -63,7 +63,11 @@ impl Kkt {
     /// with the multipliers `u` of `1/2 ||f||^2`), `basis` an orthonormal basis of the null
     /// space (`cols x d`, column-major), and the count of constraints with a positive multiplier.
     pub(crate) fn residual(&self, basis: &[f64], d: usize, g: &[f64]) -> (f64, u32) {
-        let stationarity = transposed_norm(basis, d, g);
+        self.with_stationarity(transposed_norm(basis, d, g))
+    }
+
+    /// [`Kkt::residual`] with the stationarity `||N^T g||` measured by the caller.
+    pub(crate) fn with_stationarity(&self, stationarity: f64) -> (f64, u32) {
         let largest = stationarity.max(self.complementarity).max(self.dual);
         (self.scale * largest, self.active)
     }

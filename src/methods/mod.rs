@@ -74,11 +74,14 @@ impl Methods {
 
     /// The grasp or the limits changed: keep the warm starts' labels, refactor before the next
     /// solve (and the dual gradient's step follows the new grasp).
-    pub(crate) fn geometry_changed(&mut self, p: &Problem) {
+    pub(crate) fn geometry_changed(&mut self, p: &mut Problem) {
         match self {
             Methods::ActiveSet(a) => a.invalidate(),
             Methods::ExactCone(c) | Methods::CuttingPlanes(c) => c.invalidate(),
-            Methods::DualGradient(g) => g.gradient.update(p),
+            Methods::DualGradient(g) => {
+                p.update_null();
+                g.gradient.update(p)
+            }
         }
     }
 
@@ -105,7 +108,10 @@ impl Methods {
         }
         let limit = settings.max_iterations;
         match self {
-            Methods::ActiveSet(a) => a.solve(p, f, limit),
+            Methods::ActiveSet(a) => {
+                p.update_null();
+                a.solve(p, f, limit)
+            }
             Methods::ExactCone(c) => c.solve(p, f, limit),
             Methods::CuttingPlanes(c) => c.solve_without_dual(p, f, limit),
             Methods::DualGradient(g) => {
@@ -115,6 +121,7 @@ impl Methods {
                     scratch,
                     adaptive,
                 } = &mut **g;
+                p.update_null();
                 let certify = |p: &mut Problem| {
                     certificate.reset();
                     match certificate.solve(p, scratch, limit).status {
