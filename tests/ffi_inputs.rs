@@ -13,15 +13,7 @@ const INVALID: GfStatus = GfStatus::GfInvalidArgument;
 const NULL: GfStatus = GfStatus::GfNullPointer;
 
 fn report_contacts_c() -> Vec<GfContact> {
-    report_contacts()
-        .iter()
-        .map(|c| GfContact {
-            position: c.position,
-            normal: c.normal,
-            tangent: c.tangent,
-            friction: c.friction,
-        })
-        .collect()
+    report_contacts().iter().map(GfContact::from).collect()
 }
 
 fn create(contacts: &[GfContact], options: &GfOptions) -> (GfStatus, *mut GfSolver) {

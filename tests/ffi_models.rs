@@ -14,15 +14,7 @@ const INVALID: GfStatus = GfStatus::GfInvalidArgument;
 const NULL: GfStatus = GfStatus::GfNullPointer;
 
 fn contacts_c() -> Vec<GfContact> {
-    report_contacts()
-        .iter()
-        .map(|c| GfContact {
-            position: c.position,
-            normal: c.normal,
-            tangent: c.tangent,
-            friction: c.friction,
-        })
-        .collect()
+    report_contacts().iter().map(GfContact::from).collect()
 }
 
 fn model(kind: u32, torsion: f64) -> GfContactModel {

@@ -47,14 +47,15 @@ fn check_len_eq(given: usize, expected: usize) -> Result<(), Error> {
     }
 }
 
-/// Values in the grasp matrix per hard contact (6 rows, 3 columns).
-const GRASP_VALUES_PER_CONTACT: usize = 18;
-
-/// The core's models of `num_contacts` C models, each checked (the message names the contact).
+/// The core's models of `num_contacts` C models, each checked (the message names the contact);
+/// all hard for NULL.
 ///
 /// # Safety
-/// `models` is non-NULL and points to `num_contacts` readable `GfContactModel`s.
-unsafe fn models_from(models: *const GfContactModel, num_contacts: usize) -> Result<Vec<ContactModel>, Error> {
+/// `models` is NULL or points to `num_contacts` readable `GfContactModel`s.
+unsafe fn models_or_hard(models: *const GfContactModel, num_contacts: usize) -> Result<Vec<ContactModel>, Error> {
+    if models.is_null() {
+        return Ok(vec![ContactModel::Hard; num_contacts]);
+    }
     // SAFETY: as the caller promises.
     let given = unsafe { slice::from_raw_parts(models, num_contacts) };
     given
@@ -93,19 +94,72 @@ pub unsafe extern "C" fn gf_solver_create(
 ) -> GfStatus {
     ffi_guard!(null::<GfSolver>(), {
         require!(None, contacts, out_solver);
-        try_core!(None, check_contact_count(num_contacts));
-        // SAFETY: NULL or readable (the contract).
-        let settings = try_core!(None, unsafe { settings_from(options) });
-        // SAFETY: non-NULL, `num_contacts` bounded and readable (the contract).
-        let cs = unsafe { slice::from_raw_parts(contacts, num_contacts) };
-        let models = vec![ContactModel::Hard; num_contacts];
-        let solver = try_core!(
-            None,
-            Solver::with_contacts(&models, |i| Contact::from(&cs[i]), num_contacts, &settings)
-        );
-        // SAFETY: checked non-NULL; writable (the contract).
-        unsafe { publish(solver, out_solver) }
+        // SAFETY: checked non-NULL where required; the rest is the caller's contract.
+        unsafe { create_from_geometry(contacts, null(), num_contacts, options, out_solver) }
     })
+}
+
+/// The geometry constructors' body after their NULL checks: the count, the options, the models
+/// (all hard when `models` is NULL), then the contacts.
+///
+/// # Safety
+/// `contacts` is non-NULL and points to `num_contacts` readable `GfContact`s when the count is
+/// in range, `models` is NULL or points to as many `GfContactModel`s, `options` is NULL or
+/// readable, `out_solver` is non-NULL and writable.
+unsafe fn create_from_geometry(
+    contacts: *const GfContact,
+    models: *const GfContactModel,
+    num_contacts: usize,
+    options: *const GfOptions,
+    out_solver: *mut *mut GfSolver,
+) -> GfStatus {
+    try_core!(None, check_contact_count(num_contacts));
+    // SAFETY: as the caller promises.
+    let settings = try_core!(None, unsafe { settings_from(options) });
+    // SAFETY: as the caller promises, with the count bounded.
+    let models = try_core!(None, unsafe { models_or_hard(models, num_contacts) });
+    // SAFETY: as above.
+    let cs = unsafe { slice::from_raw_parts(contacts, num_contacts) };
+    let solver = try_core!(
+        None,
+        Solver::with_contacts(&models, |i| Contact::from(&cs[i]), num_contacts, &settings)
+    );
+    // SAFETY: as the caller promises.
+    unsafe { publish(solver, out_solver) }
+}
+
+/// The raw-matrix constructors' body after their NULL checks: the count, the options, the
+/// models (all hard when `models` is NULL), then the matrix, whose length they give.
+///
+/// # Safety
+/// `grasp_matrix` and `friction` are non-NULL and point to `6 x num_forces` and `num_contacts`
+/// readable doubles when the count is in range and the models valid, `models` is NULL or points
+/// to `num_contacts` `GfContactModel`s, `options` is NULL or readable, `out_solver` is non-NULL
+/// and writable.
+unsafe fn create_from_matrix(
+    grasp_matrix: *const f64,
+    friction: *const f64,
+    models: *const GfContactModel,
+    num_contacts: usize,
+    options: *const GfOptions,
+    out_solver: *mut *mut GfSolver,
+) -> GfStatus {
+    try_core!(None, check_contact_count(num_contacts));
+    // SAFETY: as the caller promises.
+    let settings = try_core!(None, unsafe { settings_from(options) });
+    // SAFETY: as the caller promises, with the count bounded.
+    let models = try_core!(None, unsafe { models_or_hard(models, num_contacts) });
+    let values = 6 * models.iter().map(ContactModel::components).sum::<usize>();
+    // SAFETY: as the caller promises, lengths from the bounded count and valid models.
+    let (g, mu) = unsafe {
+        (
+            slice::from_raw_parts(grasp_matrix, values),
+            slice::from_raw_parts(friction, num_contacts),
+        )
+    };
+    let solver = try_core!(None, Solver::from_grasp_matrix_with_models(g, mu, &models, &settings));
+    // SAFETY: as the caller promises.
+    unsafe { publish(solver, out_solver) }
 }
 
 /// Creates a solver for `num_contacts` (1..256) contacts given by their geometry and one model
@@ -130,19 +184,8 @@ pub unsafe extern "C" fn gf_solver_create_with_models(
 ) -> GfStatus {
     ffi_guard!(null::<GfSolver>(), {
         require!(None, contacts, models, out_solver);
-        try_core!(None, check_contact_count(num_contacts));
-        // SAFETY: NULL or readable (the contract).
-        let settings = try_core!(None, unsafe { settings_from(options) });
-        // SAFETY: non-NULL, `num_contacts` bounded and readable (the contract).
-        let models = try_core!(None, unsafe { models_from(models, num_contacts) });
-        // SAFETY: as above.
-        let cs = unsafe { slice::from_raw_parts(contacts, num_contacts) };
-        let solver = try_core!(
-            None,
-            Solver::with_contacts(&models, |i| Contact::from(&cs[i]), num_contacts, &settings)
-        );
-        // SAFETY: checked non-NULL; writable (the contract).
-        unsafe { publish(solver, out_solver) }
+        // SAFETY: checked non-NULL; the rest is the caller's contract.
+        unsafe { create_from_geometry(contacts, models, num_contacts, options, out_solver) }
     })
 }
 
@@ -164,19 +207,8 @@ pub unsafe extern "C" fn gf_solver_create_from_grasp_matrix(
 ) -> GfStatus {
     ffi_guard!(null::<GfSolver>(), {
         require!(None, grasp_matrix, friction, out_solver);
-        try_core!(None, check_contact_count(num_contacts));
-        // SAFETY: NULL or readable (the contract).
-        let settings = try_core!(None, unsafe { settings_from(options) });
-        // SAFETY: non-NULL, lengths bounded by the count check and readable (the contract).
-        let (g, mu) = unsafe {
-            (
-                slice::from_raw_parts(grasp_matrix, GRASP_VALUES_PER_CONTACT * num_contacts),
-                slice::from_raw_parts(friction, num_contacts),
-            )
-        };
-        let solver = try_core!(None, Solver::from_grasp_matrix(g, mu, &settings));
-        // SAFETY: checked non-NULL; writable (the contract).
-        unsafe { publish(solver, out_solver) }
+        // SAFETY: checked non-NULL; the rest is the caller's contract.
+        unsafe { create_from_matrix(grasp_matrix, friction, null(), num_contacts, options, out_solver) }
     })
 }
 
@@ -203,22 +235,8 @@ pub unsafe extern "C" fn gf_solver_create_from_grasp_matrix_with_models(
 ) -> GfStatus {
     ffi_guard!(null::<GfSolver>(), {
         require!(None, grasp_matrix, friction, models, out_solver);
-        try_core!(None, check_contact_count(num_contacts));
-        // SAFETY: NULL or readable (the contract).
-        let settings = try_core!(None, unsafe { settings_from(options) });
-        // SAFETY: non-NULL, `num_contacts` bounded and readable (the contract).
-        let models = try_core!(None, unsafe { models_from(models, num_contacts) });
-        let values = 6 * models.iter().map(ContactModel::components).sum::<usize>();
-        // SAFETY: non-NULL, lengths bounded by the count check and readable (the contract).
-        let (g, mu) = unsafe {
-            (
-                slice::from_raw_parts(grasp_matrix, values),
-                slice::from_raw_parts(friction, num_contacts),
-            )
-        };
-        let solver = try_core!(None, Solver::from_grasp_matrix_with_models(g, mu, &models, &settings));
-        // SAFETY: checked non-NULL; writable (the contract).
-        unsafe { publish(solver, out_solver) }
+        // SAFETY: checked non-NULL; the rest is the caller's contract.
+        unsafe { create_from_matrix(grasp_matrix, friction, models, num_contacts, options, out_solver) }
     })
 }
 
