@@ -245,6 +245,34 @@ fn report_grasp_solves_without_allocating() {
     }
 }
 
+/// The report's grasp with a soft finger, a frictionless contact and a hard one, on every
+/// setting (the exact cone's methods and the soft pyramids included): nothing allocated either.
+#[test]
+fn mixed_contact_models_solve_without_allocating() {
+    let wrenches = report_wrenches();
+    let contacts = report_contacts().to_vec();
+    let alt = moved(&contacts, &mut SplitMix::new(13), 1e-3);
+    use graspforce::ContactModel as Model;
+    let models = [Model::Soft { torsion: 0.05 }, Model::Frictionless, Model::Hard];
+    for settings in all_settings() {
+        let settings = Settings {
+            max_normal_force: REPORT_FMAX,
+            ..settings
+        };
+        let solver = Solver::with_models(&contacts, &models, &settings).unwrap();
+        let mut geometry = |s: &mut Solver, k: usize| {
+            let c = if (k / 7).is_multiple_of(2) { &alt } else { &contacts };
+            s.set_contacts(c).unwrap();
+        };
+        let name = format!("mixed models, {:?}/{:?}", settings.method, settings.friction_model);
+        let t = run_case(&name, solver, &mut geometry, &wrenches);
+        assert!(
+            t.optimal >= 20 && t.infeasible >= 5,
+            "{name}: workload did not exercise both verdicts"
+        );
+    }
+}
+
 #[test]
 fn twenty_contacts_sixty_four_faces_solve_without_allocating() {
     let mut rng = SplitMix::new(0x2064);

@@ -592,3 +592,28 @@ fn soft_pyramid_optima_move_monotonically_to_the_elliptic_one() {
         "{outer_before} .. {inner_before}"
     );
 }
+
+/// Solves of mixed grasps on four threads, each with its own solvers, are bitwise those of one
+/// thread.
+#[test]
+fn mixed_grasps_solve_bitwise_alike_on_every_thread() {
+    let run = || -> Vec<u64> {
+        let mut bits = vec![];
+        for seed in 2000..2060 {
+            let grasp = random_grasp(seed);
+            let mut solver = Solver::with_models(&grasp.contacts, &grasp.models, &grasp.settings).unwrap();
+            solver.set_wrench(&grasp.wrench).unwrap();
+            let report = solver.solve();
+            bits.push(report.force_norm.to_bits());
+            if let Ok(f) = solver.forces() {
+                bits.extend(f.iter().map(|x| x.to_bits()));
+            }
+        }
+        bits
+    };
+    let alone = run();
+    let threads: Vec<_> = (0..4).map(|_| std::thread::spawn(run)).collect();
+    for t in threads {
+        assert_eq!(t.join().unwrap(), alone);
+    }
+}
