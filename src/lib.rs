@@ -25,6 +25,7 @@
 // Index loops read like the matrix formulas they implement.
 #![allow(clippy::needless_range_loop)]
 
+mod analysis;
 mod domain;
 mod error;
 pub mod ffi;
@@ -37,6 +38,7 @@ mod report;
 mod settings;
 mod solver;
 
+pub use analysis::ForceClosure;
 pub use domain::{MAX_CONTACTS, MAX_MAGNITUDE, MAX_PYRAMID_FACES};
 pub use error::Error;
 pub use geometry::contact::{Contact, Frame, contact_frame};

@@ -481,6 +481,14 @@ impl Problem {
     }
 }
 
+impl Problem {
+    /// For the analyses: a unit wrench the grasp cannot act along (`u^T G = 0`), when the
+    /// rank is below 6.
+    pub(crate) fn left_null_vector(&self) -> Option<[f64; 6]> {
+        self.red.left_null_vector()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

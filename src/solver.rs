@@ -1,6 +1,7 @@
 //! The public solver: owns the problem, the methods' state and the last solution, and turns
 //! every method's outcome into a checked report.
 
+use crate::analysis::{Analysis, ForceClosure};
 use crate::domain::check_contact_count;
 use crate::error::{Error, invalid};
 use crate::geometry::contact::Contact;
@@ -30,6 +31,8 @@ pub struct Solver {
     report: SolveReport,
     /// Status of the forces held: `Optimal`, `MaxIterations` or `Diverged`; else `NotSolved`.
     held: Status,
+    /// The grasp analyses' workspace, allocated by the first analysis call.
+    analysis: Option<Box<Analysis>>,
 }
 
 impl Solver {
@@ -46,6 +49,7 @@ impl Solver {
             particular: vec![0.0; cols],
             report: SolveReport::default(),
             held: Status::NotSolved,
+            analysis: None,
         })
     }
 
@@ -277,6 +281,43 @@ impl Solver {
         let mut g = DualGradient::new(self.problem.layout(), self.settings.pyramid_faces as usize);
         g.update(&self.problem);
         (g.step(&self.settings), g.norm_r2())
+    }
+}
+
+/// Grasp analysis (docs/design.md §7): with the solver's contacts, friction model and (for
+/// [`Solver::max_wrench`]) normal-force limits. None of them changes the warm start, the held
+/// solution or the wrench. The first call allocates the analyses' workspace (sized for the
+/// solver's contacts and model, so that solvers never analysed do not carry it); later calls
+/// allocate nothing.
+impl Solver {
+    fn analysis(&mut self) -> (&mut Analysis, &Problem) {
+        let (n, model, faces) = (self.num_contacts(), self.settings.friction_model, self.problem.faces());
+        let analysis = self
+            .analysis
+            .get_or_insert_with(|| Box::new(Analysis::new(n, model, faces)));
+        (analysis, &self.problem)
+    }
+
+    /// Whether the grasp resists every external wrench with forces in the friction sets
+    /// (normal-force limits ignored); when it does not, a unit wrench no such forces hold.
+    pub fn force_closure(&mut self) -> Result<ForceClosure, Error> {
+        let (a, p) = self.analysis();
+        a.force_closure(p)
+    }
+
+    /// The largest `s >= 0` such that the external wrench `s * direction` can be held with the
+    /// friction model and the normal-force limits (`+inf` when unbounded);
+    /// [`Error::Infeasible`] when no `s >= 0` can (minima above zero can exclude `s = 0`).
+    pub fn max_wrench(&mut self, direction: &[f64; 6]) -> Result<f64, Error> {
+        let (a, p) = self.analysis();
+        a.max_wrench(p, direction)
+    }
+
+    /// The smallest `k >= 0` (an infimum) such that the grasp is force closure with every
+    /// friction coefficient multiplied by `k`; `+inf` when no friction makes it so.
+    pub fn min_friction(&mut self) -> Result<f64, Error> {
+        let (a, p) = self.analysis();
+        a.min_friction(p)
     }
 }
 

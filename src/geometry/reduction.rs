@@ -188,6 +188,16 @@ impl Reduction {
         }
     }
 
+    /// A unit wrench `u` with `u^T G = 0` (the grasp cannot act along it), when the rank is
+    /// below 6: the row scaling applied to the right singular vector of the smallest singular value
+    /// outside the range.
+    pub(crate) fn left_null_vector(&self) -> Option<[f64; 6]> {
+        let j = (0..6).find(|&j| !self.in_range[j])?;
+        let u: [f64; 6] = std::array::from_fn(|k| self.v[k + 6 * j] * self.row_scale(k));
+        let n = norm(&u);
+        Some(u.map(|x| x / n))
+    }
+
     /// The part of the (row-scaled) wrench outside the range of the grasp matrix, relative to
     /// the wrench: 0 when the grasp can balance it (always at full rank).
     pub(crate) fn outside(&self, w: &[f64; 6]) -> f64 {

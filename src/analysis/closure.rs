@@ -1,0 +1,221 @@
+//! Force closure and the friction it needs, both from one linear program, the squeeze test
+//! (docs/design.md §7): with weights `c_i > 0` and `w0 = sum_i c_i G_i n_i` the wrench of
+//! normal forces `c_i`, a grasp of rank 6 is force closure iff
+//!
+//! `T = max tau  s.t.  G f = -tau w0,  f_i in K_i,  sum_i fn_i + tau sum_i c_i = 1`
+//!
+//! is positive: then `f + tau c n` lies strictly inside every set and `G (f + tau c n) = 0`
+//! (and conversely, an interior balanced force minus a small multiple of `c n` is such an `f`).
+//! When `T = 0`, the program's equilibrium duals are the certificate. The closure test weighs
+//! every contact 1; the friction search weighs each by its last normal force.
+
+use super::lp::{Lp, LpEnd};
+use super::{Analysis, ForceClosure, Grasp, Work, equilibrium_duals, numerical};
+use crate::error::Error;
+use crate::problem::Problem;
+
+/// Squeeze margins `T` at or below this (forces normalised to a unit sum of normal
+/// components, equilibrium rows to unit largest entry) count as zero: no squeeze.
+const SQUEEZE_TOLERANCE: f64 = 1e-10;
+/// Support of a contact's set along a certificate, relative to the certificate's size, above
+/// which the certificate is not accepted (round-off of the program's duals stays far below).
+const CERTIFICATE_TOLERANCE: f64 = 1e-9;
+/// Friction factors below this end the search at 0: the grasp is force closure with a
+/// billionth of its friction, which no input is precise enough to tell from none (and the
+/// search would approach an infimum 0 without reaching it).
+const FRICTION_FLOOR: f64 = 1e-9;
+/// Dinkelbach steps of [`Analysis::min_friction`] before it gives up.
+const FRICTION_STEPS: usize = 100;
+
+/// Which generators each contact contributes to the squeeze program.
+#[derive(Clone, Copy, Debug)]
+enum Generators {
+    /// The friction set with its coefficient multiplied by the factor.
+    Scaled(f64),
+    /// Tangential forces free (the limit of infinite friction): the normal and `±` each tangent.
+    Unlimited,
+}
+
+/// The squeeze program's optimum.
+struct Squeeze {
+    margin: f64,
+    /// The program's column of `tau`.
+    tau: usize,
+}
+
+impl Work {
+    /// Builds and solves the squeeze program.
+    fn squeeze(&mut self, grasp: &Grasp, generators: Generators) -> Result<Option<Squeeze>, Error> {
+        let Work {
+            lp,
+            origin,
+            column,
+            weights,
+            ..
+        } = self;
+        let n = grasp.num_contacts();
+        let mut b = [0.0; 7];
+        b[6] = 1.0;
+        lp.start(&b);
+        let mut push = |lp: &mut Lp, column: &mut [f64], i: usize, e: &[f64]| {
+            grasp.wrench(i, e, column);
+            column[6] = e[0];
+            if let Some(j) = lp.push(&column[..7], 0.0) {
+                origin[j] = (i, [e[0], e[1], e[2]]);
+            }
+        };
+        for i in 0..n {
+            match generators {
+                Generators::Scaled(k) => grasp.set(i).scaled(k).for_each_edge(|e| push(lp, column, i, e)),
+                Generators::Unlimited => {
+                    for e in [
+                        [1.0, 0.0, 0.0],
+                        [0.0, 1.0, 0.0],
+                        [0.0, -1.0, 0.0],
+                        [0.0, 0.0, 1.0],
+                        [0.0, 0.0, -1.0],
+                    ] {
+                        push(lp, column, i, &e);
+                    }
+                }
+            }
+        }
+        let mut w0 = [0.0; 6];
+        for i in 0..n {
+            grasp.wrench(i, &[weights[i], 0.0, 0.0], column);
+            for k in 0..6 {
+                w0[k] += column[k];
+            }
+        }
+        column[..6].copy_from_slice(&w0);
+        column[6] = weights[..n].iter().sum();
+        let tau = lp.push(&column[..7], 1.0).expect("room for tau");
+        origin[tau] = (usize::MAX, [0.0; 3]);
+        let end = lp.solve(&mut |lp: &mut Lp| {
+            let Generators::Scaled(k) = generators else { return };
+            let y = equilibrium_duals(lp);
+            for i in 0..n {
+                // The column that prices lowest minimises G_i^T D y . e.
+                let g = grasp.local_dual(i, &y).map(|x| -x);
+                let Some(e) = grasp.set(i).scaled(k).best_edge(&g) else {
+                    continue;
+                };
+                grasp.wrench(i, &e, column);
+                column[6] = e[0];
+                if lp.push_if_improving(&column[..7], 0.0) {
+                    origin[lp.num_columns() - 1] = (i, e);
+                }
+            }
+        });
+        match end {
+            LpEnd::Optimal => Ok(Some(Squeeze {
+                margin: lp.value(tau),
+                tau,
+            })),
+            LpEnd::Infeasible => Ok(None),
+            other => Err(numerical(other)),
+        }
+    }
+
+    /// The largest friction use `max_i friction_use_i(f_i) / fn_i` of the squeeze program's
+    /// forces `f + tau c n` (friction sets at their own coefficients); their normal components
+    /// become the weights `c` of the next squeeze.
+    fn friction_needed(&mut self, grasp: &Grasp, s: &Squeeze) -> f64 {
+        let n = grasp.num_contacts();
+        let tau = self.lp.value(s.tau);
+        let mut k: f64 = 0.0;
+        for i in 0..n {
+            let mut f = [tau * self.weights[i], 0.0, 0.0];
+            for j in 0..self.lp.num_columns() {
+                let (c, e) = self.origin[j];
+                if c == i {
+                    let x = self.lp.value(j);
+                    for r in 0..3 {
+                        f[r] += x * e[r];
+                    }
+                }
+            }
+            k = k.max(grasp.set(i).friction_use(&f) / f[0]);
+            self.normal[i] = f[0];
+        }
+        let largest = self.normal[..n].iter().fold(0.0, |m: f64, &x| m.max(x));
+        for i in 0..n {
+            self.weights[i] = self.normal[i] / largest;
+        }
+        k
+    }
+}
+
+impl Analysis {
+    /// Whether the grasp is force closure, with a certificate when not.
+    pub(crate) fn force_closure(&mut self, problem: &Problem) -> Result<ForceClosure, Error> {
+        let grasp = Grasp::new(problem, &self.edges, self.model);
+        self.work.weights.fill(1.0);
+        if let Some(u) = problem.left_null_vector() {
+            return Ok(ForceClosure {
+                closed: false,
+                wrench: u,
+            });
+        }
+        match self.work.squeeze(&grasp, Generators::Scaled(1.0))? {
+            Some(s) if s.margin > SQUEEZE_TOLERANCE => Ok(ForceClosure {
+                closed: true,
+                wrench: [0.0; 6],
+            }),
+            _ => {
+                let y = equilibrium_duals(&self.work.lp);
+                // The certificate, checked with each set's exact support function: no force of
+                // contact i has a positive component along -D y.
+                let size = crate::linalg::norm(&y);
+                for i in 0..grasp.num_contacts() {
+                    let g = grasp.local_dual(i, &y).map(|x| -x);
+                    if grasp.set(i).support(&g) > CERTIFICATE_TOLERANCE * size {
+                        return Err(Error::Numerical);
+                    }
+                }
+                Ok(ForceClosure {
+                    closed: false,
+                    wrench: grasp.unit_wrench(&y)?,
+                })
+            }
+        }
+    }
+
+    /// The infimum of the factors `k` on every friction coefficient that make the grasp force
+    /// closure (`+inf` when none does).
+    pub(crate) fn min_friction(&mut self, problem: &Problem) -> Result<f64, Error> {
+        let grasp = Grasp::new(problem, &self.edges, self.model);
+        if problem.left_null_vector().is_some() {
+            return Ok(f64::INFINITY);
+        }
+        self.work.weights.fill(1.0);
+        let positive = |s: &Option<Squeeze>| matches!(s, Some(s) if s.margin > SQUEEZE_TOLERANCE);
+        // A squeeze by normal forces alone: force closure for every k > 0.
+        if positive(&self.work.squeeze(&grasp, Generators::Scaled(0.0))?) {
+            return Ok(0.0);
+        }
+        let start = self.work.squeeze(&grasp, Generators::Unlimited)?;
+        let Some(s) = start.filter(|s| s.margin > SQUEEZE_TOLERANCE) else {
+            return Ok(f64::INFINITY);
+        };
+        // Dinkelbach's iteration: the forces of a positive squeeze at k use at most
+        // k' < k of friction, so the grasp is force closure above k'; it ends at the k where the
+        // squeeze vanishes (not force closure at k: the infimum).
+        let mut k = self.work.friction_needed(&grasp, &s);
+        for _ in 0..FRICTION_STEPS {
+            if k < FRICTION_FLOOR {
+                return Ok(0.0);
+            }
+            let s = self.work.squeeze(&grasp, Generators::Scaled(k))?;
+            let Some(s) = s.filter(|s| s.margin > SQUEEZE_TOLERANCE) else {
+                return Ok(k);
+            };
+            let next = self.work.friction_needed(&grasp, &s);
+            if next >= k {
+                return Ok(k);
+            }
+            k = next;
+        }
+        Err(Error::MaxIterations)
+    }
+}

@@ -1,0 +1,188 @@
+//! Grasp analysis: force closure with a certificate, the largest holdable multiple of a wrench,
+//! the friction a grasp needs, and the Ferrari-Canny epsilon quality, with the solver's friction
+//! model, contacts and limits (docs/design.md §7).
+//!
+//! Each analysis is a small linear program over the contacts' generators (pyramid edges), in a
+//! workspace sized once per solver; the exact cone enters through column generation (its best
+//! edge for the current duals is closed-form) and its support function.
+
+mod closure;
+mod lp;
+mod max_wrench;
+mod sets;
+
+use crate::error::Error;
+use crate::geometry::layout::Layout;
+use crate::problem::Problem;
+use crate::settings::FrictionModel;
+use lp::{Lp, LpEnd};
+use sets::{ContactSet, EdgeTable};
+use std::f64::consts::PI;
+
+/// The verdict of [`Solver::force_closure`](crate::Solver::force_closure).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ForceClosure {
+    /// Whether forces in the friction sets (normal-force limits ignored) resist every external
+    /// wrench.
+    pub closed: bool,
+    /// When not closed: a unit external wrench `w` (convention `G f = -w`) that no forces in the
+    /// friction sets hold, the certificate of the verdict. Zero when closed.
+    pub wrench: [f64; 6],
+}
+
+/// Room the exact cone's column generation has per contact, beyond its starting edges.
+const CONE_EDGES: usize = 128;
+
+/// The analyses' buffers, sized for one solver's contacts and friction model.
+#[derive(Clone, Debug)]
+pub(crate) struct Analysis {
+    edges: EdgeTable,
+    model: FrictionModel,
+    work: Work,
+}
+
+/// The linear program and the buffers around it.
+#[derive(Clone, Debug)]
+struct Work {
+    lp: Lp,
+    /// Which contact each column's generator belongs to (`usize::MAX` for other columns), and
+    /// the generator's local force, for rebuilding forces from a solution.
+    origin: Vec<(usize, [f64; 3])>,
+    /// One column being built.
+    column: Vec<f64>,
+    /// The normal forces of the squeeze program's last solution.
+    normal: Vec<f64>,
+    /// The squeeze program's weights `c_i` of the contacts' normal forces (see `closure.rs`).
+    weights: Vec<f64>,
+}
+
+impl Analysis {
+    /// Buffers for `n` contacts of the given model (`faces` pyramid faces; ignored for the cone).
+    pub(crate) fn new(n: usize, model: FrictionModel, faces: usize) -> Self {
+        let per_contact = match model {
+            FrictionModel::ExactCone => CONE_EDGES + 8,
+            _ => faces.max(5),
+        };
+        let rows = 7 + 2 * n;
+        let columns = n * (per_contact + 2) + 2;
+        Analysis {
+            edges: EdgeTable::new(if model == FrictionModel::ExactCone { 0 } else { faces }),
+            model,
+            work: Work {
+                lp: Lp::new(rows, columns),
+                origin: vec![(usize::MAX, [0.0; 3]); columns],
+                column: vec![0.0; rows],
+                weights: vec![1.0; n],
+                normal: vec![0.0; n],
+            },
+        }
+    }
+}
+
+/// The grasp as the analyses read it: the grasp matrix with its rows scaled to unit largest
+/// entry (feasibility and verdicts do not change; certificates are scaled back), and each
+/// contact's friction set.
+struct Grasp<'a> {
+    g: &'a [f64],
+    layout: &'a Layout,
+    row_scale: [f64; 6],
+    problem: &'a Problem,
+    edges: &'a EdgeTable,
+    model: FrictionModel,
+}
+
+impl<'a> Grasp<'a> {
+    fn new(problem: &'a Problem, edges: &'a EdgeTable, model: FrictionModel) -> Self {
+        let g = problem.grasp_matrix();
+        let mut largest = [0.0f64; 6];
+        for col in g.as_chunks::<6>().0 {
+            for k in 0..6 {
+                largest[k] = largest[k].max(col[k].abs());
+            }
+        }
+        Grasp {
+            g,
+            layout: problem.layout(),
+            row_scale: largest.map(|x| if x > 0.0 { 1.0 / x } else { 1.0 }),
+            problem,
+            edges,
+            model,
+        }
+    }
+
+    fn num_contacts(&self) -> usize {
+        self.layout.num_contacts()
+    }
+
+    /// Contact `i`'s friction set with its own coefficient.
+    fn set(&self, i: usize) -> ContactSet<'a> {
+        let mu = self.problem.friction_set(i).mu;
+        match self.model {
+            FrictionModel::ExactCone => ContactSet::HardCone { mu },
+            FrictionModel::OuterPyramid => ContactSet::HardPyramid {
+                mu_face: mu,
+                edges: self.edges,
+            },
+            FrictionModel::InnerPyramid => ContactSet::HardPyramid {
+                mu_face: mu * (PI / self.edges_count() as f64).cos(),
+                edges: self.edges,
+            },
+        }
+    }
+
+    fn edges_count(&self) -> usize {
+        self.problem.faces()
+    }
+
+    /// Contact `i`'s normal-force limits, as given.
+    fn limits(&self, i: usize) -> (f64, f64) {
+        let s = self.problem.friction_set(i);
+        let scale = self.problem.scale();
+        (s.fmin / scale, s.fmax / scale)
+    }
+
+    /// The scaled wrench `D G_i e` of contact `i`'s local force `e`, into `out[..6]`.
+    fn wrench(&self, i: usize, e: &[f64], out: &mut [f64]) {
+        out[..6].fill(0.0);
+        for (c, &ec) in self.layout.range(i).zip(e) {
+            for k in 0..6 {
+                out[k] += self.g[6 * c + k] * ec;
+            }
+        }
+        for k in 0..6 {
+            out[k] *= self.row_scale[k];
+        }
+    }
+
+    /// `G_i^T D y` for contact `i` and scaled-row duals `y` (the local dual direction).
+    fn local_dual(&self, i: usize, y: &[f64; 6]) -> [f64; 3] {
+        let mut g = [0.0; 3];
+        for (gc, c) in g.iter_mut().zip(self.layout.range(i)) {
+            *gc = (0..6).map(|k| self.g[6 * c + k] * self.row_scale[k] * y[k]).sum();
+        }
+        g
+    }
+
+    /// The wrench `D y / ||D y||` of scaled-row duals `y`, in the inputs' rows.
+    fn unit_wrench(&self, y: &[f64; 6]) -> Result<[f64; 6], Error> {
+        let w: [f64; 6] = std::array::from_fn(|k| self.row_scale[k] * y[k]);
+        let n = crate::linalg::norm(&w);
+        if n > 0.0 && n.is_finite() {
+            Ok(w.map(|x| x / n))
+        } else {
+            Err(Error::Numerical)
+        }
+    }
+}
+
+/// The first six duals of the program (the equilibrium rows').
+fn equilibrium_duals(lp: &Lp) -> [f64; 6] {
+    std::array::from_fn(|k| lp.dual(k))
+}
+
+/// A program that ended other than as expected: round-off on a degenerate program, or a smooth
+/// set needing more generators than the workspace holds.
+fn numerical(end: LpEnd) -> Error {
+    debug_assert!(end != LpEnd::Optimal);
+    Error::Numerical
+}
