@@ -543,6 +543,46 @@ uint32_t gf_version_number(void);
  */
 void gf_solver_destroy(struct GfSolver *solver);
 
+/**
+ * Whether the grasp is force closure: `*out_closure` = 1 if forces in the friction sets
+ * (normal-force limits ignored) resist every external wrench, else 0. When 0 and `out_wrench`
+ * is not NULL, `out_wrench[0..6]` receives a unit external wrench `w` (convention `G f = -w`)
+ * that no forces in the friction sets can hold (the verdict's certificate); `wrench_len` must
+ * then be >= 6 (it is not read when `out_wrench` is NULL). The first analysis call on a handle
+ * allocates its analysis workspace; later ones allocate nothing.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `out_closure` is NULL or writable; `out_wrench` is NULL or
+ * writable for `wrench_len` doubles.
+ */
+GfStatus gf_solver_force_closure(struct GfSolver *solver,
+                                 uint32_t *out_closure,
+                                 double *out_wrench,
+                                 size_t wrench_len);
+
+/**
+ * The largest `s >= 0` such that the external wrench `s * direction` (6 values, finite, not all
+ * zero) can be held with the friction model and the normal-force limits, into `*out_scale`
+ * (`INFINITY` when unbounded). `GF_INFEASIBLE` when no `s >= 0` can (normal-force minima above
+ * zero can exclude `s = 0`); `*out_scale` is then untouched. On `GF_INFEASIBLE` from a solve,
+ * this is the fraction of the wrench the grasp can hold.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `direction` is NULL or points to 6 readable doubles;
+ * `out_scale` is NULL or writable.
+ */
+GfStatus gf_solver_max_wrench(struct GfSolver *solver, const double *direction, double *out_scale);
+
+/**
+ * The smallest `k >= 0` (an infimum, which a grasp squeezed by its normal forces alone does
+ * not attain at 0) such that the grasp is force closure with every contact's friction
+ * coefficient multiplied by `k`, into `*out_scale`; `INFINITY` when no friction makes it so.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `out_scale` is NULL or writable.
+ */
+GfStatus gf_solver_min_friction(struct GfSolver *solver, double *out_scale);
+
 #ifdef __cplusplus
 }  // extern "C"
 #endif  // __cplusplus

@@ -478,6 +478,7 @@ fn cases() -> Vec<Case> {
             Box::new(|h| gf_solver_num_contacts(h, null_mut())),
         ));
         v.extend(null_pointer_cases());
+        v.extend(analysis_cases());
         v
     }
 }
@@ -1013,7 +1014,7 @@ fn order_cases() -> Vec<OrderCase> {
 fn the_first_mistake_in_the_documented_order_decides_status_and_message() {
     let (s, h) = create(&report_contacts_c(), &gf_options_default());
     assert_eq!(s, OK);
-    for (name, want, slot, names, call) in order_cases() {
+    for (name, want, slot, names, call) in order_cases().into_iter().chain(analysis_order_cases()) {
         // A fresh handle state without a held solution: the state check comes last.
         // SAFETY: the live handle of the test, 6 values.
         assert_eq!(unsafe { gf_solver_set_wrench(h, EX1.as_ptr()) }, OK);
@@ -1031,4 +1032,176 @@ fn the_first_mistake_in_the_documented_order_decides_status_and_message() {
     }
     // SAFETY: the live handle of the test, destroyed once.
     unsafe { gf_solver_destroy(h) };
+}
+
+// ---- Grasp analysis: force closure, max_wrench, min_friction ----
+
+/// The analysis calls' bad inputs (and one valid call of each), in the checking order.
+fn analysis_cases() -> Vec<Case> {
+    const BUFFER: GfStatus = GfStatus::GfBufferTooSmall;
+    let max_wrench = |d: [f64; 6]| -> Box<dyn Fn(*mut GfSolver) -> GfStatus> {
+        // SAFETY: the live handle of the test, 6 values, a writable double.
+        Box::new(move |h| unsafe { gf_solver_max_wrench(h, d.as_ptr(), &mut 0.0) })
+    };
+    // SAFETY: the handles are live or NULL as each case says, and every buffer holds the length passed with it.
+    unsafe {
+        let mut v: Vec<Case> = vec![
+            (
+                "force_closure: NULL handle",
+                NULL,
+                Box::new(|_| gf_solver_force_closure(null_mut(), &mut 0, null_mut(), 0)),
+            ),
+            (
+                "force_closure: NULL out_closure",
+                NULL,
+                Box::new(|h| gf_solver_force_closure(h, null_mut(), null_mut(), 0)),
+            ),
+            (
+                "force_closure: wrench buffer of 5",
+                BUFFER,
+                Box::new(|h| gf_solver_force_closure(h, &mut 0, [0.0; 6].as_mut_ptr(), 5)),
+            ),
+            (
+                "force_closure: no wrench buffer, length unread",
+                OK,
+                Box::new(|h| gf_solver_force_closure(h, &mut 0, null_mut(), 0)),
+            ),
+            (
+                "force_closure: wrench buffer of 6",
+                OK,
+                Box::new(|h| gf_solver_force_closure(h, &mut 0, [0.0; 6].as_mut_ptr(), 6)),
+            ),
+            (
+                "max_wrench: NULL handle",
+                NULL,
+                Box::new(|_| gf_solver_max_wrench(null_mut(), EX1.as_ptr(), &mut 0.0)),
+            ),
+            (
+                "max_wrench: NULL direction",
+                NULL,
+                Box::new(|h| gf_solver_max_wrench(h, null(), &mut 0.0)),
+            ),
+            (
+                "max_wrench: NULL out_scale",
+                NULL,
+                Box::new(|h| gf_solver_max_wrench(h, EX1.as_ptr(), null_mut())),
+            ),
+            ("max_wrench: zero direction", INVALID, max_wrench([0.0; 6])),
+            ("max_wrench: valid", OK, max_wrench(EX2)),
+            (
+                "min_friction: NULL handle",
+                NULL,
+                Box::new(|_| gf_solver_min_friction(null_mut(), &mut 0.0)),
+            ),
+            (
+                "min_friction: NULL out_scale",
+                NULL,
+                Box::new(|h| gf_solver_min_friction(h, null_mut())),
+            ),
+            (
+                "min_friction: valid",
+                OK,
+                Box::new(|h| gf_solver_min_friction(h, &mut 0.0)),
+            ),
+        ];
+        for (k, x) in HOSTILE.into_iter().enumerate() {
+            let mut d = [0.0; 6];
+            d[k + 1] = x;
+            v.push(("max_wrench: hostile direction", INVALID, max_wrench(d)));
+        }
+        v
+    }
+}
+
+/// Two mistakes at once in the analysis calls: the first in the documented order decides.
+fn analysis_order_cases() -> Vec<OrderCase> {
+    // SAFETY: every pointer is NULL or a buffer at least as long as the length passed with it;
+    // the handles are the live one of the test or NULL.
+    unsafe {
+        vec![
+            (
+                "force_closure: NULL out_closure before a short wrench buffer",
+                NULL,
+                Slot::Handle,
+                "`out_closure`",
+                Box::new(|h| gf_solver_force_closure(h, null_mut(), [0.0; 6].as_mut_ptr(), 1)),
+            ),
+            (
+                "max_wrench: NULL direction before NULL out_scale",
+                NULL,
+                Slot::Handle,
+                "`direction`",
+                Box::new(|h| gf_solver_max_wrench(h, null(), null_mut())),
+            ),
+            (
+                "max_wrench: NULL out_scale before a NaN direction",
+                NULL,
+                Slot::Handle,
+                "`out_scale`",
+                Box::new(|h| gf_solver_max_wrench(h, [f64::NAN; 6].as_ptr(), null_mut())),
+            ),
+            (
+                "min_friction: NULL handle before NULL output",
+                NULL,
+                Slot::Thread,
+                "`solver`",
+                Box::new(|_| gf_solver_min_friction(null_mut(), null_mut())),
+            ),
+        ]
+    }
+}
+
+#[test]
+fn analysis_results_through_the_c_api() {
+    // SAFETY: the live handle of the test and buffers of the lengths passed.
+    unsafe {
+        // Two point fingers: open, with the moment about their axis as the certificate.
+        let c = [
+            GfContact {
+                position: [1.0, 0.0, 0.0],
+                normal: [-1.0, 0.0, 0.0],
+                tangent: [0.0; 3],
+                friction: 0.5,
+            },
+            GfContact {
+                position: [-1.0, 0.0, 0.0],
+                normal: [1.0, 0.0, 0.0],
+                tangent: [0.0; 3],
+                friction: 0.5,
+            },
+        ];
+        let (s, h) = create(&c, &gf_options_default());
+        assert_eq!(s, OK);
+        let (mut closed, mut w) = (7u32, [0.0; 6]);
+        assert_eq!(gf_solver_force_closure(h, &mut closed, w.as_mut_ptr(), 6), OK);
+        assert_eq!(closed, 0);
+        assert!((w[3].abs() - 1.0).abs() < 1e-12, "{w:?}");
+        let mut k = 0.0;
+        assert_eq!(gf_solver_min_friction(h, &mut k), OK);
+        assert_eq!(k, f64::INFINITY);
+        // Limits: pushing along -x with fmax = 2 on each finger.
+        assert_eq!(
+            gf_solver_set_normal_force_limits(h, [0.0; 2].as_ptr(), [2.0; 2].as_ptr(), 2),
+            OK
+        );
+        let mut scale = 0.0;
+        assert_eq!(
+            gf_solver_max_wrench(h, [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0].as_ptr(), &mut scale),
+            OK
+        );
+        // The finger at +x pushes along -x up to 2; the other one adds friction only if loaded.
+        assert!((scale - 2.0).abs() < 1e-12, "{scale}");
+        // Finger 1 must push with at least 1, finger 2 at most 0.5: the x forces cannot balance.
+        assert_eq!(
+            gf_solver_set_normal_force_limits(h, [1.0, 0.0].as_ptr(), [2.0, 0.5].as_ptr(), 2),
+            OK
+        );
+        let mut untouched = 5.0;
+        assert_eq!(
+            gf_solver_max_wrench(h, [0.0, 0.0, 0.0, 1.0, 0.0, 0.0].as_ptr(), &mut untouched),
+            GfStatus::GfInfeasible
+        );
+        assert_eq!(untouched, 5.0);
+        gf_solver_destroy(h);
+    }
 }

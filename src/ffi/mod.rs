@@ -16,6 +16,10 @@ mod types;
 pub use solver::*;
 pub use types::*;
 
+// Grasp analysis (force closure, max_wrench, min_friction).
+mod analysis;
+pub use analysis::*;
+
 use crate::error::Error;
 use std::cell::RefCell;
 use std::fmt::Display;

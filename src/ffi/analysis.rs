@@ -1,0 +1,86 @@
+//! Grasp analysis through the C ABI (docs/design.md §7), with the conventions of `solver.rs`:
+//! the handle, then NULL pointers in argument order, then lengths, then values; outputs written
+//! only on success. None of these changes the handle's warm start, held solution or wrench.
+
+use super::types::*;
+use crate::solver::check_len;
+use std::slice;
+
+/// Whether the grasp is force closure: `*out_closure` = 1 if forces in the friction sets
+/// (normal-force limits ignored) resist every external wrench, else 0. When 0 and `out_wrench`
+/// is not NULL, `out_wrench[0..6]` receives a unit external wrench `w` (convention `G f = -w`)
+/// that no forces in the friction sets can hold (the verdict's certificate); `wrench_len` must
+/// then be >= 6 (it is not read when `out_wrench` is NULL). The first analysis call on a handle
+/// allocates its analysis workspace; later ones allocate nothing.
+///
+/// # Safety
+/// `solver` is NULL or a live handle; `out_closure` is NULL or writable; `out_wrench` is NULL or
+/// writable for `wrench_len` doubles.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn gf_solver_force_closure(
+    solver: *mut GfSolver,
+    out_closure: *mut u32,
+    out_wrench: *mut f64,
+    wrench_len: usize,
+) -> GfStatus {
+    ffi_guard!(solver, {
+        let h = try_handle!(solver);
+        require!(Some(&*h), out_closure);
+        if !out_wrench.is_null() {
+            try_core!(Some(&*h), check_len(wrench_len, 6));
+        }
+        let c = try_core!(Some(&*h), h.solver.force_closure());
+        // SAFETY: non-NULL and writable (the contract).
+        unsafe { *out_closure = u32::from(c.closed) };
+        if !c.closed && !out_wrench.is_null() {
+            // SAFETY: non-NULL and writable for `wrench_len >= 6` values (checked above).
+            unsafe { slice::from_raw_parts_mut(out_wrench, 6) }.copy_from_slice(&c.wrench);
+        }
+        GfStatus::GfOk
+    })
+}
+
+/// The largest `s >= 0` such that the external wrench `s * direction` (6 values, finite, not all
+/// zero) can be held with the friction model and the normal-force limits, into `*out_scale`
+/// (`INFINITY` when unbounded). `GF_INFEASIBLE` when no `s >= 0` can (normal-force minima above
+/// zero can exclude `s = 0`); `*out_scale` is then untouched. On `GF_INFEASIBLE` from a solve,
+/// this is the fraction of the wrench the grasp can hold.
+///
+/// # Safety
+/// `solver` is NULL or a live handle; `direction` is NULL or points to 6 readable doubles;
+/// `out_scale` is NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn gf_solver_max_wrench(
+    solver: *mut GfSolver,
+    direction: *const f64,
+    out_scale: *mut f64,
+) -> GfStatus {
+    ffi_guard!(solver, {
+        let h = try_handle!(solver);
+        require!(Some(&*h), direction, out_scale);
+        // SAFETY: non-NULL, 6 readable values (the contract).
+        let d = unsafe { *direction.cast::<[f64; 6]>() };
+        let s = try_core!(Some(&*h), h.solver.max_wrench(&d));
+        // SAFETY: non-NULL and writable (the contract).
+        unsafe { *out_scale = s };
+        GfStatus::GfOk
+    })
+}
+
+/// The smallest `k >= 0` (an infimum, which a grasp squeezed by its normal forces alone does
+/// not attain at 0) such that the grasp is force closure with every contact's friction
+/// coefficient multiplied by `k`, into `*out_scale`; `INFINITY` when no friction makes it so.
+///
+/// # Safety
+/// `solver` is NULL or a live handle; `out_scale` is NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn gf_solver_min_friction(solver: *mut GfSolver, out_scale: *mut f64) -> GfStatus {
+    ffi_guard!(solver, {
+        let h = try_handle!(solver);
+        require!(Some(&*h), out_scale);
+        let k = try_core!(Some(&*h), h.solver.min_friction());
+        // SAFETY: non-NULL and writable (the contract).
+        unsafe { *out_scale = k };
+        GfStatus::GfOk
+    })
+}
