@@ -449,6 +449,37 @@ class Solver:
             self._check(_capi.lib.gf_solver_evaluate(self._handle, _doubles(f), count, ctypes.byref(out)))
         return _from_c(Evaluation, out)
 
+    # ---- Grasp analysis (docs/design.md §7): none of these changes the warm start, the held
+    # solution or the wrench.
+
+    def force_closure(self) -> Tuple[bool, Optional[np.ndarray]]:
+        """Whether forces in the friction sets (normal-force limits ignored) resist every
+        external wrench; when not, also a unit external wrench (`G f = -w`) that no such forces
+        hold, the verdict's certificate (else None)."""
+        closed = ctypes.c_uint32(0)
+        wrench = np.zeros(6)
+        with self._lock:
+            self._check(_capi.lib.gf_solver_force_closure(self._handle, ctypes.byref(closed), _doubles(wrench), 6))
+        return (True, None) if closed.value else (False, wrench)
+
+    def max_wrench(self, direction: ArrayLike) -> float:
+        """The largest `s >= 0` such that the external wrench `s * direction` can be held with the
+        friction model and the normal-force limits (`inf` when unbounded); raises
+        GraspforceError with status INFEASIBLE when no `s >= 0` can."""
+        d = _array(direction, (6,), "direction")
+        out = ctypes.c_double(0.0)
+        with self._lock:
+            self._check(_capi.lib.gf_solver_max_wrench(self._handle, _doubles(d), ctypes.byref(out)))
+        return out.value
+
+    def min_friction(self) -> float:
+        """The smallest factor `k >= 0` (an infimum) on every friction coefficient that makes the
+        grasp force closure; `inf` when none does."""
+        out = ctypes.c_double(0.0)
+        with self._lock:
+            self._check(_capi.lib.gf_solver_min_friction(self._handle, ctypes.byref(out)))
+        return out.value
+
 
 def _options(options: Optional[Options]) -> _capi.GfOptions:
     if options is not None and not isinstance(options, Options):

@@ -142,6 +142,15 @@ SIGNATURES = {
     "gf_solver_destroy": (None, [Handle]),
 }
 
+# Grasp analysis (docs/design.md §7).
+SIGNATURES.update(
+    {
+        "gf_solver_force_closure": (_Status, [Handle, ctypes.POINTER(ctypes.c_uint32), _Doubles, _Size]),
+        "gf_solver_max_wrench": (_Status, [Handle, _Doubles, _Doubles]),
+        "gf_solver_min_friction": (_Status, [Handle, _Doubles]),
+    }
+)
+
 
 def _load() -> ctypes.CDLL:
     if not LIBRARY.exists():
