@@ -35,3 +35,8 @@ if(VALGRIND AND NOT GRASPFORCE_SANITIZE)
            COMMAND ${CMAKE_COMMAND} -D VALGRIND=${VALGRIND} -D PROGRAM=$<TARGET_FILE:steady_state>
                    -P ${PROJECT_SOURCE_DIR}/cmake/heap_steady_state.cmake)
 endif()
+
+# Grasp analysis (force closure, max_wrench, min_friction) through the C API and the wrapper.
+add_executable(graspforce_cpp_analysis_tests test_analysis.cpp)
+target_link_libraries(graspforce_cpp_analysis_tests PRIVATE graspforce::graspforce GTest::gtest GTest::gtest_main)
+gtest_discover_tests(graspforce_cpp_analysis_tests NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60)

@@ -177,6 +177,38 @@ class Solver {
     return out;
   }
 
+  // ---- Grasp analysis (docs/design.md §7): none of these changes the warm start, the held
+  // solution or the wrench.
+
+  /**
+   * Whether forces in the friction sets (normal-force limits ignored) resist every external
+   * wrench. When not and `certificate` is not null, it receives a unit external wrench
+   * (G f = -w) that no such forces hold.
+   */
+  bool force_closure(std::array<double, 6>* certificate = nullptr) {
+    uint32_t closed = 0;
+    double* out = certificate ? certificate->data() : nullptr;
+    detail::require_ok(gf_solver_force_closure(handle_, &closed, out, certificate ? 6 : 0), handle_);
+    return closed != 0;
+  }
+
+  /**
+   * The largest s >= 0 such that s * direction can be held with the friction model and the
+   * normal-force limits, into *scale (INFINITY when unbounded). Returns GF_OK, or GF_INFEASIBLE
+   * when no s >= 0 can (*scale untouched); throws for usage errors.
+   */
+  GfStatus max_wrench(const std::array<double, 6>& direction, double* scale) {
+    return detail::outcome(gf_solver_max_wrench(handle_, direction.data(), scale), handle_);
+  }
+
+  /** The smallest factor k >= 0 (an infimum) on every friction coefficient that makes the grasp
+   * force closure; INFINITY when none does. */
+  double min_friction() {
+    double k = 0.0;
+    detail::require_ok(gf_solver_min_friction(handle_, &k), handle_);
+    return k;
+  }
+
   /** The C handle, for the functions this wrapper does not cover; still owned by this Solver. */
   GfSolver* handle() noexcept { return handle_; }
   const GfSolver* handle() const noexcept { return handle_; }
