@@ -40,3 +40,12 @@ endif()
 add_executable(graspforce_cpp_analysis_tests test_analysis.cpp)
 target_link_libraries(graspforce_cpp_analysis_tests PRIVATE graspforce::graspforce GTest::gtest GTest::gtest_main)
 gtest_discover_tests(graspforce_cpp_analysis_tests NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60)
+
+# The epsilon quality against qhull's convex hull (reentrant libqhull_r, Debian's libqhull-dev).
+find_path(QHULL_R_INCLUDE libqhull_r/qhull_ra.h REQUIRED)
+find_library(QHULL_R_LIBRARY qhull_r REQUIRED)
+add_executable(graspforce_cpp_epsilon_tests test_epsilon.cpp)
+target_include_directories(graspforce_cpp_epsilon_tests PRIVATE ${QHULL_R_INCLUDE})
+target_link_libraries(graspforce_cpp_epsilon_tests PRIVATE graspforce::graspforce Eigen3::Eigen GTest::gtest
+  GTest::gtest_main ${QHULL_R_LIBRARY})
+gtest_discover_tests(graspforce_cpp_epsilon_tests NO_PRETTY_VALUES DISCOVERY_TIMEOUT 60)

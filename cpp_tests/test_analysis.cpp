@@ -98,5 +98,18 @@ TEST(Analysis, InfeasibleLimitsAndBadDirections) {
   EXPECT_EQ(gf_solver_max_wrench(s.handle(), nullptr, &scale), GF_NULL_POINTER);
 }
 
+TEST(Analysis, EpsilonThroughTheWrapper) {
+  const std::array<GfContact, 3> c = report_contacts();
+  graspforce::Solver s(c.data(), c.size());
+  const std::array<double, 2> l1 = s.epsilon_quality(GF_QUALITY_L1, 1.0);
+  const std::array<double, 2> linf = s.epsilon_quality(GF_QUALITY_LINF, 1.0);
+  EXPECT_GT(l1[0], 0.0);
+  EXPECT_LE(l1[1] - l1[0], 1e-12 * l1[1]);
+  // The L1 space lies inside the L-infinity one.
+  EXPECT_LE(l1[1], linf[1] * (1 + 1e-12));
+  EXPECT_THROW(s.epsilon_quality(2, 1.0), graspforce::Error);
+  EXPECT_THROW(s.epsilon_quality(GF_QUALITY_L1, 0.0), graspforce::Error);
+}
+
 }  // namespace
 }  // namespace gftest

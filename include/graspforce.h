@@ -190,6 +190,32 @@ typedef uint32_t GfMethod;
 #endif // __cplusplus
 
 /**
+ * Norm integers of `gf_solver_epsilon_quality` (read as `uint32_t` and range-checked; new
+ * norms may be added): what bounds the contacts' normal forces in the grasp wrench space.
+ */
+enum GfQuality
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * The sum of the normal forces is at most 1 (the hull of the contacts' unit sets).
+     */
+    GF_QUALITY_L1 = 0,
+    /**
+     * Each normal force is at most 1 (the Minkowski sum of the contacts' sets).
+     */
+    GF_QUALITY_LINF = 1,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum GfQuality GfQuality;
+#else
+typedef uint32_t GfQuality;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
  * An opaque solver handle. Created by `gf_solver_create*`, released by `gf_solver_destroy`.
  *
  * Thread safety: a handle may move between threads but must be used by one thread at a time
@@ -582,6 +608,24 @@ GfStatus gf_solver_max_wrench(struct GfSolver *solver, const double *direction, 
  * `solver` is NULL or a live handle; `out_scale` is NULL or writable.
  */
 GfStatus gf_solver_min_friction(struct GfSolver *solver, double *out_scale);
+
+/**
+ * The Ferrari-Canny epsilon quality: bounds `*out_lower <= epsilon <= *out_upper` on the radius
+ * of the largest origin-centred ball inside the grasp wrench space, for the normal forces
+ * bounded by `norm` (`GF_QUALITY_L1`: their sum <= 1; `GF_QUALITY_LINF`: each <= 1),
+ * torques divided by `torque_scale` (a length, finite and > 0); normal-force limits ignored;
+ * both 0 when the grasp is not force closure. Pyramids: exact (`upper - lower <= 1e-12
+ * upper`). The first call on a handle allocates the polytope's buffers; later calls allocate
+ * nothing. `GF_MAX_ITERATIONS` when the polytope outgrows its buffers.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `out_lower` and `out_upper` are NULL or writable.
+ */
+GfStatus gf_solver_epsilon_quality(struct GfSolver *solver,
+                                   uint32_t norm,
+                                   double torque_scale,
+                                   double *out_lower,
+                                   double *out_upper);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -209,6 +209,14 @@ class Solver {
     return k;
   }
 
+  /** Ferrari-Canny epsilon bounds {lower, upper} for GF_QUALITY_L1 or GF_QUALITY_LINF, torques
+   * divided by torque_scale (a length > 0); {0, 0} when the grasp is not force closure. */
+  std::array<double, 2> epsilon_quality(uint32_t norm, double torque_scale) {
+    std::array<double, 2> bounds{};
+    detail::require_ok(gf_solver_epsilon_quality(handle_, norm, torque_scale, &bounds[0], &bounds[1]), handle_);
+    return bounds;
+  }
+
   /** The C handle, for the functions this wrapper does not cover; still owned by this Solver. */
   GfSolver* handle() noexcept { return handle_; }
   const GfSolver* handle() const noexcept { return handle_; }

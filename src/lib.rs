@@ -38,7 +38,7 @@ mod report;
 mod settings;
 mod solver;
 
-pub use analysis::ForceClosure;
+pub use analysis::{ForceClosure, QualityNorm};
 pub use domain::{MAX_CONTACTS, MAX_MAGNITUDE, MAX_PYRAMID_FACES};
 pub use error::Error;
 pub use geometry::contact::{Contact, Frame, contact_frame};

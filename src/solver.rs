@@ -1,7 +1,7 @@
 //! The public solver: owns the problem, the methods' state and the last solution, and turns
 //! every method's outcome into a checked report.
 
-use crate::analysis::{Analysis, ForceClosure};
+use crate::analysis::{Analysis, ForceClosure, QualityNorm};
 use crate::domain::check_contact_count;
 use crate::error::{Error, invalid};
 use crate::geometry::contact::Contact;
@@ -318,6 +318,17 @@ impl Solver {
     pub fn min_friction(&mut self) -> Result<f64, Error> {
         let (a, p) = self.analysis();
         a.min_friction(p)
+    }
+
+    /// The Ferrari-Canny epsilon quality: bounds `(lower, upper)` on the radius of the largest
+    /// origin-centred ball in the grasp wrench space, the normal forces bounded by `norm`, torques
+    /// divided by `torque_scale` (a length, > 0); normal-force limits ignored; `(0, 0)` when the
+    /// grasp is not force closure. Pyramids: exact (`upper - lower <= 1e-12 upper`); the exact
+    /// cone: an interval with `upper - lower <= 1e-6 upper`. The first call allocates the
+    /// polytope's buffers.
+    pub fn epsilon_quality(&mut self, norm: QualityNorm, torque_scale: f64) -> Result<(f64, f64), Error> {
+        let (a, p) = self.analysis();
+        a.epsilon_quality(p, norm, torque_scale)
     }
 }
 

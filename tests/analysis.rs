@@ -8,7 +8,7 @@ use ::clarabel::algebra::CscMatrix;
 use ::clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use common::clarabel::{Friction, Reference, clarabel as clarabel_qp, tolerances};
 use common::*;
-use graspforce::{Contact, Error, FrictionModel, Settings, Solver};
+use graspforce::{Contact, Error, FrictionModel, QualityNorm, Settings, Solver};
 use std::f64::consts::PI;
 
 fn settings(model: FrictionModel, faces: u32) -> Settings {
@@ -551,4 +551,71 @@ fn open_grasps_certify_a_wrench_no_forces_hold() {
     }
     println!("{open} open grasps certified");
     assert!(open >= 20, "{open}");
+}
+
+// ---- Epsilon quality (against qhull's hulls in cpp_tests/test_epsilon.cpp) ----
+
+#[test]
+fn epsilon_is_zero_without_closure_and_refuses_bad_torque_scales() {
+    let c = [
+        contact([1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0; 3], 2.0),
+        contact([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0; 3], 2.0),
+    ];
+    let mut s = Solver::new(&c, &Settings::default()).unwrap();
+    assert_eq!(s.epsilon_quality(QualityNorm::L1, 1.0).unwrap(), (0.0, 0.0));
+    for t in [0.0, -1.0, f64::NAN, f64::INFINITY, 1e308] {
+        assert!(
+            matches!(s.epsilon_quality(QualityNorm::L1, t), Err(Error::InvalidArgument(_))),
+            "{t}"
+        );
+    }
+}
+
+#[test]
+fn epsilon_orders_the_models_and_the_norms() {
+    // Inner pyramid within the cone within the outer pyramid (same m), and the L1 space within
+    // the L-infinity one: the epsilons are ordered the same way.
+    let mut rng = SplitMix::new(0x6570_7369);
+    let mut positive = 0;
+    for _ in 0..100 {
+        let n = rng.int(3, 5);
+        let object = Object::random(&mut rng);
+        let contacts = random_contacts(&mut rng, &object, n, (0.6, 1.5));
+        let faces = rng.int(4, 8) as u32;
+        let torque_scale = object.scale;
+        for norm in [QualityNorm::L1, QualityNorm::LInfinity] {
+            let eps = |model| {
+                let mut s = Solver::new(&contacts, &settings(model, faces)).unwrap();
+                s.epsilon_quality(norm, torque_scale).unwrap()
+            };
+            let (inner, cone, outer) = (
+                eps(FrictionModel::InnerPyramid),
+                eps(FrictionModel::ExactCone),
+                eps(FrictionModel::OuterPyramid),
+            );
+            for (lo, hi) in [inner, outer] {
+                assert!(hi - lo <= 1e-12 * hi + 1e-14, "{norm:?}: pyramid bounds {lo} {hi}");
+            }
+            assert!(
+                inner.1 <= cone.1 * (1.0 + 1e-12) + 1e-14,
+                "{norm:?}: {inner:?} {cone:?}"
+            );
+            assert!(
+                cone.0 <= outer.0 * (1.0 + 1e-12) + 1e-14,
+                "{norm:?}: {cone:?} {outer:?}"
+            );
+            assert!(cone.0 <= cone.1);
+            positive += usize::from(cone.0 > 0.0);
+        }
+        let l1 = Solver::new(&contacts, &settings(FrictionModel::OuterPyramid, faces))
+            .unwrap()
+            .epsilon_quality(QualityNorm::L1, torque_scale)
+            .unwrap();
+        let linf = Solver::new(&contacts, &settings(FrictionModel::OuterPyramid, faces))
+            .unwrap()
+            .epsilon_quality(QualityNorm::LInfinity, torque_scale)
+            .unwrap();
+        assert!(l1.0 <= linf.1 * (1.0 + 1e-12) + 1e-14, "{l1:?} {linf:?}");
+    }
+    assert!(positive >= 100, "{positive}");
 }

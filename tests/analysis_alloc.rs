@@ -1,5 +1,6 @@
 //! The grasp analyses allocate nothing after their first call on a solver (which allocates the
-//! analysis workspace): force closure, `max_wrench` (with limits) and `min_friction`, for both
+//! analysis workspace; the first epsilon call, the polytope's): force closure, `max_wrench`
+//! (with limits), `min_friction` and the epsilon quality, for both
 //! pyramids and the exact cone, on the report's grasp and on a 20-contact grasp with 64 faces,
 //! through the Rust API and the C ABI.
 //!
@@ -67,6 +68,7 @@ fn analyse(s: &mut Solver, n: usize) -> usize {
         s.set_normal_force_limits(&lo[..n], &hi[..n]).unwrap();
         done += usize::from(s.force_closure().is_ok());
         done += usize::from(s.min_friction().is_ok());
+        done += usize::from(s.epsilon_quality(graspforce::QualityNorm::L1, 0.5).is_ok());
         for d in [EX1, EX2, [0.0, 0.0, 0.0, 1.0, 0.0, 0.0]] {
             // Infeasible (an error that allocates nothing) or a value: both count.
             done += usize::from(matches!(
@@ -104,13 +106,15 @@ fn analyses_allocate_only_their_workspace_on_the_first_call() {
             let n = contacts.len();
             let (first, _) = heap_operations(|| s.force_closure());
             assert!(first >= 1, "the first call allocates the workspace");
+            let (first, _) = heap_operations(|| s.epsilon_quality(graspforce::QualityNorm::LInfinity, 0.5));
+            assert!(first >= 1, "the first epsilon call allocates the polytope");
             let (later, done) = heap_operations(|| analyse(&mut s, n));
             assert_eq!(
                 later, 0,
                 "{:?} {n} contacts: {later} heap operations",
                 settings.friction_model
             );
-            assert_eq!(done, 10);
+            assert_eq!(done, 12);
             // Through the C ABI, on a handle of its own.
             let c: Vec<GfContact> = contacts
                 .iter()
@@ -132,9 +136,13 @@ fn analyses_allocate_only_their_workspace_on_the_first_call() {
                 assert_eq!(gf_solver_create(c.as_ptr(), n, &options, &mut h), GfStatus::GfOk);
                 let (mut closed, mut w, mut k) = (0u32, [0.0; 6], 0.0);
                 gf_solver_force_closure(h, &mut closed, w.as_mut_ptr(), 6);
+                let (mut lo, mut hi) = (0.0, 0.0);
+                gf_solver_epsilon_quality(h, 0, 0.5, &mut lo, &mut hi);
                 let (ops, _) = heap_operations(|| {
                     gf_solver_force_closure(h, &mut closed, w.as_mut_ptr(), 6);
                     gf_solver_min_friction(h, &mut k);
+                    let (mut lo, mut hi) = (0.0, 0.0);
+                    gf_solver_epsilon_quality(h, 0, 0.5, &mut lo, &mut hi);
                     gf_solver_max_wrench(h, EX2.as_ptr(), &mut k)
                 });
                 assert_eq!(ops, 0, "C ABI: {ops} heap operations");

@@ -1109,6 +1109,35 @@ fn analysis_cases() -> Vec<Case> {
             d[k + 1] = x;
             v.push(("max_wrench: hostile direction", INVALID, max_wrench(d)));
         }
+        let epsilon = |norm: u32, t: f64| -> Box<dyn Fn(*mut GfSolver) -> GfStatus> {
+            Box::new(move |h| gf_solver_epsilon_quality(h, norm, t, &mut 0.0, &mut 0.0))
+        };
+        v.extend::<Vec<Case>>(vec![
+            (
+                "epsilon: NULL handle",
+                NULL,
+                Box::new(|_| gf_solver_epsilon_quality(null_mut(), 0, 1.0, &mut 0.0, &mut 0.0)),
+            ),
+            (
+                "epsilon: NULL out_lower",
+                NULL,
+                Box::new(|h| gf_solver_epsilon_quality(h, 0, 1.0, null_mut(), &mut 0.0)),
+            ),
+            (
+                "epsilon: NULL out_upper",
+                NULL,
+                Box::new(|h| gf_solver_epsilon_quality(h, 0, 1.0, &mut 0.0, null_mut())),
+            ),
+            ("epsilon: unknown norm 2", INVALID, epsilon(2, 1.0)),
+            ("epsilon: unknown norm u32::MAX", INVALID, epsilon(u32::MAX, 1.0)),
+            ("epsilon: torque_scale 0", INVALID, epsilon(0, 0.0)),
+            ("epsilon: torque_scale -1", INVALID, epsilon(1, -1.0)),
+            ("epsilon: L1 valid", OK, epsilon(0, 2.0)),
+            ("epsilon: Linf valid", OK, epsilon(1, 0.5)),
+        ]);
+        for x in HOSTILE {
+            v.push(("epsilon: hostile torque_scale", INVALID, epsilon(0, x)));
+        }
         v
     }
 }
@@ -1139,6 +1168,20 @@ fn analysis_order_cases() -> Vec<OrderCase> {
                 Slot::Handle,
                 "`out_scale`",
                 Box::new(|h| gf_solver_max_wrench(h, [f64::NAN; 6].as_ptr(), null_mut())),
+            ),
+            (
+                "epsilon: NULL out_upper before an unknown norm",
+                NULL,
+                Slot::Handle,
+                "`out_upper`",
+                Box::new(|h| gf_solver_epsilon_quality(h, 9, 1.0, &mut 0.0, null_mut())),
+            ),
+            (
+                "epsilon: unknown norm before a NaN torque_scale",
+                INVALID,
+                Slot::Handle,
+                "norm",
+                Box::new(|h| gf_solver_epsilon_quality(h, 9, f64::NAN, &mut 0.0, &mut 0.0)),
             ),
             (
                 "min_friction: NULL handle before NULL output",

@@ -27,6 +27,7 @@ import numpy.typing as npt
 
 from . import _capi
 from ._capi import FrictionModel, Method, Status
+from ._capi import Quality  # grasp analysis: the epsilon quality's norm
 
 __all__ = [
     "Evaluation",
@@ -34,6 +35,7 @@ __all__ = [
     "GraspforceError",
     "Method",
     "Options",
+    "Quality",
     "Report",
     "Solver",
     "Status",
@@ -479,6 +481,20 @@ class Solver:
         with self._lock:
             self._check(_capi.lib.gf_solver_min_friction(self._handle, ctypes.byref(out)))
         return out.value
+
+    def epsilon_quality(self, norm: int = 0, torque_scale: float = 1.0) -> Tuple[float, float]:
+        """Ferrari-Canny epsilon bounds `(lower, upper)`: the radius of the largest origin-centred
+        ball in the grasp wrench space, normal forces bounded by `norm` (Quality.L1: their sum
+        <= 1; Quality.LINF: each <= 1), torques divided by `torque_scale` (a length > 0); (0, 0)
+        when the grasp is not force closure. Exact for pyramids (the bounds meet)."""
+        n = _uint32(norm, "norm")
+        t = _float(torque_scale, "torque_scale")
+        lower, upper = ctypes.c_double(0.0), ctypes.c_double(0.0)
+        with self._lock:
+            self._check(
+                _capi.lib.gf_solver_epsilon_quality(self._handle, n, t, ctypes.byref(lower), ctypes.byref(upper))
+            )
+        return lower.value, upper.value
 
 
 def _options(options: Optional[Options]) -> _capi.GfOptions:

@@ -45,11 +45,19 @@ class Method(enum.IntEnum):
     ACTIVE_SET = 3
 
 
+class Quality(enum.IntEnum):
+    """`GfQuality`: the norm of `gf_solver_epsilon_quality`."""
+
+    L1 = 0
+    LINF = 1
+
+
 # The header's prefix of each enumeration's constants (GF_OK, GF_FRICTION_MODEL_EXACT_CONE, ...).
 ENUM_PREFIXES = {
     "GfStatus": (Status, "GF_"),
     "GfFrictionModel": (FrictionModel, "GF_FRICTION_MODEL_"),
     "GfMethod": (Method, "GF_METHOD_"),
+    "GfQuality": (Quality, "GF_QUALITY_"),
 }
 
 MAX_CONTACTS = 256
@@ -148,6 +156,7 @@ SIGNATURES.update(
         "gf_solver_force_closure": (_Status, [Handle, ctypes.POINTER(ctypes.c_uint32), _Doubles, _Size]),
         "gf_solver_max_wrench": (_Status, [Handle, _Doubles, _Doubles]),
         "gf_solver_min_friction": (_Status, [Handle, _Doubles]),
+        "gf_solver_epsilon_quality": (_Status, [Handle, ctypes.c_uint32, ctypes.c_double, _Doubles, _Doubles]),
     }
 )
 

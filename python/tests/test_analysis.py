@@ -82,3 +82,26 @@ def test_analysis_leaves_the_held_solution():
     s.min_friction()
     s.max_wrench(EX1)
     assert np.array_equal(s.forces(), held)
+
+
+@pytest.mark.parametrize("opts", MODELS)
+def test_epsilon_orders_the_norms_and_is_zero_without_closure(opts):
+    s = solver(opts)
+    lo1, hi1 = s.epsilon_quality(gf.Quality.L1, 1.0)
+    loi, hii = s.epsilon_quality(gf.Quality.LINF, 1.0)
+    # The L1 space lies inside the L-infinity one.
+    assert 0 < lo1 <= hi1 <= hii * (1 + 1e-12) and loi <= hii
+    if opts.friction_model != gf.FrictionModel.EXACT_CONE:
+        assert hi1 - lo1 <= 1e-12 * hi1
+    fingers = gf.Solver.from_contacts([[1, 0, 0], [-1, 0, 0]], [[-1, 0, 0], [1, 0, 0]], None, 0.8, opts)
+    assert fingers.epsilon_quality(gf.Quality.L1, 1.0) == (0.0, 0.0)
+
+
+def test_epsilon_bad_arguments():
+    s = solver()
+    for norm, scale in [(2, 1.0), (0, 0.0), (0, -1.0), (0, math.nan), (1, math.inf)]:
+        with pytest.raises(gf.GraspforceError) as e:
+            s.epsilon_quality(norm, scale)
+        assert e.value.status == gf.Status.INVALID_ARGUMENT
+    with pytest.raises(ValueError):
+        s.epsilon_quality(-1, 1.0)

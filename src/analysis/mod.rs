@@ -7,6 +7,7 @@
 //! edge for the current duals is closed-form) and its support function.
 
 mod closure;
+mod epsilon;
 mod lp;
 mod max_wrench;
 mod sets;
@@ -15,6 +16,8 @@ use crate::error::Error;
 use crate::geometry::layout::Layout;
 use crate::problem::Problem;
 use crate::settings::FrictionModel;
+pub use epsilon::QualityNorm;
+use epsilon::{Contacts, Epa, WrenchSpace, check_torque_scale};
 use lp::{Lp, LpEnd};
 use sets::{ContactSet, EdgeTable};
 use std::f64::consts::PI;
@@ -30,6 +33,9 @@ pub struct ForceClosure {
     pub wrench: [f64; 6],
 }
 
+/// Edges of the pyramid inscribed in the exact cone for its epsilon's lower bound.
+const CONE_EPSILON_EDGES: usize = 64;
+
 /// Room the exact cone's column generation has per contact, beyond its starting edges.
 const CONE_EDGES: usize = 128;
 
@@ -39,6 +45,10 @@ pub(crate) struct Analysis {
     edges: EdgeTable,
     model: FrictionModel,
     work: Work,
+    /// The epsilon quality's polytope, allocated by its first call.
+    epa: Option<Box<Epa>>,
+    /// For the exact cone's epsilon: the inscribed pyramid whose exact epsilon is its lower bound.
+    cone_edges: EdgeTable,
 }
 
 /// The linear program and the buffers around it.
@@ -75,7 +85,45 @@ impl Analysis {
                 weights: vec![1.0; n],
                 normal: vec![0.0; n],
             },
+            epa: None,
+            cone_edges: EdgeTable::new(if model == FrictionModel::ExactCone {
+                CONE_EPSILON_EDGES
+            } else {
+                0
+            }),
         }
+    }
+}
+
+impl Analysis {
+    /// Ferrari-Canny epsilon bounds `(lower, upper)` (0 for a grasp that is not force closure).
+    pub(crate) fn epsilon_quality(
+        &mut self,
+        problem: &Problem,
+        norm: QualityNorm,
+        torque_scale: f64,
+    ) -> Result<(f64, f64), Error> {
+        check_torque_scale(torque_scale)?;
+        if !self.force_closure(problem)?.closed {
+            return Ok((0.0, 0.0));
+        }
+        let epa = self.epa.get_or_insert_with(|| Box::new(Epa::new()));
+        let grasp = Grasp::new(problem, &self.edges, self.model);
+        let space = |grasp| Contacts {
+            grasp,
+            torque_scale,
+            norm,
+        };
+        if self.model != FrictionModel::ExactCone {
+            let (lower, upper, _) = epa.epsilon(&space(&grasp))?;
+            return Ok((lower, upper));
+        }
+        // The exact cone: the inscribed pyramid's epsilon from below (its space lies inside the
+        // cone's), the cone's support along that pyramid's nearest facet normal from above.
+        let inscribed = Grasp::new(problem, &self.cone_edges, FrictionModel::InnerPyramid);
+        let (lower, _, normal) = epa.epsilon(&space(&inscribed))?;
+        let (upper, _) = space(&grasp).support(&normal);
+        Ok((lower.min(upper), upper))
     }
 }
 
@@ -124,14 +172,10 @@ impl<'a> Grasp<'a> {
                 edges: self.edges,
             },
             FrictionModel::InnerPyramid => ContactSet::HardPyramid {
-                mu_face: mu * (PI / self.edges_count() as f64).cos(),
+                mu_face: mu * (PI / self.edges.len() as f64).cos(),
                 edges: self.edges,
             },
         }
-    }
-
-    fn edges_count(&self) -> usize {
-        self.problem.faces()
     }
 
     /// Contact `i`'s normal-force limits, as given.

@@ -24,6 +24,11 @@ impl EdgeTable {
             stretch: if m > 0 { 1.0 / (PI / m as f64).cos() } else { 1.0 },
         }
     }
+
+    /// Number of edges `m`.
+    pub(crate) fn len(&self) -> usize {
+        self.directions.len()
+    }
 }
 
 /// Directions of the inscribed pyramid a smooth cone's column generation starts from.
@@ -83,6 +88,24 @@ impl ContactSet<'_> {
                     [1.0, mu, 0.0]
                 })
             }
+        }
+    }
+
+    /// A force of unit normal component of the set maximising `g . f` (an edge).
+    pub(crate) fn maximiser(&self, g: &[f64]) -> [f64; 3] {
+        match *self {
+            ContactSet::HardPyramid { mu_face, edges } => {
+                let r = mu_face * edges.stretch;
+                let mut best = ([0.0; 2], f64::NEG_INFINITY);
+                for d in &edges.directions {
+                    let t = d[0] * g[1] + d[1] * g[2];
+                    if t > best.1 {
+                        best = (*d, t);
+                    }
+                }
+                [1.0, r * best.0[0], r * best.0[1]]
+            }
+            ContactSet::HardCone { .. } => self.best_edge(g).expect("a smooth set's edge"),
         }
     }
 

@@ -2,8 +2,10 @@
 //! the handle, then NULL pointers in argument order, then lengths, then values; outputs written
 //! only on success. None of these changes the handle's warm start, held solution or wrench.
 
+use super::fail;
 use super::types::*;
 use crate::solver::check_len;
+use crate::{Error, QualityNorm};
 use std::slice;
 
 /// Whether the grasp is force closure: `*out_closure` = 1 if forces in the friction sets
@@ -81,6 +83,47 @@ pub unsafe extern "C" fn gf_solver_min_friction(solver: *mut GfSolver, out_scale
         let k = try_core!(Some(&*h), h.solver.min_friction());
         // SAFETY: non-NULL and writable (the contract).
         unsafe { *out_scale = k };
+        GfStatus::GfOk
+    })
+}
+
+/// The Ferrari-Canny epsilon quality: bounds `*out_lower <= epsilon <= *out_upper` on the radius
+/// of the largest origin-centred ball inside the grasp wrench space, for the normal forces
+/// bounded by `norm` (`GF_QUALITY_L1`: their sum <= 1; `GF_QUALITY_LINF`: each <= 1),
+/// torques divided by `torque_scale` (a length, finite and > 0); normal-force limits ignored;
+/// both 0 when the grasp is not force closure. Pyramids: exact (`upper - lower <= 1e-12
+/// upper`). The first call on a handle allocates the polytope's buffers; later calls allocate
+/// nothing. `GF_MAX_ITERATIONS` when the polytope outgrows its buffers.
+///
+/// # Safety
+/// `solver` is NULL or a live handle; `out_lower` and `out_upper` are NULL or writable.
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn gf_solver_epsilon_quality(
+    solver: *mut GfSolver,
+    norm: u32,
+    torque_scale: f64,
+    out_lower: *mut f64,
+    out_upper: *mut f64,
+) -> GfStatus {
+    ffi_guard!(solver, {
+        let h = try_handle!(solver);
+        require!(Some(&*h), out_lower, out_upper);
+        let norm = match GfQuality::try_from(norm) {
+            Ok(GfQuality::L1) => QualityNorm::L1,
+            Ok(GfQuality::Linf) => QualityNorm::LInfinity,
+            Err(n) => {
+                return fail(
+                    Some(&*h),
+                    &Error::InvalidArgument(format!("norm = {n} (must be 0 or 1)")),
+                );
+            }
+        };
+        let (lo, hi) = try_core!(Some(&*h), h.solver.epsilon_quality(norm, torque_scale));
+        // SAFETY: non-NULL and writable (the contract).
+        unsafe {
+            *out_lower = lo;
+            *out_upper = hi;
+        }
         GfStatus::GfOk
     })
 }

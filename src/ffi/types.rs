@@ -399,6 +399,20 @@ pub const GF_MAX_PYRAMID_FACES: u32 = 4096;
 /// Inputs above this magnitude are `GF_INVALID_ARGUMENT` (squares of forces must not overflow).
 pub const GF_MAX_MAGNITUDE: f64 = 1e100;
 
+/// Norm integers of `gf_solver_epsilon_quality` (read as `uint32_t` and range-checked; new
+/// norms may be added): what bounds the contacts' normal forces in the grasp wrench space.
+#[repr(u32)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum GfQuality {
+    /// The sum of the normal forces is at most 1 (the hull of the contacts' unit sets).
+    L1 = 0,
+    /// Each normal force is at most 1 (the Minkowski sum of the contacts' sets).
+    Linf = 1,
+}
+
+c_enum!(GfQuality: L1, Linf);
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -442,5 +456,10 @@ mod tests {
         check_all("GfStatus", GfStatus::ALL);
         check_all("GfFrictionModel", GfFrictionModel::ALL);
         check_all("GfMethod", GfMethod::ALL);
+    }
+
+    #[test]
+    fn quality_norms_convert_exactly_their_header_values() {
+        check_all("GfQuality", GfQuality::ALL);
     }
 }

@@ -1,0 +1,184 @@
+// The Ferrari-Canny epsilon of the pyramid models against an independent convex hull (Debian's
+// qhull, reentrant libqhull_r) of the primitive wrenches, on seeded random grasps: the L1 space is
+// the hull of the union of every contact's edge wrenches, the L-infinity space the hull of all
+// (m + 1)^n sums of one edge wrench (or none) per contact. epsilon = the smallest distance from
+// the origin to a hull facet.
+#include "graspforce.h"
+
+extern "C" {
+#include <libqhull_r/qhull_ra.h>
+}
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <array>
+#include <cmath>
+#include <random>
+#include <vector>
+
+namespace gftest {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+using Wrench = Eigen::Matrix<double, 6, 1>;
+const double kPi = std::acos(-1.0);
+
+struct Grasp {
+  std::vector<GfContact> contacts;
+  uint32_t model;
+  uint32_t faces;
+  double torque_scale;
+};
+
+/** n contacts on a random ellipsoid (inward normals, random first tangents), mu in [0.6, 1.5]. */
+Grasp random_grasp(std::mt19937_64& rng, std::size_t n, uint32_t model, uint32_t faces) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0), axis(0.5, 1.5), mu(0.6, 1.5);
+  const Vec3 axes(axis(rng), axis(rng), axis(rng));
+  Grasp g{{}, model, faces, axis(rng)};
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 d(u(rng), u(rng), u(rng));
+    d.normalize();
+    const Vec3 p = d.cwiseProduct(axes);
+    const Vec3 normal = -d.cwiseQuotient(axes.cwiseProduct(axes)).normalized();
+    const Vec3 t1 = normal.cross(Vec3(u(rng), u(rng), u(rng))).normalized();
+    g.contacts.push_back({{p.x(), p.y(), p.z()}, {normal.x(), normal.y(), normal.z()}, {t1.x(), t1.y(), t1.z()}, mu(rng)});
+  }
+  return g;
+}
+
+/** Contact i's edge wrenches [e; p x e / torque_scale], e = n + R (cos phi t1 + sin phi t2). */
+std::vector<Wrench> edge_wrenches(const Grasp& g, std::size_t i) {
+  const GfContact& c = g.contacts[i];
+  const Vec3 p(c.position), n(c.normal), t1(c.tangent);
+  const Vec3 t2 = n.cross(t1);
+  const double m = g.faces, half = kPi / m;
+  const double mu_face = g.model == GF_FRICTION_MODEL_INNER_PYRAMID ? c.friction * std::cos(half) : c.friction;
+  const double r = mu_face / std::cos(half);
+  std::vector<Wrench> out;
+  for (uint32_t j = 0; j < g.faces; ++j) {
+    const double phi = (2.0 * j + 1.0) * half;
+    const Vec3 e = n + r * (std::cos(phi) * t1 + std::sin(phi) * t2);
+    Wrench w;
+    w << e, p.cross(e) / g.torque_scale;
+    out.push_back(w);
+  }
+  return out;
+}
+
+/** Smallest distance from the origin to a facet of the hull of `points` (negative: outside);
+ *  NAN when qhull fails (a flat point set). */
+double hull_epsilon(std::vector<double> points) {
+  qhT qh_qh;
+  qhT* qh = &qh_qh;
+  qh_zero(qh, stderr);
+  char options[] = "qhull Qt";
+  const int count = static_cast<int>(points.size() / 6);
+  const int failed = qh_new_qhull(qh, 6, count, points.data(), False, options, nullptr, nullptr);
+  double eps = NAN;
+  if (!failed) {
+    eps = INFINITY;
+    facetT* facet;
+    FORALLfacets { eps = std::min(eps, -facet->offset); }
+  }
+  qh_freeqhull(qh, !qh_ALL);
+  int curlong, totlong;
+  qh_memfreeshort(qh, &curlong, &totlong);
+  return eps;
+}
+
+std::vector<double> l1_points(const Grasp& g) {
+  std::vector<double> pts;
+  for (std::size_t i = 0; i < g.contacts.size(); ++i) {
+    for (const Wrench& w : edge_wrenches(g, i)) pts.insert(pts.end(), w.data(), w.data() + 6);
+  }
+  return pts;
+}
+
+std::vector<double> linf_points(const Grasp& g) {
+  std::vector<std::vector<Wrench>> options;
+  for (std::size_t i = 0; i < g.contacts.size(); ++i) {
+    std::vector<Wrench> e = edge_wrenches(g, i);
+    e.push_back(Wrench::Zero());
+    options.push_back(e);
+  }
+  std::vector<double> pts;
+  std::vector<std::size_t> pick(options.size(), 0);
+  while (true) {
+    Wrench sum = Wrench::Zero();
+    for (std::size_t i = 0; i < options.size(); ++i) sum += options[i][pick[i]];
+    pts.insert(pts.end(), sum.data(), sum.data() + 6);
+    std::size_t k = 0;
+    while (k < pick.size() && ++pick[k] == options[k].size()) pick[k++] = 0;
+    if (k == pick.size()) break;
+  }
+  return pts;
+}
+
+/** The library's epsilon bounds for a grasp. */
+std::array<double, 2> library_epsilon(const Grasp& g, uint32_t norm) {
+  GfOptions o = gf_options_default();
+  o.friction_model = g.model;
+  o.pyramid_faces = g.faces;
+  GfSolver* s = nullptr;
+  EXPECT_EQ(gf_solver_create(g.contacts.data(), g.contacts.size(), &o, &s), GF_OK);
+  std::array<double, 2> b{NAN, NAN};
+  EXPECT_EQ(gf_solver_epsilon_quality(s, norm, g.torque_scale, &b[0], &b[1]), GF_OK) << gf_solver_last_error(s);
+  gf_solver_destroy(s);
+  return b;
+}
+
+/** Compares on `cases` grasps; returns how many had a positive epsilon. */
+int compare(uint32_t norm, int cases, std::size_t min_n, std::size_t max_n, uint32_t max_faces, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  int positive = 0;
+  for (int k = 0; k < cases; ++k) {
+    const std::size_t n = min_n + rng() % (max_n - min_n + 1);
+    const uint32_t faces = 3 + rng() % (max_faces - 2);
+    const uint32_t model = k % 2 ? GF_FRICTION_MODEL_INNER_PYRAMID : GF_FRICTION_MODEL_OUTER_PYRAMID;
+    const Grasp g = random_grasp(rng, n, model, faces);
+    const double hull = hull_epsilon(norm == GF_QUALITY_L1 ? l1_points(g) : linf_points(g));
+    const std::array<double, 2> b = library_epsilon(g, norm);
+    // Exact: the bounds meet to 1e-12 of the value (or the round-off 1e-14 of unit-size wrenches).
+    EXPECT_LE(b[1] - b[0], 1e-12 * b[1] + 1e-14) << "case " << k;
+    if (!(hull > 1e-12)) {
+      // Not force closure (the origin is outside the hull, on it to round-off, or the hull is flat).
+      EXPECT_LE(b[1], 1e-12) << "case " << k << " hull " << hull;
+      continue;
+    }
+    ++positive;
+    EXPECT_NEAR(b[0], hull, 1e-9 * hull + 1e-14) << "case " << k << " n " << n << " m " << faces;
+  }
+  return positive;
+}
+
+TEST(Epsilon, L1PyramidsMatchTheHullOfTheEdgeWrenches) {
+  const int positive = compare(GF_QUALITY_L1, 300, 4, 6, 8, 0x65707331);
+  EXPECT_GE(positive, 200);
+}
+
+TEST(Epsilon, LinfPyramidsMatchTheHullOfAllSums) {
+  const int positive = compare(GF_QUALITY_LINF, 300, 3, 4, 5, 0x65707332);
+  EXPECT_GE(positive, 200);
+}
+
+TEST(Epsilon, ExactConeIntervalContainsTheFinePyramidLimit) {
+  // The inscribed 512-faced pyramid's space lies inside the cone's, within 2e-5 of it: its
+  // epsilon lies in the cone's interval from below.
+  std::mt19937_64 rng(0x65707333);
+  int positive = 0;
+  for (int k = 0; k < 30; ++k) {
+    Grasp g = random_grasp(rng, 3 + rng() % 3, GF_FRICTION_MODEL_INNER_PYRAMID, 512);
+    const double fine = hull_epsilon(l1_points(g));
+    g.model = GF_FRICTION_MODEL_EXACT_CONE;
+    const std::array<double, 2> b = library_epsilon(g, GF_QUALITY_L1);
+    if (!(fine > 1e-12)) continue;
+    ++positive;
+    EXPECT_LE(b[0], fine * (1 + 1e-9)) << "case " << k;
+    EXPECT_LE(fine, b[1] * (1 + 1e-9)) << "case " << k;
+  }
+  EXPECT_GE(positive, 20);
+}
+
+}  // namespace
+}  // namespace gftest
