@@ -162,20 +162,23 @@ TEST(Epsilon, LinfPyramidsMatchTheHullOfAllSums) {
   EXPECT_GE(positive, 200);
 }
 
-TEST(Epsilon, ExactConeIntervalContainsTheFinePyramidLimit) {
-  // The inscribed 96-faced pyramid's space lies inside the cone's, within 6e-4 of it: its
-  // epsilon lies in the cone's interval from below.
+TEST(Epsilon, ExactConeIntervalMeetsTheFinePyramidBounds) {
+  // The inscribed and circumscribed 96-faced pyramids bracket the cone (their spaces inside and
+  // around the cone's): the cone's interval must meet [inner, outer], which shrinks to the
+  // cone's epsilon as the pyramids get finer.
   std::mt19937_64 rng(0x65707333);
   int positive = 0;
   for (int k = 0; k < 30; ++k) {
     Grasp g = random_grasp(rng, 3, GF_FRICTION_MODEL_INNER_PYRAMID, 96);
-    const double fine = hull_epsilon(l1_points(g));
+    const double inner = hull_epsilon(l1_points(g));
+    g.model = GF_FRICTION_MODEL_OUTER_PYRAMID;
+    const double outer = hull_epsilon(l1_points(g));
     g.model = GF_FRICTION_MODEL_EXACT_CONE;
     const std::array<double, 2> b = library_epsilon(g, GF_QUALITY_L1);
-    if (!(fine > 1e-12)) continue;
+    if (!(inner > 1e-12)) continue;
     ++positive;
-    EXPECT_LE(b[0], fine * (1 + 1e-9)) << "case " << k;
-    EXPECT_LE(fine, b[1] * (1 + 1e-9)) << "case " << k;
+    EXPECT_LE(inner, b[1] * (1 + 1e-9)) << "case " << k;
+    EXPECT_LE(b[0], outer * (1 + 1e-9)) << "case " << k;
   }
   EXPECT_GE(positive, 15);
 }

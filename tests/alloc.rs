@@ -304,3 +304,101 @@ fn twenty_contacts_sixty_four_faces_solve_without_allocating() {
         }
     }
 }
+
+// ---- Grasp analysis: nothing after the first call, which allocates the analysis workspace
+// (and the first epsilon call, the polytope's) ----
+
+/// Every analysis once, with and without limits, along a few directions.
+fn analyse(s: &mut Solver, n: usize) -> usize {
+    let mut done = 0;
+    for (lo, hi) in [(0.0, f64::INFINITY), (0.1, 2.0)] {
+        let (lo, hi) = ([lo; graspforce::MAX_CONTACTS], [hi; graspforce::MAX_CONTACTS]);
+        s.set_normal_force_limits(&lo[..n], &hi[..n]).unwrap();
+        done += usize::from(s.force_closure().is_ok());
+        done += usize::from(s.min_friction().is_ok());
+        done += usize::from(s.epsilon_quality(graspforce::QualityNorm::L1, 0.5).is_ok());
+        for d in [EX1, EX2, [0.0, 0.0, 0.0, 1.0, 0.0, 0.0]] {
+            // Infeasible (an error that allocates nothing) or a value: both count.
+            done += usize::from(matches!(
+                s.max_wrench(&d),
+                Ok(_) | Err(graspforce::Error::Infeasible(_))
+            ));
+        }
+    }
+    done
+}
+
+fn analysis_models() -> Vec<Settings> {
+    [
+        (FrictionModel::OuterPyramid, 8),
+        (FrictionModel::InnerPyramid, 64),
+        (FrictionModel::ExactCone, 12),
+    ]
+    .into_iter()
+    .map(|(friction_model, pyramid_faces)| Settings {
+        friction_model,
+        pyramid_faces,
+        ..Settings::default()
+    })
+    .collect()
+}
+
+#[test]
+fn analyses_allocate_only_their_workspace_on_the_first_call() {
+    let mut rng = SplitMix::new(0x616c_6c6f);
+    let object = Object::random(&mut rng);
+    let twenty = random_contacts(&mut rng, &object, 20, (0.2, 1.0));
+    for settings in analysis_models() {
+        for contacts in [report_contacts().to_vec(), twenty.clone()] {
+            let mut s = Solver::new(&contacts, &settings).unwrap();
+            let n = contacts.len();
+            let (first, _) = heap_operations(|| s.force_closure());
+            assert!(first >= 1, "the first call allocates the workspace");
+            let (first, _) = heap_operations(|| s.epsilon_quality(graspforce::QualityNorm::LInfinity, 0.5));
+            assert!(first >= 1, "the first epsilon call allocates the polytope");
+            let (later, done) = heap_operations(|| analyse(&mut s, n));
+            assert_eq!(
+                later, 0,
+                "{:?} {n} contacts: {later} heap operations",
+                settings.friction_model
+            );
+            assert_eq!(done, 12);
+            // Through the C ABI, on a handle of its own.
+            let c: Vec<graspforce::ffi::GfContact> = contacts
+                .iter()
+                .map(|c| graspforce::ffi::GfContact {
+                    position: c.position,
+                    normal: c.normal,
+                    tangent: c.tangent,
+                    friction: c.friction,
+                })
+                .collect();
+            let options = graspforce::ffi::GfOptions {
+                friction_model: settings.friction_model as u32,
+                pyramid_faces: settings.pyramid_faces,
+                ..graspforce::ffi::gf_options_default()
+            };
+            // SAFETY: live handle, buffers of the lengths passed.
+            unsafe {
+                let mut h = std::ptr::null_mut();
+                assert_eq!(
+                    graspforce::ffi::gf_solver_create(c.as_ptr(), n, &options, &mut h),
+                    graspforce::ffi::GfStatus::GfOk
+                );
+                let (mut closed, mut w, mut k) = (0u32, [0.0; 6], 0.0);
+                graspforce::ffi::gf_solver_force_closure(h, &mut closed, w.as_mut_ptr(), 6);
+                let (mut lo, mut hi) = (0.0, 0.0);
+                graspforce::ffi::gf_solver_epsilon_quality(h, 0, 0.5, &mut lo, &mut hi);
+                let (ops, _) = heap_operations(|| {
+                    graspforce::ffi::gf_solver_force_closure(h, &mut closed, w.as_mut_ptr(), 6);
+                    graspforce::ffi::gf_solver_min_friction(h, &mut k);
+                    let (mut lo, mut hi) = (0.0, 0.0);
+                    graspforce::ffi::gf_solver_epsilon_quality(h, 0, 0.5, &mut lo, &mut hi);
+                    graspforce::ffi::gf_solver_max_wrench(h, EX2.as_ptr(), &mut k)
+                });
+                assert_eq!(ops, 0, "C ABI: {ops} heap operations");
+                graspforce::ffi::gf_solver_destroy(h);
+            }
+        }
+    }
+}
