@@ -92,14 +92,13 @@ impl Work {
         let tau = lp.push(&column[..7], 1.0).expect("room for tau");
         origin[tau] = (usize::MAX, [0.0; 3]);
         let end = lp.solve(&mut |lp: &mut Lp| {
+            // Free tangential forces: every generator is there from the start.
             let Generators::Scaled(k) = generators else { return };
             let y = equilibrium_duals(lp);
             for i in 0..n {
                 // The column that prices lowest minimises G_i^T D y . e.
                 let g = grasp.local_dual(i, &y).map(|x| -x);
-                let Some(e) = grasp.set(i).scaled(k).best_edge(&g) else {
-                    continue;
-                };
+                let e = grasp.set(i).scaled(k).best_edge(&g);
                 grasp.wrench(i, &e, column);
                 column[6] = e[0];
                 if lp.push_if_improving(&column[..7], 0.0) {
@@ -123,24 +122,26 @@ impl Work {
     fn friction_needed(&mut self, grasp: &Grasp, s: &Squeeze) -> f64 {
         let n = grasp.num_contacts();
         let tau = self.lp.value(s.tau);
-        let mut k: f64 = 0.0;
         for i in 0..n {
-            let mut f = [tau * self.weights[i], 0.0, 0.0];
-            for j in 0..self.lp.num_columns() {
-                let (c, e) = self.origin[j];
-                if c == i {
-                    let x = self.lp.value(j);
-                    for r in 0..3 {
-                        f[r] += x * e[r];
-                    }
+            self.forces[i] = [tau * self.weights[i], 0.0, 0.0];
+        }
+        for j in 0..self.lp.num_columns() {
+            let (i, e) = self.origin[j];
+            if i != usize::MAX {
+                let x = self.lp.value(j);
+                for r in 0..3 {
+                    self.forces[i][r] += x * e[r];
                 }
             }
-            k = k.max(grasp.set(i).friction_use(&f) / f[0]);
-            self.normal[i] = f[0];
         }
-        let largest = self.normal[..n].iter().fold(0.0, |m: f64, &x| m.max(x));
-        for i in 0..n {
-            self.weights[i] = self.normal[i] / largest;
+        let mut k: f64 = 0.0;
+        let mut largest: f64 = 0.0;
+        for (i, f) in self.forces[..n].iter().enumerate() {
+            k = k.max(grasp.set(i).friction_use(f) / f[0]);
+            largest = largest.max(f[0]);
+        }
+        for (c, f) in self.weights[..n].iter_mut().zip(&self.forces) {
+            *c = f[0] / largest;
         }
         k
     }

@@ -101,7 +101,7 @@ impl WrenchSpace for Contacts<'_> {
                 *gc = (0..D).map(|k| self.grasp.g[6 * c + k] * self.row_scale(k) * u[k]).sum();
             }
             let set = self.grasp.set(i);
-            let e = set.maximiser(&g);
+            let e = set.best_edge(&g);
             let h = dot(&g, &e);
             match self.norm {
                 QualityNorm::L1 => {

@@ -39,6 +39,33 @@ pub(crate) enum LpEnd {
     Stalled,
 }
 
+/// Rows every column holds densely (the equilibrium rows); below them a column has at most
+/// [`SPARSE`] nonzeros (a generator's normalisation or limit rows, a slack's one entry), so that
+/// the columns take `O(capacity_columns)` memory whatever the number of rows.
+const DENSE: usize = 6;
+const SPARSE: usize = 2;
+
+/// One column of `A`, rows multiplied by their `sign`.
+#[derive(Clone, Copy, Debug)]
+struct Column {
+    dense: [f64; DENSE],
+    /// `(row, value)` below the dense rows; `row == usize::MAX`: unused.
+    sparse: [(usize, f64); SPARSE],
+}
+
+impl Column {
+    /// `v . column` for a vector over the rows.
+    fn dot(&self, v: &[f64]) -> f64 {
+        let mut s: f64 = self.dense.iter().zip(v).map(|(a, b)| a * b).sum();
+        for &(r, a) in &self.sparse {
+            if r != usize::MAX {
+                s += a * v[r];
+            }
+        }
+        s
+    }
+}
+
 /// The program and its basis, in buffers of `capacity_rows x capacity_columns`.
 #[derive(Clone, Debug)]
 pub(crate) struct Lp {
@@ -46,8 +73,7 @@ pub(crate) struct Lp {
     capacity_columns: usize,
     rows: usize,
     columns: usize,
-    /// Columns of `A` (leading dimension `capacity_rows`), rows multiplied by `sign`.
-    a: Vec<f64>,
+    a: Vec<Column>,
     cost: Vec<f64>,
     /// `+1` or `-1` per row, making the right-hand side nonnegative.
     sign: Vec<f64>,
@@ -73,7 +99,13 @@ impl Lp {
             capacity_columns: columns,
             rows: 0,
             columns: 0,
-            a: vec![0.0; rows * columns],
+            a: vec![
+                Column {
+                    dense: [0.0; DENSE],
+                    sparse: [(usize::MAX, 0.0); SPARSE],
+                };
+                columns
+            ],
             cost: vec![0.0; columns],
             sign: vec![1.0; rows],
             basis: vec![0; rows],
@@ -108,7 +140,8 @@ impl Lp {
         self.columns
     }
 
-    /// Appends a column with its cost; returns its index, or `None` when the capacity is full.
+    /// Appends a column (all its rows: the first [`DENSE`], then at most [`SPARSE`] nonzeros)
+    /// with its cost; returns its index, or `None` when the capacity is full.
     pub(crate) fn push(&mut self, column: &[f64], cost: f64) -> Option<usize> {
         debug_assert_eq!(column.len(), self.rows);
         if self.columns == self.capacity_columns {
@@ -116,10 +149,18 @@ impl Lp {
             return None;
         }
         let j = self.columns;
-        let ld = self.capacity_rows;
-        for (r, &v) in column.iter().enumerate() {
-            self.a[j * ld + r] = v * self.sign[r];
+        let mut c = Column {
+            dense: std::array::from_fn(|r| if r < self.rows { column[r] * self.sign[r] } else { 0.0 }),
+            sparse: [(usize::MAX, 0.0); SPARSE],
+        };
+        let mut k = 0;
+        for (r, &v) in column.iter().enumerate().skip(DENSE) {
+            if v != 0.0 {
+                c.sparse[k] = (r, v * self.sign[r]);
+                k += 1;
+            }
         }
+        self.a[j] = c;
         self.cost[j] = cost;
         self.row_of[j] = usize::MAX;
         self.columns += 1;
@@ -132,6 +173,7 @@ impl Lp {
         let price: f64 = column
             .iter()
             .enumerate()
+            .filter(|&(_, &v)| v != 0.0)
             .map(|(r, &v)| self.pi[r] * v * self.sign[r])
             .sum();
         self.phase_cost(cost) - price > GENERATION_TOLERANCE && self.push(column, cost).is_some()
@@ -149,12 +191,6 @@ impl Lp {
             usize::MAX => 0.0,
             r => self.xb[r],
         }
-    }
-
-    /// Column `j`'s values (rows multiplied by their signs; `sign(r) * a[r]` gives them back).
-    fn column(&self, j: usize) -> &[f64] {
-        let ld = self.capacity_rows;
-        &self.a[j * ld..j * ld + self.rows]
     }
 
     fn phase_cost(&self, cost: f64) -> f64 {
@@ -207,8 +243,7 @@ impl Lp {
     }
 
     fn reduced_cost(&self, j: usize) -> f64 {
-        let col = self.column(j);
-        self.phase_cost(self.cost[j]) - col.iter().zip(&self.pi).map(|(a, p)| a * p).sum::<f64>()
+        self.phase_cost(self.cost[j]) - self.a[j].dot(&self.pi)
     }
 
     /// The entering column: largest reduced cost (Dantzig), or the first improving (Bland).
@@ -288,10 +323,8 @@ impl Lp {
     /// `alpha = B^{-1} a_q`.
     fn ftran(&mut self, q: usize) {
         let ld = self.capacity_rows;
-        let j0 = q * ld;
         for i in 0..self.rows {
-            let row = &self.binv[i * ld..i * ld + self.rows];
-            self.alpha[i] = row.iter().zip(&self.a[j0..j0 + self.rows]).map(|(b, a)| b * a).sum();
+            self.alpha[i] = self.a[q].dot(&self.binv[i * ld..i * ld + self.rows]);
         }
     }
 

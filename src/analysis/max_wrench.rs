@@ -80,7 +80,7 @@ impl Analysis {
             let y = equilibrium_duals(lp);
             for i in 0..n {
                 let g = grasp.local_dual(i, &y).map(|x| -x);
-                let Some(e) = grasp.set(i).best_edge(&g) else { continue };
+                let e = grasp.set(i).best_edge(&g);
                 fill(column, i, &e);
                 lp.push_if_improving(&column[..m], 0.0);
             }

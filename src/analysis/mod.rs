@@ -36,8 +36,8 @@ pub struct ForceClosure {
 /// Edges of the pyramid inscribed in the exact cone for its epsilon's lower bound.
 const CONE_EPSILON_EDGES: usize = 64;
 
-/// Room the exact cone's column generation has per contact, beyond its starting edges.
-const CONE_EDGES: usize = 128;
+/// Room the column generation has per contact, beyond the starting edges.
+const GENERATED_EDGES: usize = 128;
 
 /// The analyses' buffers, sized for one solver's contacts and friction model.
 #[derive(Clone, Debug)]
@@ -60,8 +60,8 @@ struct Work {
     origin: Vec<(usize, [f64; 3])>,
     /// One column being built.
     column: Vec<f64>,
-    /// The normal forces of the squeeze program's last solution.
-    normal: Vec<f64>,
+    /// Each contact's force in the squeeze program's last solution.
+    forces: Vec<[f64; 3]>,
     /// The squeeze program's weights `c_i` of the contacts' normal forces (see `closure.rs`).
     weights: Vec<f64>,
 }
@@ -69,9 +69,11 @@ struct Work {
 impl Analysis {
     /// Buffers for `n` contacts of the given model (`faces` pyramid faces; ignored for the cone).
     pub(crate) fn new(n: usize, model: FrictionModel, faces: usize) -> Self {
-        let per_contact = match model {
-            FrictionModel::ExactCone => CONE_EDGES + 8,
-            _ => faces.max(5),
+        // Generators a program may add per contact on average, beyond the starting ones (the
+        // pyramids' need no more than their faces).
+        let per_contact = 8 + match model {
+            FrictionModel::ExactCone => GENERATED_EDGES,
+            _ => faces.min(GENERATED_EDGES),
         };
         let rows = 7 + 2 * n;
         let columns = n * (per_contact + 2) + 2;
@@ -83,7 +85,7 @@ impl Analysis {
                 origin: vec![(usize::MAX, [0.0; 3]); columns],
                 column: vec![0.0; rows],
                 weights: vec![1.0; n],
-                normal: vec![0.0; n],
+                forces: vec![[0.0; 3]; n],
             },
             epa: None,
             cone_edges: EdgeTable::new(if model == FrictionModel::ExactCone {

@@ -31,6 +31,8 @@ impl EdgeTable {
     }
 }
 
+/// Edges of a pyramid the programs start from.
+const START_EDGES: usize = 8;
 /// Directions of the inscribed pyramid a smooth cone's column generation starts from.
 const CONE_START: [[f64; 2]; 4] = [[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]];
 
@@ -56,13 +58,16 @@ impl ContactSet<'_> {
     }
 
     /// Calls `edge` with each generator the analyses start from (local forces of unit normal
-    /// component): a pyramid's edges, all of them; for a smooth set, an inscribed pyramid that
-    /// [`ContactSet::best_edge`] refines.
+    /// component): up to [`START_EDGES`] of a pyramid's edges, evenly spread; for the cone, an
+    /// inscribed square. The programs add the others they need through [`ContactSet::best_edge`],
+    /// so their columns do not grow with the number of faces.
     pub(crate) fn for_each_edge(&self, mut edge: impl FnMut(&[f64])) {
         match *self {
             ContactSet::HardPyramid { mu_face, edges } => {
                 let r = mu_face * edges.stretch;
-                for [c, s] in &edges.directions {
+                let m = edges.directions.len();
+                for k in 0..m.min(START_EDGES) {
+                    let [c, s] = edges.directions[k * m / m.min(START_EDGES)];
                     edge(&[1.0, r * c, r * s]);
                 }
             }
@@ -74,25 +79,9 @@ impl ContactSet<'_> {
         }
     }
 
-    /// For a smooth set, the generator `e` (unit normal component) maximising `g . e` for the
-    /// local dual direction `g`: the one column generation adds. `None` for a polyhedral set,
-    /// whose edges [`ContactSet::for_each_edge`] lists completely.
-    pub(crate) fn best_edge(&self, g: &[f64]) -> Option<[f64; 3]> {
-        match *self {
-            ContactSet::HardPyramid { .. } => None,
-            ContactSet::HardCone { mu } => {
-                let rho = (g[1] * g[1] + g[2] * g[2]).sqrt();
-                Some(if rho > 0.0 {
-                    [1.0, mu * g[1] / rho, mu * g[2] / rho]
-                } else {
-                    [1.0, mu, 0.0]
-                })
-            }
-        }
-    }
-
-    /// A force of unit normal component of the set maximising `g . f` (an edge).
-    pub(crate) fn maximiser(&self, g: &[f64]) -> [f64; 3] {
+    /// The generator `e` (unit normal component) maximising `g . e` for the local dual direction
+    /// `g`: the column a program adds (column generation).
+    pub(crate) fn best_edge(&self, g: &[f64]) -> [f64; 3] {
         match *self {
             ContactSet::HardPyramid { mu_face, edges } => {
                 let r = mu_face * edges.stretch;
@@ -105,7 +94,14 @@ impl ContactSet<'_> {
                 }
                 [1.0, r * best.0[0], r * best.0[1]]
             }
-            ContactSet::HardCone { .. } => self.best_edge(g).expect("a smooth set's edge"),
+            ContactSet::HardCone { mu } => {
+                let rho = (g[1] * g[1] + g[2] * g[2]).sqrt();
+                if rho > 0.0 {
+                    [1.0, mu * g[1] / rho, mu * g[2] / rho]
+                } else {
+                    [1.0, mu, 0.0]
+                }
+            }
         }
     }
 
@@ -172,7 +168,7 @@ mod tests {
     fn cone_best_edge_attains_its_support() {
         let set = ContactSet::HardCone { mu: 0.7 };
         let g = [0.3, -0.4, 1.2];
-        let e = set.best_edge(&g).unwrap();
+        let e = set.best_edge(&g);
         let ge: f64 = g.iter().zip(&e).map(|(a, b)| a * b).sum();
         assert!((ge - set.support(&g)).abs() < 1e-15);
         assert!((set.friction_use(&e) - 1.0).abs() < 1e-15);
