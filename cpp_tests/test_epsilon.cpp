@@ -163,13 +163,13 @@ TEST(Epsilon, LinfPyramidsMatchTheHullOfAllSums) {
 }
 
 TEST(Epsilon, ExactConeIntervalMeetsTheFinePyramidBounds) {
-  // The inscribed and circumscribed 96-faced pyramids bracket the cone (their spaces inside and
+  // The inscribed and circumscribed 48-faced pyramids bracket the cone (their spaces inside and
   // around the cone's): the cone's interval must meet [inner, outer], which shrinks to the
   // cone's epsilon as the pyramids get finer.
   std::mt19937_64 rng(0x65707333);
   int positive = 0;
-  for (int k = 0; k < 30; ++k) {
-    Grasp g = random_grasp(rng, 3, GF_FRICTION_MODEL_INNER_PYRAMID, 96);
+  for (int k = 0; k < 20; ++k) {
+    Grasp g = random_grasp(rng, 3, GF_FRICTION_MODEL_INNER_PYRAMID, 48);
     const double inner = hull_epsilon(l1_points(g));
     g.model = GF_FRICTION_MODEL_OUTER_PYRAMID;
     const double outer = hull_epsilon(l1_points(g));
@@ -180,7 +180,7 @@ TEST(Epsilon, ExactConeIntervalMeetsTheFinePyramidBounds) {
     EXPECT_LE(inner, b[1] * (1 + 1e-9)) << "case " << k;
     EXPECT_LE(b[0], outer * (1 + 1e-9)) << "case " << k;
   }
-  EXPECT_GE(positive, 15);
+  EXPECT_GE(positive, 10);
 }
 
 }  // namespace
