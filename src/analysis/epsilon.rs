@@ -134,51 +134,45 @@ impl WrenchSpace for Contacts<'_> {
 /// with the plane's signed distance from the origin; `None` when the points are affinely
 /// dependent (to round-off).
 fn hyperplane(points: [&[f64; D]; D], inside: &[f64; D]) -> Option<([f64; D], f64)> {
-    // Orthonormal basis of the differences (Gram-Schmidt twice for round-off).
+    // Orthonormal basis of the differences (modified Gram-Schmidt).
     let mut basis = [[0.0; D]; D - 1];
     let mut scale: f64 = 0.0;
     for (j, p) in points[1..].iter().enumerate() {
         let mut v: [f64; D] = std::array::from_fn(|k| p[k] - points[0][k]);
         scale = scale.max(dot(&v, &v).sqrt());
-        for _ in 0..2 {
-            for b in &basis[..j] {
-                let c = dot(&v, b);
-                for k in 0..D {
-                    v[k] -= c * b[k];
-                }
-            }
-        }
+        project_out(&mut v, &basis[..j]);
         let n = dot(&v, &v).sqrt();
         if n <= 1e-12 * scale {
             return None;
         }
         basis[j] = v.map(|x| x / n);
     }
-    // The axis farthest from the span, made orthogonal to it.
-    let mut normal = [0.0; D];
-    let mut largest = 0.0;
-    for axis in 0..D {
-        let mut v = [0.0; D];
-        v[axis] = 1.0;
-        for _ in 0..2 {
-            for b in &basis {
-                let c = dot(&v, b);
-                for k in 0..D {
-                    v[k] -= c * b[k];
-                }
-            }
-        }
-        let n = dot(&v, &v).sqrt();
-        if n > largest {
-            largest = n;
-            normal = v.map(|x| x / n);
-        }
-    }
+    // The axis farthest from the span (largest residual `1 - sum_j b_j[axis]^2`), made
+    // orthogonal to it (twice, for round-off).
+    let axis = (0..D)
+        .map(|k| (k, 1.0 - basis.iter().map(|b| b[k] * b[k]).sum::<f64>()))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(0, |(k, _)| k);
+    let mut normal = unit(axis);
+    project_out(&mut normal, &basis);
+    project_out(&mut normal, &basis);
+    let n = dot(&normal, &normal).sqrt();
+    let mut normal = normal.map(|x| x / n);
     let offset = dot(&normal, points[0]);
     if dot(&normal, inside) > offset {
         normal = normal.map(|x| -x);
     }
     Some((normal, dot(&normal, points[0])))
+}
+
+/// `v` minus its components along the orthonormal `basis`.
+fn project_out(v: &mut [f64; D], basis: &[[f64; D]]) {
+    for b in basis {
+        let c = dot(v, b);
+        for k in 0..D {
+            v[k] -= c * b[k];
+        }
+    }
 }
 
 impl Epa {
@@ -214,12 +208,8 @@ impl Epa {
             let mut best = ([0.0; D], 0.0);
             for axis in 0..D {
                 let mut v = unit(axis);
-                for b in basis[..basis_len].iter().chain(&basis[..basis_len]) {
-                    let c = dot(&v, b);
-                    for k in 0..D {
-                        v[k] -= c * b[k];
-                    }
-                }
+                project_out(&mut v, &basis[..basis_len]);
+                project_out(&mut v, &basis[..basis_len]);
                 let n = dot(&v, &v).sqrt();
                 if n > best.1 {
                     best = (v.map(|x| x / n), n);
@@ -235,12 +225,8 @@ impl Epa {
                 return Err(Error::Numerical);
             }
             let mut e: [f64; D] = std::array::from_fn(|k| p[k] - first[k]);
-            for b in basis[..basis_len].iter().chain(&basis[..basis_len]) {
-                let c = dot(&e, b);
-                for k in 0..D {
-                    e[k] -= c * b[k];
-                }
-            }
+            project_out(&mut e, &basis[..basis_len]);
+            project_out(&mut e, &basis[..basis_len]);
             let n = dot(&e, &e).sqrt();
             basis[basis_len] = e.map(|x| x / n);
             self.add_vertex(p)?;
