@@ -22,8 +22,9 @@ use lp::{Lp, LpEnd};
 use sets::{ContactSet, EdgeTable};
 use std::f64::consts::PI;
 
-/// The verdict of [`Solver::force_closure`](crate::Solver::force_closure).
+/// The verdict of [`Solver::force_closure`](crate::Solver::force_closure) (fields may be added).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[non_exhaustive]
 pub struct ForceClosure {
     /// Whether forces in the friction sets (normal-force limits ignored) resist every external
     /// wrench.
