@@ -92,8 +92,9 @@ pub unsafe extern "C" fn gf_solver_min_friction(solver: *mut GfSolver, out_scale
 /// bounded by `norm` (`GF_QUALITY_L1`: their sum <= 1; `GF_QUALITY_LINF`: each <= 1),
 /// torques divided by `torque_scale` (a length, finite and > 0); normal-force limits ignored;
 /// both 0 when the grasp is not force closure. Pyramids: exact (`upper - lower <= 1e-12
-/// upper`). The first call on a handle allocates the polytope's buffers; later calls allocate
-/// nothing. `GF_MAX_ITERATIONS` when the polytope outgrows its buffers.
+/// upper`); the exact cone: an interval about `1e-3 upper` wide. The first call on a handle
+/// allocates the polytope's buffers; later calls allocate nothing. `GF_MAX_ITERATIONS` when the
+/// polytope outgrows its buffers.
 ///
 /// # Safety
 /// `solver` is NULL or a live handle; `out_lower` and `out_upper` are NULL or writable.
