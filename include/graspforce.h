@@ -232,6 +232,32 @@ typedef uint32_t GfContactKind;
 #endif // __cplusplus
 
 /**
+ * Norm integers of `gf_solver_epsilon_quality` (read as `uint32_t` and range-checked; new
+ * norms may be added): what bounds the contacts' normal forces in the grasp wrench space.
+ */
+enum GfQuality
+#if defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+  : uint32_t
+#endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
+ {
+    /**
+     * The sum of the normal forces is at most 1 (the hull of the contacts' unit sets).
+     */
+    GF_QUALITY_L1 = 0,
+    /**
+     * Each normal force is at most 1 (the Minkowski sum of the contacts' sets).
+     */
+    GF_QUALITY_LINF = 1,
+};
+#ifndef __cplusplus
+#if __STDC_VERSION__ >= 202311L
+typedef enum GfQuality GfQuality;
+#else
+typedef uint32_t GfQuality;
+#endif // __STDC_VERSION__ >= 202311L
+#endif // __cplusplus
+
+/**
  * An opaque batch handle: a thread pool and its workers' solvers, for solving many grasps at
  * once with one set of options. Created by `gf_batch_create`, released by `gf_batch_destroy`.
  *
@@ -783,6 +809,65 @@ const char *gf_batch_last_error(const struct GfBatch *batch);
  * after it.
  */
 void gf_batch_destroy(struct GfBatch *batch);
+
+/**
+ * Whether the grasp is force closure: `*out_closure` = 1 if forces in the friction sets
+ * (normal-force limits ignored) resist every external wrench, else 0. When 0 and `out_wrench`
+ * is not NULL, `out_wrench[0..6]` receives a unit external wrench `w` (convention `G f = -w`)
+ * that no forces in the friction sets can hold (the verdict's certificate); `wrench_len` must
+ * then be >= 6 (it is not read when `out_wrench` is NULL). The first analysis call on a handle
+ * allocates its analysis workspace; later ones allocate nothing.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `out_closure` is NULL or writable; `out_wrench` is NULL or
+ * writable for `wrench_len` doubles.
+ */
+GfStatus gf_solver_force_closure(struct GfSolver *solver,
+                                 uint32_t *out_closure,
+                                 double *out_wrench,
+                                 size_t wrench_len);
+
+/**
+ * The largest `s >= 0` such that the external wrench `s * direction` (6 values, finite, not all
+ * zero) can be held with the friction model and the normal-force limits, into `*out_scale`
+ * (`INFINITY` when unbounded). `GF_INFEASIBLE` when no `s >= 0` can (normal-force minima above
+ * zero can exclude `s = 0`); `*out_scale` is then untouched. On `GF_INFEASIBLE` from a solve,
+ * this is the fraction of the wrench the grasp can hold.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `direction` is NULL or points to 6 readable doubles;
+ * `out_scale` is NULL or writable.
+ */
+GfStatus gf_solver_max_wrench(struct GfSolver *solver, const double *direction, double *out_scale);
+
+/**
+ * The smallest `k >= 0` (an infimum, which a grasp squeezed by its normal forces alone does
+ * not attain at 0) such that the grasp is force closure with every contact's friction
+ * coefficient multiplied by `k`, into `*out_scale`; `INFINITY` when no friction makes it so.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `out_scale` is NULL or writable.
+ */
+GfStatus gf_solver_min_friction(struct GfSolver *solver, double *out_scale);
+
+/**
+ * The Ferrari-Canny epsilon quality: bounds `*out_lower <= epsilon <= *out_upper` on the radius
+ * of the largest origin-centred ball inside the grasp wrench space, for the normal forces
+ * bounded by `norm` (`GF_QUALITY_L1`: their sum <= 1; `GF_QUALITY_LINF`: each <= 1),
+ * torques divided by `torque_scale` (a length, finite and > 0); normal-force limits ignored;
+ * both 0 when the grasp is not force closure. Pyramids: exact (`upper - lower <= 1e-12
+ * upper`); the exact cone: an interval about `1e-3 upper` wide. The first call on a handle
+ * allocates the polytope's buffers; later calls allocate nothing. `GF_MAX_ITERATIONS` when the
+ * polytope outgrows its buffers.
+ *
+ * # Safety
+ * `solver` is NULL or a live handle; `out_lower` and `out_upper` are NULL or writable.
+ */
+GfStatus gf_solver_epsilon_quality(struct GfSolver *solver,
+                                   uint32_t norm,
+                                   double torque_scale,
+                                   double *out_lower,
+                                   double *out_upper);
 
 #ifdef __cplusplus
 }  // extern "C"

@@ -25,6 +25,7 @@
 // Index loops read like the matrix formulas they implement.
 #![allow(clippy::needless_range_loop)]
 
+mod analysis;
 mod batch;
 mod domain;
 mod error;
@@ -38,6 +39,7 @@ mod report;
 mod settings;
 mod solver;
 
+pub use analysis::{ForceClosure, QualityNorm};
 pub use domain::{MAX_CONTACTS, MAX_MAGNITUDE, MAX_PYRAMID_FACES};
 pub use error::Error;
 pub use geometry::contact::{Contact, ContactModel, Frame, contact_frame};

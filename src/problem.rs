@@ -221,6 +221,11 @@ impl Problem {
         &self.sets[i]
     }
 
+    /// Pyramid faces of the friction model for a hard contact (0 for the exact cone).
+    pub(crate) fn faces(&self) -> usize {
+        self.friction.faces()
+    }
+
     /// Pyramid faces of contact `i` (0 for the exact cone and frictionless contacts).
     pub(crate) fn contact_faces(&self, i: usize) -> usize {
         self.friction.faces_of(self.sets[i].shape)
@@ -620,6 +625,14 @@ impl Problem {
             Kind::MinNormal => lim.has_min(),
             Kind::MaxNormal => lim.has_max(),
         }
+    }
+}
+
+impl Problem {
+    /// For the analyses: a unit wrench the grasp cannot act along (`u^T G = 0`), when the
+    /// rank is below 6.
+    pub(crate) fn left_null_vector(&self) -> Option<[f64; 6]> {
+        self.red.left_null_vector()
     }
 }
 

@@ -1,6 +1,7 @@
 //! The public solver: owns the problem, the methods' state and the last solution, and turns
 //! every method's outcome into a checked report.
 
+use crate::analysis::{Analysis, ForceClosure, QualityNorm};
 use crate::domain::check_contact_count;
 use crate::error::{Error, invalid};
 use crate::geometry::contact::{Contact, ContactModel};
@@ -33,6 +34,8 @@ pub struct Solver {
     report: SolveReport,
     /// Status of the forces held: `Optimal`, `MaxIterations` or `Diverged`; else `NotSolved`.
     held: Status,
+    /// The grasp analyses' workspace, allocated by the first analysis call.
+    analysis: Option<Box<Analysis>>,
 }
 
 impl Solver {
@@ -53,6 +56,7 @@ impl Solver {
             particular: vec![0.0; cols],
             report: SolveReport::default(),
             held: Status::NotSolved,
+            analysis: None,
         })
     }
 
@@ -430,6 +434,61 @@ pub(crate) fn check_wrenches(wrenches: &[[f64; 6]]) -> Result<(), Error> {
     {
         Some(k) => crate::domain::check_magnitude(&wrenches[k], &format!("wrench {k}")),
         None => Ok(()),
+    }
+}
+
+/// Grasp analysis (docs/design.md §7): with the solver's contacts, friction model and (for
+/// [`Solver::max_wrench`]) normal-force limits. None of them changes the warm start, the held
+/// solution or the wrench. The first call allocates the analyses' workspace (sized for the
+/// solver's contacts and model, so that solvers never analysed do not carry it); later calls
+/// allocate nothing.
+impl Solver {
+    /// The workspace, made at the first call; `InvalidArgument` for grasps with other than hard
+    /// contacts, whose sets the analyses do not describe yet.
+    fn analysis(&mut self) -> Result<(&mut Analysis, &Problem), Error> {
+        if !self.problem.all_hard() {
+            return invalid(
+                "grasp analysis takes hard contacts only in this version (soft or frictionless contacts given)",
+            );
+        }
+        let (n, model, faces) = (self.num_contacts(), self.settings.friction_model, self.problem.faces());
+        let analysis = self
+            .analysis
+            .get_or_insert_with(|| Box::new(Analysis::new(n, model, faces)));
+        Ok((analysis, &self.problem))
+    }
+
+    /// Whether the grasp resists every external wrench with forces in the friction sets
+    /// (normal-force limits ignored); when it does not, a unit wrench no such forces hold.
+    pub fn force_closure(&mut self) -> Result<ForceClosure, Error> {
+        let (a, p) = self.analysis()?;
+        a.force_closure(p)
+    }
+
+    /// The largest `s >= 0` such that the external wrench `s * direction` can be held with the
+    /// friction model and the normal-force limits (`+inf` when unbounded);
+    /// [`Error::Infeasible`] when no `s >= 0` can (minima above zero can exclude `s = 0`).
+    pub fn max_wrench(&mut self, direction: &[f64; 6]) -> Result<f64, Error> {
+        let (a, p) = self.analysis()?;
+        a.max_wrench(p, direction)
+    }
+
+    /// The smallest `k >= 0` (an infimum) such that the grasp is force closure with every
+    /// friction coefficient multiplied by `k`; `+inf` when no friction makes it so.
+    pub fn min_friction(&mut self) -> Result<f64, Error> {
+        let (a, p) = self.analysis()?;
+        a.min_friction(p)
+    }
+
+    /// The Ferrari-Canny epsilon quality: bounds `(lower, upper)` on the radius of the largest
+    /// origin-centred ball in the grasp wrench space, the normal forces bounded by `norm`, torques
+    /// divided by `torque_scale` (a length, > 0); normal-force limits ignored; `(0, 0)` when the
+    /// grasp is not force closure. Pyramids: exact (`upper - lower <= 1e-12 upper`, or the
+    /// round-off of unit-size wrenches); the exact cone: an interval about `1e-3 upper` wide
+    /// (docs/design.md §7). The first call allocates the polytope's buffers.
+    pub fn epsilon_quality(&mut self, norm: QualityNorm, torque_scale: f64) -> Result<(f64, f64), Error> {
+        let (a, p) = self.analysis()?;
+        a.epsilon_quality(p, norm, torque_scale)
     }
 }
 

@@ -27,6 +27,7 @@ import numpy.typing as npt
 
 from . import _capi
 from ._capi import FrictionModel, Method, Status
+from ._capi import Quality  # grasp analysis: the epsilon quality's norm
 
 __all__ = [
     "Batch",
@@ -36,6 +37,7 @@ __all__ = [
     "GraspforceError",
     "Method",
     "Options",
+    "Quality",
     "Report",
     "Solver",
     "Status",
@@ -473,6 +475,51 @@ class Solver:
             )
             self._inputs["wrench"] = w[-1] if len(w) else self._inputs["wrench"]
         return forces, [self._report(reports[j]) for j in range(len(w))]
+
+    # ---- Grasp analysis (docs/design.md §7): none of these changes the warm start, the held
+    # solution or the wrench.
+
+    def force_closure(self) -> Tuple[bool, Optional[np.ndarray]]:
+        """Whether forces in the friction sets (normal-force limits ignored) resist every
+        external wrench; when not, also a unit external wrench (`G f = -w`) that no such forces
+        hold, the verdict's certificate (else None)."""
+        closed = ctypes.c_uint32(0)
+        wrench = np.zeros(6)
+        with self._lock:
+            self._check(_capi.lib.gf_solver_force_closure(self._handle, ctypes.byref(closed), _doubles(wrench), 6))
+        return (True, None) if closed.value else (False, wrench)
+
+    def max_wrench(self, direction: ArrayLike) -> float:
+        """The largest `s >= 0` such that the external wrench `s * direction` can be held with the
+        friction model and the normal-force limits (`inf` when unbounded); raises
+        GraspforceError with status INFEASIBLE when no `s >= 0` can."""
+        d = _array(direction, (6,), "direction")
+        out = ctypes.c_double(0.0)
+        with self._lock:
+            self._check(_capi.lib.gf_solver_max_wrench(self._handle, _doubles(d), ctypes.byref(out)))
+        return out.value
+
+    def min_friction(self) -> float:
+        """The smallest factor `k >= 0` (an infimum) on every friction coefficient that makes the
+        grasp force closure; `inf` when none does."""
+        out = ctypes.c_double(0.0)
+        with self._lock:
+            self._check(_capi.lib.gf_solver_min_friction(self._handle, ctypes.byref(out)))
+        return out.value
+
+    def epsilon_quality(self, norm: int = 0, torque_scale: float = 1.0) -> Tuple[float, float]:
+        """Ferrari-Canny epsilon bounds `(lower, upper)`: the radius of the largest origin-centred
+        ball in the grasp wrench space, normal forces bounded by `norm` (Quality.L1: their sum
+        <= 1; Quality.LINF: each <= 1), torques divided by `torque_scale` (a length > 0); (0, 0)
+        when the grasp is not force closure. Exact for pyramids (the bounds meet)."""
+        n = _uint32(norm, "norm")
+        t = _float(torque_scale, "torque_scale")
+        lower, upper = ctypes.c_double(0.0), ctypes.c_double(0.0)
+        with self._lock:
+            self._check(
+                _capi.lib.gf_solver_epsilon_quality(self._handle, n, t, ctypes.byref(lower), ctypes.byref(upper))
+            )
+        return lower.value, upper.value
 
 
 def _options(options: Optional[Options]) -> _capi.GfOptions:

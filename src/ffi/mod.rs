@@ -19,6 +19,9 @@ pub use types::*;
 // Many grasps in parallel, and their handle.
 mod batch;
 pub use batch::*;
+// Grasp analysis (force closure, max_wrench, min_friction).
+mod analysis;
+pub use analysis::*;
 
 use crate::error::Error;
 use std::cell::RefCell;
