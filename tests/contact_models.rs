@@ -236,7 +236,9 @@ fn random_model(rng: &mut SplitMix) -> ContactModel {
 fn random_grasp(seed: u64) -> Grasp {
     let mut rng = SplitMix::new(seed);
     let object = Object::random(&mut rng);
-    let n = rng.int(2, 20);
+    // 2 to 20 contacts, larger grasps likelier (the larger of two draws): about 10% of the
+    // wrenches are then beyond the grasp.
+    let n = rng.int(2, 20).max(rng.int(2, 20));
     let contacts = random_contacts(&mut rng, &object, n, (0.4, 1.2));
     let models = (0..n).map(|_| random_model(&mut rng)).collect();
     let mut settings = Settings {
@@ -335,7 +337,7 @@ fn mixed_grasps_agree_with_clarabel() {
     eprintln!("{optimal} optimal, {infeasible} infeasible, {unclear} undecided by clarabel; {elliptic} exact cone");
     assert!(elliptic > 100, "{elliptic} grasps on the exact cone");
     assert_eq!(optimal + infeasible + unclear, CASES as usize);
-    assert!((20..=150).contains(&infeasible), "{infeasible} infeasible of {CASES}");
+    assert!((25..=75).contains(&infeasible), "{infeasible} infeasible of {CASES}");
 }
 
 /// The largest violation of the contacts' exact sets, as the report defines it:
