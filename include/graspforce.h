@@ -761,6 +761,71 @@ GfStatus gf_batch_solve(struct GfBatch *batch,
                         size_t statuses_len);
 
 /**
+ * `gf_batch_solve` for contacts of any model: `models` holds one `GfContactModel` per contact,
+ * in the order of `contacts` (contact `i` has the model `models[i]`, as in
+ * `gf_solver_create_with_models`). Results are bitwise those of solving each grasp alone with a
+ * new `gf_solver_create_with_models` handle of its contacts and models, whatever the thread
+ * count.
+ *
+ * Forces: every contact's components as its model defines them (3 hard `[fn, ft1, ft2]`, 4 soft
+ * `[fn, ft1, ft2, tau]`, 1 frictionless `[fn]`), contact after contact, so grasp `g`'s forces
+ * are `out_forces[s[g] .. s[g + 1]]` where `s[g]` is the sum of the components of the contacts
+ * before `offsets[g]` (`gf_batch_force_offsets` computes these `num_grasps + 1` values; the
+ * last, `s[num_grasps]`, is the forces' length). NaN when its solve holds none.
+ *
+ * Statuses and messages as `gf_batch_solve`: a model's kind decides the output layout, so an
+ * unknown kind fails the call (`GF_INVALID_ARGUMENT`, `"contact 7: contact model kind 9 ..."`,
+ * the index in the whole array) and nothing is written; a soft contact's `torsion` is a value
+ * like a friction coefficient, so one that is not finite and positive (at most 1e100) fails its
+ * grasp only (status `GF_INVALID_ARGUMENT`, `"grasp 3: invalid argument: contact 1: soft
+ * contact torsion ..."`, the index in the grasp). Checked before any work, in this order: the
+ * NULL pointers, `num_grasps <= GF_MAX_BATCH_SIZE` and `num_contacts <= GF_MAX_CONTACTS
+ * num_grasps`, every model's kind, `forces_len >= s[num_grasps]`, `reports_len >= num_grasps`,
+ * `statuses_len >= num_grasps`, the offsets' values.
+ *
+ * # Safety
+ * As `gf_batch_solve`, and `models` is NULL or points to `num_contacts` readable
+ * `GfContactModel`s (read only once the counts pass).
+ */
+GfStatus gf_batch_solve_with_models(struct GfBatch *batch,
+                                    const struct GfContact *contacts,
+                                    const struct GfContactModel *models,
+                                    size_t num_contacts,
+                                    const size_t *offsets,
+                                    size_t num_grasps,
+                                    const double *wrenches,
+                                    double *out_forces,
+                                    size_t forces_len,
+                                    struct GfReport *out_reports,
+                                    size_t reports_len,
+                                    uint32_t *out_statuses,
+                                    size_t statuses_len);
+
+/**
+ * Writes where each grasp's forces start in the output of `gf_batch_solve_with_models`:
+ * `out_force_offsets[g]` is the sum of the components (3 hard, 4 soft, 1 frictionless) of the
+ * contacts before `offsets[g]`, for `g = 0 ..= num_grasps`, so grasp `g`'s forces are
+ * `out_force_offsets[g] .. out_force_offsets[g + 1]` and `out_force_offsets[num_grasps]` is the
+ * `forces_len` that call needs. Arguments as that call takes them (`models` one per contact,
+ * `offsets` `num_grasps + 1` entries from 0 to `num_contacts`, each grasp 1 to
+ * `GF_MAX_CONTACTS` contacts), checked in its order (the NULL pointers, the counts, the kinds,
+ * `force_offsets_len >= num_grasps + 1`, the offsets' values); a soft contact's torsion is not
+ * read. Failures leave the output untouched, with the message in the thread's slot
+ * (`gf_batch_last_error(NULL)`).
+ *
+ * # Safety
+ * `models` is NULL or points to `num_contacts` readable `GfContactModel`s, `offsets` to
+ * `num_grasps + 1` readable `size_t`; `out_force_offsets` is NULL or writable for
+ * `force_offsets_len` values (each read only once the counts pass).
+ */
+GfStatus gf_batch_force_offsets(const struct GfContactModel *models,
+                                size_t num_contacts,
+                                const size_t *offsets,
+                                size_t num_grasps,
+                                size_t *out_force_offsets,
+                                size_t force_offsets_len);
+
+/**
  * The message of the last failed call on `batch` (or of the first failed grasp of its last
  * `gf_batch_solve`), or, for `batch == NULL`, of the calling thread's last failed call that
  * had no handle (creation, NULL handle): the thread slot `gf_solver_last_error(NULL)` reads.

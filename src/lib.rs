@@ -54,6 +54,9 @@ pub use solver::Solver;
 // Many grasps in parallel.
 pub use batch::{Batch, MAX_THREADS};
 
+// Many grasps of mixed contact models in parallel.
+pub use batch::{GraspSet, force_offsets};
+
 /// Force components per hard-finger contact: `[fn, ft1, ft2]`.
 #[deprecated(since = "0.2.0", note = "contacts may differ in components: use `Solver::layout`")]
 pub const COMPONENTS: usize = 3;

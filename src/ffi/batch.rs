@@ -9,13 +9,13 @@
 //! outcome: those are the per-item statuses, and the handle's message names the first item that
 //! failed.
 
-use super::solver::settings_from;
+use super::solver::{models_from, settings_from};
 use super::types::*;
 use super::{Failure, Message, MessageSlot, NullArgument, Recover, fail, thread_message};
-use crate::batch::{Grasps, check_thread_count};
+use crate::batch::{Grasps, check_thread_count, force_offsets};
 use crate::error::invalid;
 use crate::solver::check_len;
-use crate::{Batch, Contact, Error, SolveReport};
+use crate::{Batch, Contact, ContactModel, Error, SolveReport};
 use std::ffi::c_char;
 use std::fmt::Display;
 use std::ptr::null;
@@ -277,63 +277,243 @@ pub unsafe extern "C" fn gf_batch_solve(
     ffi_guard!(batch, {
         let b = try_batch!(batch, as_mut);
         require!(&*b, contacts, offsets, wrenches, out_forces, out_reports, out_statuses);
-        try_core!(&*b, check_batch_size(num_grasps, "num_grasps"));
-        let most = num_grasps.saturating_mul(crate::MAX_CONTACTS);
-        if num_contacts > most {
-            return fail(
-                &*b,
-                &Error::InvalidArgument(format!(
-                    "num_contacts = {num_contacts}: {num_grasps} grasps hold at most {most} contacts"
-                )),
-            );
-        }
-        let needed = num_contacts.saturating_mul(3);
-        try_core!(&*b, check_len(forces_len, needed));
-        try_core!(&*b, check_len(reports_len, num_grasps));
-        try_core!(&*b, check_len(statuses_len, num_grasps));
-        // SAFETY: non-NULL; the counts are bounded (so are the lengths) and the buffers hold
-        // these many values (the contract).
-        let (cs, offs, w, f) = unsafe {
-            (
-                slice::from_raw_parts(contacts, num_contacts),
-                slice::from_raw_parts(offsets, num_grasps + 1),
-                slice::from_raw_parts(wrenches.cast::<[f64; 6]>(), num_grasps),
-                slice::from_raw_parts_mut(out_forces, needed),
-            )
-        };
-        let mut reports = vec![SolveReport::default(); num_grasps];
-        let mut outcomes = vec![Ok(()); num_grasps];
-        let grasps = Grasps {
+        let call = BatchCall {
+            contacts,
+            models: null(),
             num_contacts,
-            contact: |i: usize| Contact::from(&cs[i]),
-            offsets: offs,
-            wrenches: w,
+            offsets,
+            num_grasps,
+            wrenches,
+            out_forces,
+            forces_len,
+            out_reports,
+            reports_len,
+            out_statuses,
+            statuses_len,
         };
-        let first = try_core!(&*b, b.batch.solve_with(grasps, f, &mut reports, &mut outcomes));
-        // SAFETY: non-NULL, writable for `num_grasps` values (checked lengths; the contract).
-        let (out_r, out_s) = unsafe {
-            (
-                slice::from_raw_parts_mut(out_reports, num_grasps),
-                slice::from_raw_parts_mut(out_statuses, num_grasps),
-            )
+        // SAFETY: the caller's contract, forwarded.
+        unsafe { solve_batch(b, call) }
+    })
+}
+
+/// `gf_batch_solve` for contacts of any model: `models` holds one `GfContactModel` per contact,
+/// in the order of `contacts` (contact `i` has the model `models[i]`, as in
+/// `gf_solver_create_with_models`). Results are bitwise those of solving each grasp alone with a
+/// new `gf_solver_create_with_models` handle of its contacts and models, whatever the thread
+/// count.
+///
+/// Forces: every contact's components as its model defines them (3 hard `[fn, ft1, ft2]`, 4 soft
+/// `[fn, ft1, ft2, tau]`, 1 frictionless `[fn]`), contact after contact, so grasp `g`'s forces
+/// are `out_forces[s[g] .. s[g + 1]]` where `s[g]` is the sum of the components of the contacts
+/// before `offsets[g]` (`gf_batch_force_offsets` computes these `num_grasps + 1` values; the
+/// last, `s[num_grasps]`, is the forces' length). NaN when its solve holds none.
+///
+/// Statuses and messages as `gf_batch_solve`: a model's kind decides the output layout, so an
+/// unknown kind fails the call (`GF_INVALID_ARGUMENT`, `"contact 7: contact model kind 9 ..."`,
+/// the index in the whole array) and nothing is written; a soft contact's `torsion` is a value
+/// like a friction coefficient, so one that is not finite and positive (at most 1e100) fails its
+/// grasp only (status `GF_INVALID_ARGUMENT`, `"grasp 3: invalid argument: contact 1: soft
+/// contact torsion ..."`, the index in the grasp). Checked before any work, in this order: the
+/// NULL pointers, `num_grasps <= GF_MAX_BATCH_SIZE` and `num_contacts <= GF_MAX_CONTACTS
+/// num_grasps`, every model's kind, `forces_len >= s[num_grasps]`, `reports_len >= num_grasps`,
+/// `statuses_len >= num_grasps`, the offsets' values.
+///
+/// # Safety
+/// As `gf_batch_solve`, and `models` is NULL or points to `num_contacts` readable
+/// `GfContactModel`s (read only once the counts pass).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn gf_batch_solve_with_models(
+    batch: *mut GfBatch,
+    contacts: *const GfContact,
+    models: *const GfContactModel,
+    num_contacts: usize,
+    offsets: *const usize,
+    num_grasps: usize,
+    wrenches: *const f64,
+    out_forces: *mut f64,
+    forces_len: usize,
+    out_reports: *mut GfReport,
+    reports_len: usize,
+    out_statuses: *mut u32,
+    statuses_len: usize,
+) -> GfStatus {
+    ffi_guard!(batch, {
+        let b = try_batch!(batch, as_mut);
+        require!(
+            &*b,
+            contacts,
+            models,
+            offsets,
+            wrenches,
+            out_forces,
+            out_reports,
+            out_statuses
+        );
+        let call = BatchCall {
+            contacts,
+            models,
+            num_contacts,
+            offsets,
+            num_grasps,
+            wrenches,
+            out_forces,
+            forces_len,
+            out_reports,
+            reports_len,
+            out_statuses,
+            statuses_len,
         };
-        for ((r, s), (report, outcome)) in out_r.iter_mut().zip(out_s).zip(reports.iter().zip(&outcomes)) {
-            *r = GfReport::from(report);
-            *s = outcome.as_ref().map_or_else(|e| e.status(), |()| GfStatus::GfOk) as u32;
-        }
-        if let Some(index) = first {
-            let error = outcomes[index].as_ref().unwrap_err();
-            fail(
-                &*b,
-                &Item {
-                    what: "grasp",
-                    index,
-                    error,
-                },
-            );
-        }
+        // SAFETY: the caller's contract, forwarded.
+        unsafe { solve_batch(b, call) }
+    })
+}
+
+/// Writes where each grasp's forces start in the output of `gf_batch_solve_with_models`:
+/// `out_force_offsets[g]` is the sum of the components (3 hard, 4 soft, 1 frictionless) of the
+/// contacts before `offsets[g]`, for `g = 0 ..= num_grasps`, so grasp `g`'s forces are
+/// `out_force_offsets[g] .. out_force_offsets[g + 1]` and `out_force_offsets[num_grasps]` is the
+/// `forces_len` that call needs. Arguments as that call takes them (`models` one per contact,
+/// `offsets` `num_grasps + 1` entries from 0 to `num_contacts`, each grasp 1 to
+/// `GF_MAX_CONTACTS` contacts), checked in its order (the NULL pointers, the counts, the kinds,
+/// `force_offsets_len >= num_grasps + 1`, the offsets' values); a soft contact's torsion is not
+/// read. Failures leave the output untouched, with the message in the thread's slot
+/// (`gf_batch_last_error(NULL)`).
+///
+/// # Safety
+/// `models` is NULL or points to `num_contacts` readable `GfContactModel`s, `offsets` to
+/// `num_grasps + 1` readable `size_t`; `out_force_offsets` is NULL or writable for
+/// `force_offsets_len` values (each read only once the counts pass).
+#[unsafe(no_mangle)]
+pub unsafe extern "C" fn gf_batch_force_offsets(
+    models: *const GfContactModel,
+    num_contacts: usize,
+    offsets: *const usize,
+    num_grasps: usize,
+    out_force_offsets: *mut usize,
+    force_offsets_len: usize,
+) -> GfStatus {
+    ffi_guard!(null::<GfBatch>(), {
+        require!(None, models, offsets, out_force_offsets);
+        try_core!(None, check_counts(num_contacts, num_grasps));
+        // SAFETY: non-NULL, `num_contacts` readable models (the contract).
+        let core_models = try_core!(None, unsafe { models_from(models, num_contacts) });
+        try_core!(None, check_len(force_offsets_len, num_grasps + 1));
+        // SAFETY: non-NULL; `num_grasps` bounded; readable (the contract).
+        let offs = unsafe { slice::from_raw_parts(offsets, num_grasps + 1) };
+        let starts = try_core!(None, force_offsets(&core_models, offs));
+        // SAFETY: non-NULL, writable for `num_grasps + 1` values (checked length; the contract).
+        unsafe { slice::from_raw_parts_mut(out_force_offsets, num_grasps + 1) }.copy_from_slice(&starts);
         GfStatus::GfOk
     })
+}
+
+/// The arguments of `gf_batch_solve` and `gf_batch_solve_with_models` after the handle, their
+/// pointers checked non-NULL but `models`, which is NULL for `gf_batch_solve` (all hard).
+struct BatchCall {
+    contacts: *const GfContact,
+    models: *const GfContactModel,
+    num_contacts: usize,
+    offsets: *const usize,
+    num_grasps: usize,
+    wrenches: *const f64,
+    out_forces: *mut f64,
+    forces_len: usize,
+    out_reports: *mut GfReport,
+    reports_len: usize,
+    out_statuses: *mut u32,
+    statuses_len: usize,
+}
+
+/// `InvalidArgument` unless `num_grasps <= GF_MAX_BATCH_SIZE` and `num_contacts <=
+/// GF_MAX_CONTACTS num_grasps`.
+fn check_counts(num_contacts: usize, num_grasps: usize) -> Result<(), Error> {
+    check_batch_size(num_grasps, "num_grasps")?;
+    let most = num_grasps.saturating_mul(crate::MAX_CONTACTS);
+    if num_contacts > most {
+        return invalid(format!(
+            "num_contacts = {num_contacts}: {num_grasps} grasps hold at most {most} contacts"
+        ));
+    }
+    Ok(())
+}
+
+/// The checks and the solve of a batch call once its handle and pointers passed.
+///
+/// # Safety
+/// The pointers of `call` satisfy the contract of `gf_batch_solve_with_models` (and are non-NULL
+/// but `models`).
+unsafe fn solve_batch(b: &mut GfBatch, call: BatchCall) -> GfStatus {
+    let BatchCall {
+        contacts,
+        models,
+        num_contacts,
+        offsets,
+        num_grasps,
+        wrenches,
+        out_forces,
+        forces_len,
+        out_reports,
+        reports_len,
+        out_statuses,
+        statuses_len,
+    } = call;
+    try_core!(&*b, check_counts(num_contacts, num_grasps));
+    let core_models = if models.is_null() {
+        None
+    } else {
+        // SAFETY: non-NULL, `num_contacts` readable models (the contract).
+        Some(try_core!(&*b, unsafe { models_from(models, num_contacts) }))
+    };
+    let needed = match &core_models {
+        Some(m) => m.iter().map(ContactModel::components).sum(),
+        None => num_contacts.saturating_mul(3),
+    };
+    try_core!(&*b, check_len(forces_len, needed));
+    try_core!(&*b, check_len(reports_len, num_grasps));
+    try_core!(&*b, check_len(statuses_len, num_grasps));
+    // SAFETY: non-NULL; the counts are bounded (so are the lengths) and the buffers hold these
+    // many values (the contract).
+    let (cs, offs, w, f) = unsafe {
+        (
+            slice::from_raw_parts(contacts, num_contacts),
+            slice::from_raw_parts(offsets, num_grasps + 1),
+            slice::from_raw_parts(wrenches.cast::<[f64; 6]>(), num_grasps),
+            slice::from_raw_parts_mut(out_forces, needed),
+        )
+    };
+    let mut reports = vec![SolveReport::default(); num_grasps];
+    let mut outcomes = vec![Ok(()); num_grasps];
+    let grasps = Grasps {
+        num_contacts,
+        contact: |i: usize| Contact::from(&cs[i]),
+        models: core_models.as_deref(),
+        offsets: offs,
+        wrenches: w,
+    };
+    let first = try_core!(&*b, b.batch.solve_with(grasps, f, &mut reports, &mut outcomes));
+    // SAFETY: non-NULL, writable for `num_grasps` values (checked lengths; the contract).
+    let (out_r, out_s) = unsafe {
+        (
+            slice::from_raw_parts_mut(out_reports, num_grasps),
+            slice::from_raw_parts_mut(out_statuses, num_grasps),
+        )
+    };
+    for ((r, s), (report, outcome)) in out_r.iter_mut().zip(out_s).zip(reports.iter().zip(&outcomes)) {
+        *r = GfReport::from(report);
+        *s = outcome.as_ref().map_or_else(|e| e.status(), |()| GfStatus::GfOk) as u32;
+    }
+    if let Some(index) = first {
+        let error = outcomes[index].as_ref().unwrap_err();
+        fail(
+            &*b,
+            &Item {
+                what: "grasp",
+                index,
+                error,
+            },
+        );
+    }
+    GfStatus::GfOk
 }
 
 /// The message of the last failed call on `batch` (or of the first failed grasp of its last

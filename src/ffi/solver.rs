@@ -54,7 +54,10 @@ const GRASP_VALUES_PER_CONTACT: usize = 18;
 ///
 /// # Safety
 /// `models` is non-NULL and points to `num_contacts` readable `GfContactModel`s.
-unsafe fn models_from(models: *const GfContactModel, num_contacts: usize) -> Result<Vec<ContactModel>, Error> {
+pub(super) unsafe fn models_from(
+    models: *const GfContactModel,
+    num_contacts: usize,
+) -> Result<Vec<ContactModel>, Error> {
     // SAFETY: as the caller promises.
     let given = unsafe { slice::from_raw_parts(models, num_contacts) };
     given
