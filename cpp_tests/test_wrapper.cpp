@@ -183,5 +183,43 @@ TEST(Wrapper, BatchEqualsOneSolverPerGrasp) {
   EXPECT_EQ(error_of([&] { graspforce::Batch(GF_MAX_THREADS + 1); }).status(), GF_INVALID_ARGUMENT);
 }
 
+// A batch of mixed contact models through the wrapper: force offsets the sums of the
+// components, each grasp equal to a Solver::with_models of its own, bit for bit.
+TEST(Wrapper, BatchWithModelsEqualsOneSolverPerGrasp) {
+  std::vector<GfContact> all = contacts();
+  const std::vector<GfContact> more = contacts();
+  all.insert(all.end(), more.begin(), more.end());
+  const GfContactModel hard{GF_CONTACT_HARD, 0.0}, soft{GF_CONTACT_SOFT, 0.1}, palm{GF_CONTACT_FRICTIONLESS, 0.0};
+  const std::vector<GfContactModel> models = {soft, soft, hard, soft, hard, palm};
+  const std::vector<std::size_t> offsets = {0, 3, 6};
+  const std::vector<std::array<double, 6>> wrenches = {kEx1Wrench, kEx2Wrench};
+  GfOptions cone = gf_options_default();
+  cone.friction_model = GF_FRICTION_MODEL_EXACT_CONE;
+  graspforce::Batch batch(2, cone);
+  const graspforce::BatchResult r = batch.solve_with_models(all, models, offsets, wrenches);
+  ASSERT_EQ(r.force_offsets, (std::vector<std::size_t>{0, 11, 19}));
+  ASSERT_EQ(r.forces.size(), 19u);
+  for (std::size_t g = 0; g < 2; ++g) {
+    const std::vector<GfContact> grasp(all.begin() + 3 * g, all.begin() + 3 * g + 3);
+    const std::vector<GfContactModel> grasp_models(models.begin() + 3 * g, models.begin() + 3 * g + 3);
+    graspforce::Solver solver = graspforce::Solver::with_models(grasp, grasp_models, cone);
+    solver.set_wrench(wrenches[g]);
+    const GfReport one = solver.solve();
+    EXPECT_EQ(one.status, r.statuses[g]) << g;
+    EXPECT_EQ(one.force_norm, r.reports[g].force_norm) << g;
+    if (one.status == GF_OK) {
+      EXPECT_EQ(solver.forces(), std::vector<double>(r.forces.begin() + r.force_offsets[g],
+                                                     r.forces.begin() + r.force_offsets[g + 1]))
+          << g;
+    }
+  }
+  EXPECT_EQ(error_of([&] { batch.solve_with_models(all, {soft}, offsets, wrenches); }).status(), GF_INVALID_ARGUMENT);
+  std::vector<GfContactModel> unknown = models;
+  unknown[4].kind = 7;
+  const graspforce::Error e = error_of([&] { batch.solve_with_models(all, unknown, offsets, wrenches); });
+  EXPECT_EQ(e.status(), GF_INVALID_ARGUMENT);
+  EXPECT_NE(std::string(e.what()).find("contact 4: contact model kind 7"), std::string::npos) << e.what();
+}
+
 }  // namespace
 }  // namespace gftest

@@ -248,12 +248,20 @@ class Solver {
   std::size_t num_forces_ = 0;
 };
 
-/** What Batch::solve returns for every grasp: forces (3 per contact), reports, statuses. */
+/**
+ * What Batch::solve returns for every grasp: forces (each contact's components, 3 per contact
+ * for hard contacts), reports, statuses; from Batch::solve_with_models also force_offsets.
+ */
 struct BatchResult {
   std::vector<double> forces;
   std::vector<GfReport> reports;
   /** GfStatus values: GF_OK, a solve's outcome, or GF_INVALID_ARGUMENT for refused inputs. */
   std::vector<std::uint32_t> statuses;
+  /**
+   * Batch::solve_with_models: num_grasps + 1 entries (gf_batch_force_offsets), grasp g's forces
+   * are forces[force_offsets[g] .. force_offsets[g + 1]). Empty from Batch::solve (3 offsets[g]).
+   */
+  std::vector<std::size_t> force_offsets;
 };
 
 /**
@@ -317,6 +325,58 @@ class Batch {
           reinterpret_cast<const double*>(wrenches.data()),
           r.forces.data(), r.forces.size(), r.reports.data(), r.reports.size(), r.statuses.data(),
           r.statuses.size());
+    return r;
+  }
+
+  /** gf_batch_solve_with_models into caller-owned buffers (no allocation by the wrapper). */
+  void solve_with_models(const GfContact* contacts, const GfContactModel* models, std::size_t num_contacts,
+                         const std::size_t* offsets, std::size_t num_grasps, const double* wrenches,
+                         double* out_forces, std::size_t forces_len, GfReport* out_reports, std::size_t reports_len,
+                         std::uint32_t* out_statuses, std::size_t statuses_len) {
+    check(gf_batch_solve_with_models(handle_, contacts, models, num_contacts, offsets, num_grasps, wrenches,
+                                     out_forces, forces_len, out_reports, reports_len, out_statuses, statuses_len),
+          handle_);
+  }
+
+  /**
+   * gf_batch_force_offsets: where each grasp's forces start in solve_with_models' output
+   * (num_grasps + 1 entries, the last the forces' length). Throws on refused arguments.
+   */
+  static std::vector<std::size_t> force_offsets(const std::vector<GfContactModel>& models,
+                                                const std::vector<std::size_t>& offsets) {
+    if (offsets.empty()) {
+      throw Error(GF_INVALID_ARGUMENT, "invalid argument: offsets must hold num_grasps + 1 >= 1 entries");
+    }
+    std::vector<std::size_t> starts(offsets.size());
+    // gf_batch_force_offsets refuses NULL: an empty vector passes a dummy (never read).
+    const GfContactModel none{GF_CONTACT_HARD, 0.0};
+    check(gf_batch_force_offsets(models.empty() ? &none : models.data(), models.size(), offsets.data(),
+                                 offsets.size() - 1, starts.data(), starts.size()),
+          nullptr);
+    return starts;
+  }
+
+  /**
+   * Batch::solve with one model per contact (models.size() == contacts.size(), else
+   * GF_INVALID_ARGUMENT before any C call); the result's force_offsets say where each grasp's
+   * forces are.
+   */
+  BatchResult solve_with_models(const std::vector<GfContact>& contacts, const std::vector<GfContactModel>& models,
+                                const std::vector<std::size_t>& offsets,
+                                const std::vector<std::array<double, 6>>& wrenches) {
+    if (offsets.size() != wrenches.size() + 1 || models.size() != contacts.size()) {
+      throw Error(GF_INVALID_ARGUMENT,
+                  "invalid argument: offsets must hold one entry more than wrenches, models one per contact");
+    }
+    std::vector<std::size_t> starts = force_offsets(models, offsets);
+    BatchResult r{std::vector<double>(starts.back()), std::vector<GfReport>(wrenches.size()),
+                  std::vector<std::uint32_t>(wrenches.size()), std::move(starts)};
+    if (wrenches.empty()) {
+      return r;  // no grasp (force_offsets checked that there is no contact either)
+    }
+    solve_with_models(contacts.data(), models.data(), contacts.size(), offsets.data(), wrenches.size(),
+                      reinterpret_cast<const double*>(wrenches.data()), r.forces.data(), r.forces.size(),
+                      r.reports.data(), r.reports.size(), r.statuses.data(), r.statuses.size());
     return r;
   }
 

@@ -1,7 +1,9 @@
 /* The batch functions from C, built by tests/c_api.rs: a batch of four grasps (the report's three
  * contacts under two wrenches, two opposed fingers, and a grasp with a zero normal) on two threads
  * against one new handle per grasp, and a sequence of wrenches against a loop of single solves:
- * bit for bit. Prints one line per check; exits 1 on the first failure. */
+ * bit for bit; then the same batch with soft fingers (gf_batch_solve_with_models), whose two
+ * fingers now hold the twist with the closed-form forces. Prints one line per check; exits 1 on
+ * the first failure. */
 #include "graspforce.h"
 
 #include <math.h>
@@ -80,6 +82,37 @@ int main(void) {
                    memcmp(alone, forces + 3 * offsets[g], 3 * n * sizeof(double)) == 0,
                "grasp equal to a new handle's solve, bit for bit");
   }
+  gf_batch_destroy(batch);
+
+  /* Soft fingers (gamma = 0.01) on grasp 2, the exact cone: the twist T = 1 about the fingers'
+     axis is held with fn = T / (2 gamma) = 50 and |tau| = T / 2 on each finger. */
+  GfContactModel models[11];
+  for (size_t i = 0; i < 11; ++i) models[i] = (GfContactModel){GF_CONTACT_HARD, 0};
+  models[6] = models[7] = (GfContactModel){GF_CONTACT_SOFT, 0.01};
+  size_t starts[5];
+  const size_t expected_starts[5] = {0, 9, 18, 26, 35};
+  double mixed[35], pinch[8];
+  GfOptions cone = gf_options_default();
+  cone.friction_model = GF_FRICTION_MODEL_EXACT_CONE;
+  GfSolver *soft = NULL;
+  ok = ok &&
+       check(gf_batch_force_offsets(models, 11, offsets, 4, starts, 5) == GF_OK &&
+                 memcmp(starts, expected_starts, sizeof starts) == 0,
+             "force offsets 0 9 18 26 35") &&
+       check(gf_batch_create(2, &cone, &batch) == GF_OK &&
+                 gf_batch_solve_with_models(batch, contacts, models, 11, offsets, 4, wrenches, mixed,
+                                            35, reports, 4, statuses, 4) == GF_OK,
+             "batch solve with models") &&
+       check(statuses[2] == GF_OK && fabs(mixed[18] - 50) <= 1e-9 * 50 && fabs(mixed[22] - 50) <= 1e-9 * 50 &&
+                 fabs(fabs(mixed[21]) - 0.5) <= 1e-9 && fabs(fabs(mixed[25]) - 0.5) <= 1e-9,
+             "soft fingers hold the twist: fn = 50, |tau| = 0.5") &&
+       check(gf_solver_create_with_models(contacts + 6, models + 6, 2, &cone, &soft) == GF_OK &&
+                 gf_solver_set_wrench(soft, wrenches + 12) == GF_OK &&
+                 gf_solver_solve(soft, &report) == GF_OK &&
+                 gf_solver_forces(soft, pinch, 8) == GF_OK && same_report(&report, &reports[2]) &&
+                 memcmp(pinch, mixed + 18, sizeof pinch) == 0,
+             "the soft grasp equal to a new handle's solve, bit for bit");
+  gf_solver_destroy(soft);
   gf_batch_destroy(batch);
 
   /* Example 3's rotation, 100 steps, with a heavy wrench at step 50 (infeasible under the limit). */
