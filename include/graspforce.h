@@ -669,7 +669,7 @@ void gf_solver_destroy(struct GfSolver *solver);
  * warm start is reset (`gf_solver_reset_warm_start`), so the next wrench starts cold. Allocates
  * nothing.
  *
- * Wrench `k`'s forces go to `out_forces[k nf .. (k + 1) nf]` (`nf = 3 num_contacts`, as
+ * Wrench `k`'s forces go to `out_forces[k nf .. (k + 1) nf]` (`nf = gf_solver_num_forces`, as
  * `gf_solver_forces` lays them out) as `gf_solver_forces` would give them after its solve: the
  * optimum, or the last iterate after `GF_MAX_ITERATIONS` / `GF_DIVERGED`; a wrench whose solve
  * holds no forces (`GF_INFEASIBLE`, `GF_NUMERICAL_ERROR`) gets NaN in its block. Its report

@@ -12,6 +12,14 @@ raises `GraspforceError` carrying the status and the library's message (GF_INVAL
 GF_NULL_POINTER, GF_BUFFER_TOO_SMALL, GF_INTERNAL_ERROR, and GF_NOT_SOLVED when forces are read
 without a solution). `Solver.solve()` returns a `Report` whatever the outcome: GF_INFEASIBLE,
 GF_MAX_ITERATIONS, GF_DIVERGED and GF_NUMERICAL_ERROR are its `status`, not exceptions.
+
+Contacts have a force model each (`Model`: hard, soft finger with a torsion, frictionless; the
+`models=` argument of `Solver.from_contacts`, `Solver.from_grasp_matrix` and `Batch.solve`), so
+forces are one flat array with per-contact offsets (`Solver.offsets`).
+
+The long calls (`Batch.solve`, `Solver.solve_sequence`) run without the GIL: ctypes releases it
+around every call into a `ctypes.CDLL` library, which is how `graspforce._capi` loads it, so other
+Python threads run while the library works.
 """
 
 from __future__ import annotations
@@ -20,17 +28,18 @@ import contextlib
 import ctypes
 import dataclasses
 import threading
-from typing import Any, Iterator, Optional, Tuple
+from typing import Any, Iterator, Optional, Sequence, Tuple
 
 import numpy as np
 import numpy.typing as npt
 
 from . import _capi
-from ._capi import FrictionModel, Method, Status
+from ._capi import ContactKind, FrictionModel, Method, Status
 
 __all__ = [
     "Batch",
     "BatchResult",
+    "ContactKind",
     "Evaluation",
     "FrictionModel",
     "GraspforceError",
@@ -40,6 +49,7 @@ __all__ = [
     "Solver",
     "Status",
     "options",
+    "force_offsets",
     "status_string",
     "version_number",
 ]
@@ -216,16 +226,49 @@ def _contacts(
     return array, (p, nrm, t, mu)
 
 
-def _grasp_matrix(
-    grasp_matrix: ArrayLike, friction: ArrayLike, n: Optional[int] = None
-) -> Tuple[np.ndarray, np.ndarray]:
-    """The `6 x 3n` grasp matrix column-major (as C reads it) and the n friction coefficients."""
-    if n is None:
-        shape = _asarray(friction, "friction").shape
-        if len(shape) != 1 or not 1 <= shape[0] <= _capi.MAX_CONTACTS:
-            raise ValueError(f"friction: expected shape (n,) with 1 <= n <= {_capi.MAX_CONTACTS}, got {shape}")
-        n = shape[0]
-    return _array(grasp_matrix, (6, 3 * n), "grasp_matrix", order="F"), _per_contact(friction, n, "friction")
+def _count(value: ArrayLike, name: str, ndim: int) -> int:
+    """n, the leading dimension of an argument of `ndim` dimensions (1 <= n <= 256)."""
+    shape = _asarray(value, name).shape
+    if len(shape) != ndim or not 1 <= shape[0] <= _capi.MAX_CONTACTS:
+        expected = "(n, 3)" if ndim == 2 else "(n,)"
+        raise ValueError(f"{name}: expected shape {expected} with 1 <= n <= {_capi.MAX_CONTACTS}, got {shape}")
+    return shape[0]
+
+
+def _grasp_matrix(grasp_matrix: ArrayLike, friction: ArrayLike, n: int, columns: int) -> Tuple[np.ndarray, np.ndarray]:
+    """The `6 x columns` grasp matrix column-major (as C reads it) and the n friction coefficients."""
+    return _array(grasp_matrix, (6, columns), "grasp_matrix", order="F"), _per_contact(friction, n, "friction")
+
+
+def _models(models: Optional[Sequence["Model"]], n: int) -> Tuple[Any, Tuple["Model", ...]]:
+    """The C array of n contact models (None when `models` is None: every contact hard, for the
+    functions without models) and the checked models: a sequence of n `Model` values whose kind
+    this library solves and whose torsion (soft fingers) is finite, > 0 and at most 1e100."""
+    if models is None:
+        return None, (Model(),) * n
+    if isinstance(models, (str, bytes, Model)) or not isinstance(models, Sequence):
+        raise TypeError(f"models: expected a sequence of graspforce.Model, got {type(models).__name__}")
+    if len(models) != n:
+        raise ValueError(f"models: expected one Model per contact ({n}), got {len(models)}")
+    array = (_capi.GfContactModel * n)()
+    for i, m in enumerate(models):
+        if not isinstance(m, Model):
+            raise TypeError(f"models[{i}]: expected a graspforce.Model, got {type(m).__name__}")
+        m._check(f"models[{i}]")  # the fields of a frozen Model can still be forced
+        torsion = 0.0 if m.torsion is None else float(m.torsion)
+        if not torsion <= _capi.MAX_MAGNITUDE:
+            raise ValueError(f"models[{i}]: torsion {torsion} is above {_capi.MAX_MAGNITUDE:g}")
+        array[i] = _capi.GfContactModel(_KINDS[m.kind], torsion)
+    return array, tuple(models)
+
+
+# The C kind of each of `Model`'s kinds.
+_KINDS = {"hard": ContactKind.HARD, "soft": ContactKind.SOFT, "frictionless": ContactKind.FRICTIONLESS}
+
+
+def _offsets(models: Sequence["Model"]) -> np.ndarray:
+    """n + 1 offsets of the contacts' components in the flat force vector."""
+    return np.concatenate([[0], np.cumsum([m.components for m in models])]).astype(np.intp)
 
 
 class Solver:
@@ -256,41 +299,64 @@ class Solver:
         tangents: Optional[ArrayLike] = None,
         friction: ArrayLike = 0.5,
         options: Optional[Options] = None,
+        models: Optional[Sequence["Model"]] = None,
     ) -> "Solver":
-        """A solver for n point contacts with friction, in the object frame.
+        """A solver for n contacts, in the object frame.
 
         positions, normals: `n x 3` (1 <= n <= 256); normals are inward and normalised by the
         library. tangents: `n x 3` first tangents, or None (rows of zeros: chosen by the library).
-        friction: one coefficient for all contacts or n of them. options: `options(...)` or None
-        (the defaults).
+        friction: one coefficient for all contacts or n of them (a frictionless contact's is not
+        used). options: `options(...)` or None (the defaults). models: n `Model` values
+        (`Model.hard()`, `Model.soft(torsion)`, `Model.frictionless()`), or None: every contact
+        hard, a point contact with friction.
         """
         array, inputs = _contacts(positions, normals, tangents, friction)
         n = len(inputs[3])
+        c_models, checked = _models(models, n)
         opts = _options(options)
-        return cls._create(
-            lambda out: _capi.lib.gf_solver_create(array, n, ctypes.byref(opts), out), n, options, ("contacts", inputs)
-        )
+        if c_models is None:
+            create = lambda out: _capi.lib.gf_solver_create(array, n, ctypes.byref(opts), out)  # noqa: E731
+        else:
+            create = lambda out: _capi.lib.gf_solver_create_with_models(  # noqa: E731
+                array, c_models, n, ctypes.byref(opts), out
+            )
+        return cls._create(create, checked, models is not None, options, ("contacts", inputs))
 
     @classmethod
     def from_grasp_matrix(
-        cls, grasp_matrix: ArrayLike, friction: ArrayLike, options: Optional[Options] = None
+        cls,
+        grasp_matrix: ArrayLike,
+        friction: ArrayLike,
+        options: Optional[Options] = None,
+        models: Optional[Sequence["Model"]] = None,
     ) -> "Solver":
-        """A solver from a raw grasp matrix: grasp_matrix is `6 x 3n` (column `3i + k` is contact
-        i's component k = normal, t1, t2), friction holds the n coefficients (1 <= n <= 256)."""
-        g, mu = _grasp_matrix(grasp_matrix, friction)
-        n = len(mu)
+        """A solver from a raw grasp matrix: friction holds the n coefficients (1 <= n <= 256),
+        models the n `Model` values (None: all hard), grasp_matrix is `6 x num_forces` with each
+        contact's columns in turn, as many as its model has components (hard: normal, t1, t2;
+        soft: also the torsion's `[0; n]`; frictionless: the normal's)."""
+        n = _count(friction, "friction", 1)
+        c_models, checked = _models(models, n)
+        g, mu = _grasp_matrix(grasp_matrix, friction, n, int(_offsets(checked)[-1]))
         opts = _options(options)
-        return cls._create(
-            lambda out: _capi.lib.gf_solver_create_from_grasp_matrix(
+        if c_models is None:
+            create = lambda out: _capi.lib.gf_solver_create_from_grasp_matrix(  # noqa: E731
                 _doubles(g), n, _doubles(mu), ctypes.byref(opts), out
-            ),
-            n,
-            options,
-            ("grasp_matrix", (g, mu)),
-        )
+            )
+        else:
+            create = lambda out: _capi.lib.gf_solver_create_from_grasp_matrix_with_models(  # noqa: E731
+                _doubles(g), _doubles(mu), c_models, n, ctypes.byref(opts), out
+            )
+        return cls._create(create, checked, models is not None, options, ("grasp_matrix", (g, mu)))
 
     @classmethod
-    def _create(cls, create: Any, n: int, options: Optional[Options], geometry: Tuple[str, Any]) -> "Solver":
+    def _create(
+        cls,
+        create: Any,
+        models: Tuple["Model", ...],
+        given: bool,
+        options: Optional[Options],
+        geometry: Tuple[str, Any],
+    ) -> "Solver":
         handle = _capi.Handle()
         status = create(ctypes.byref(handle))
         if status != Status.OK:
@@ -298,8 +364,24 @@ class Solver:
         solver = object.__new__(cls)
         solver._handle = handle
         solver._lock = threading.RLock()
-        solver._n = n
-        solver._inputs = {"geometry": geometry, "options": options, "limits": None, "wrench": None}
+        solver._n = len(models)
+        solver._models = models
+        num_forces = ctypes.c_size_t()
+        solver._check(_capi.lib.gf_solver_num_forces(handle, ctypes.byref(num_forces)))
+        solver._num_forces = num_forces.value
+        solver._offsets = _offsets(models)
+        if solver._offsets[-1] != solver._num_forces:
+            raise GraspforceError(
+                Status.INTERNAL_ERROR,
+                f"the library counts {solver._num_forces} force components, the models {solver._offsets[-1]}",
+            )
+        solver._inputs = {
+            "geometry": geometry,
+            "models": models if given else None,
+            "options": options,
+            "limits": None,
+            "wrench": None,
+        }
         return solver
 
     @property
@@ -308,10 +390,22 @@ class Solver:
         return self._n
 
     @property
+    def models(self) -> Tuple["Model", ...]:
+        """The contacts' models, fixed at creation (all `Model.hard()` unless given)."""
+        return self._models
+
+    @property
+    def num_forces(self) -> int:
+        """The length of the force vector (`gf_solver_num_forces`): every contact's components,
+        summed (3 hard, 4 soft, 1 frictionless)."""
+        return self._num_forces
+
+    @property
     def offsets(self) -> np.ndarray:
         """n + 1 offsets into `forces()`: contact i's components are `forces()[offsets[i]:offsets[i+1]]`
-        (3 per contact today, `[fn, ft1, ft2]`; other contact models may have 1 or 4)."""
-        return np.arange(0, 3 * self._n + 1, 3)
+        (`[fn, ft1, ft2]` hard, `[fn, ft1, ft2, tau]` soft, `[fn]` frictionless); the last is
+        `num_forces`."""
+        return self._offsets.copy()
 
     @contextlib.contextmanager
     def locked(self) -> Iterator["Solver"]:
@@ -342,11 +436,12 @@ class Solver:
 
     def __setstate__(self, state: dict) -> None:
         kind, inputs = state["geometry"]
+        models = state.get("models")
         if kind == "contacts":
             p, nrm, t, mu = inputs
-            other = Solver.from_contacts(p, nrm, t, mu, state["options"])
+            other = Solver.from_contacts(p, nrm, t, mu, state["options"], models)
         else:
-            other = Solver.from_grasp_matrix(inputs[0], inputs[1], state["options"])
+            other = Solver.from_grasp_matrix(inputs[0], inputs[1], state["options"], models)
         if state["limits"] is not None:
             other.set_normal_force_limits(*state["limits"])
         if state["wrench"] is not None:
@@ -368,15 +463,17 @@ class Solver:
     def set_contacts(
         self, positions: ArrayLike, normals: ArrayLike, tangents: Optional[ArrayLike] = None, friction: ArrayLike = 0.5
     ) -> None:
-        """New geometry for the same number of contacts (arguments as for `from_contacts`); keeps the warm start."""
+        """New geometry for the same number of contacts (arguments as for `from_contacts`); keeps
+        the warm start and each contact's model."""
         array, inputs = _contacts(positions, normals, tangents, friction, self._n)
         with self._lock:
             self._check(_capi.lib.gf_solver_set_contacts(self._handle, array, self._n))
             self._inputs["geometry"] = ("contacts", inputs)
 
     def set_grasp_matrix(self, grasp_matrix: ArrayLike, friction: ArrayLike) -> None:
-        """A new `6 x 3n` grasp matrix and n friction coefficients for the same n; keeps the warm start."""
-        g, mu = _grasp_matrix(grasp_matrix, friction, self._n)
+        """A new `6 x num_forces` grasp matrix and n friction coefficients for the same n and
+        models; keeps the warm start."""
+        g, mu = _grasp_matrix(grasp_matrix, friction, self._n, self._num_forces)
         with self._lock:
             self._check(_capi.lib.gf_solver_set_grasp_matrix(self._handle, _doubles(g), self._n, _doubles(mu)))
             self._inputs["geometry"] = ("grasp_matrix", (g, mu))
@@ -426,25 +523,27 @@ class Solver:
         return out
 
     def forces(self, last_iterate: bool = False) -> np.ndarray:
-        """The optimal forces in local contact frames as one flat array (see `offsets`), `[fn, ft1,
-        ft2]` per contact; raises GraspforceError unless the last solve returned OK. With
+        """The optimal forces in local contact frames as one flat array of `num_forces` values,
+        contact i's at `offsets[i]:offsets[i + 1]`; raises GraspforceError unless the last solve returned OK. With
         `last_iterate`, a solve that stopped at MAX_ITERATIONS or DIVERGED gives its last iterate
         instead (not optimal; the report tells how far from it)."""
         accepted = _ITERATE_STATUSES if last_iterate else frozenset({Status.OK})
-        return self._read(_capi.lib.gf_solver_forces, int(self.offsets[-1]), accepted)
+        return self._read(_capi.lib.gf_solver_forces, self._num_forces, accepted)
 
     def object_forces(self) -> np.ndarray:
-        """The optimal forces in the object frame, `n x 3` (the force each contact applies)."""
+        """The optimal forces in the object frame, `n x 3` (the force each contact applies; a soft
+        finger's torsion is a moment, not part of it)."""
         return self._read(_capi.lib.gf_solver_object_forces, 3 * self._n).reshape(self._n, 3)
 
     def grasp_matrix(self) -> np.ndarray:
-        """The `6 x 3n` grasp matrix."""
-        return self._read(_capi.lib.gf_solver_grasp_matrix, 18 * self._n).reshape(6, 3 * self._n, order="F")
+        """The `6 x num_forces` grasp matrix (columns laid out as `forces()`)."""
+        count = self._num_forces
+        return self._read(_capi.lib.gf_solver_grasp_matrix, 6 * count).reshape(6, count, order="F")
 
     def evaluate(self, forces: ArrayLike) -> Evaluation:
         """Figures of forces computed elsewhere (flat, laid out as `forces()`) against this grasp,
         wrench and friction model."""
-        count = int(self.offsets[-1])
+        count = self._num_forces
         f = _array(forces, (count,), "forces")
         out = _capi.GfEvaluation()
         with self._lock:
@@ -458,11 +557,12 @@ class Solver:
         optimum of wrench `j`, its last iterate after MAX_ITERATIONS / DIVERGED, or NaN when
         the solve holds none; reports a list of k `Report`s whose `status` is each outcome.
         Afterwards the solver holds the last wrench's solution, as after a loop of `set_wrench`
-        and `solve`. Raises only for usage errors (before any solve)."""
+        and `solve`. Raises only for usage errors (before any solve). Runs without the GIL
+        (other Python threads run meanwhile); the solver's lock is held throughout."""
         raw = _asarray(wrenches, "wrenches")
         k = raw.shape[0] if raw.ndim == 2 else -1
         w = _array(raw, (k, 6) if k >= 0 else (0, 6), "wrenches")
-        count = int(self.offsets[-1])
+        count = self._num_forces
         forces = np.empty((len(w), count))
         reports = (_capi.GfReport * max(len(w), 1))()
         with self._lock:
@@ -487,15 +587,17 @@ def _options(options: Optional[Options]) -> _capi.GfOptions:
 class BatchResult:
     """What `Batch.solve` returns for g grasps of n contacts in all.
 
-    forces: flat, 3 per contact (`[fn, ft1, ft2]`); grasp i's are
-    `forces[3 * offsets[i]:3 * offsets[i + 1]]`, NaN where its solve holds none.
-    reports: g `Report`s. statuses: g `uint32` values of `Status` (compare with `Status.OK`):
-    each grasp's outcome, `INVALID_ARGUMENT` for a grasp whose contacts or wrench the library
-    refused (its report is then the no-solve one)."""
+    forces: flat, each contact's components in turn (`[fn, ft1, ft2]` hard, `[fn, ft1, ft2, tau]`
+    soft, `[fn]` frictionless); grasp i's are `forces[force_offsets[i]:force_offsets[i + 1]]`,
+    NaN where its solve holds none. reports: g `Report`s. statuses: g `uint32` values of
+    `Status` (compare with `Status.OK`): each grasp's outcome, `INVALID_ARGUMENT` for a grasp
+    whose contacts, torsions or wrench the library refused (its report is then the no-solve
+    one). force_offsets: g + 1 offsets into `forces` (`3 * offsets` when every contact is hard)."""
 
     forces: np.ndarray
     reports: list
     statuses: np.ndarray
+    force_offsets: np.ndarray
 
 
 class Batch:
@@ -505,7 +607,11 @@ class Batch:
     The call into the library runs without the GIL: ctypes releases it around every call of a
     `ctypes.CDLL` library (graspforce._capi loads the library that way), so other Python threads
     run meanwhile. Every method takes the batch's lock, as `Solver` does. Use it as a context
-    manager or call `close()`; a closed batch raises `GraspforceError` (GF_NULL_POINTER)."""
+    manager or call `close()`; a closed batch raises `GraspforceError` (GF_NULL_POINTER).
+
+    A batch pickles by its inputs (`num_threads` as given, options): the copy is a new handle
+    with its own thread pool, so a batch sent to worker processes (Dask, multiprocessing) gives
+    each its own."""
 
     def __init__(self, num_threads: int = 0, options: Optional[Options] = None) -> None:
         """A pool of `num_threads` threads (0: the default, one per CPU or `RAYON_NUM_THREADS`;
@@ -518,6 +624,13 @@ class Batch:
             raise GraspforceError(status, _capi.lib.gf_batch_last_error(None).decode())
         self._handle = handle
         self._lock = threading.RLock()
+        self._inputs = {"num_threads": threads, "options": options}
+
+    def __getstate__(self) -> dict:
+        return dict(self._inputs)
+
+    def __setstate__(self, state: dict) -> None:
+        self.__init__(state["num_threads"], state["options"])
 
     def _check(self, status: int) -> None:
         if status != Status.OK:
@@ -544,19 +657,20 @@ class Batch:
         normals: ArrayLike,
         tangents: Optional[ArrayLike] = None,
         friction: ArrayLike = 0.5,
+        models: Optional[Sequence["Model"]] = None,
     ) -> BatchResult:
         """Solves g grasps in parallel: grasp i has the contacts `offsets[i]:offsets[i + 1]` of
-        `positions`, `normals`, `tangents` (each `n x 3`; tangents None: chosen by the library)
-        and `friction` (one for all or n), and the wrench `wrenches[i]` (`g x 6`). `offsets` holds
-        g + 1 non-negative integers from 0 to n, each grasp 1 to 256 contacts (else
-        GraspforceError, INVALID_ARGUMENT). Arrays are checked as `Solver.from_contacts` checks
-        them (non-finite values raise ValueError); a grasp the library refuses is its status."""
-        raw = _asarray(offsets, "offsets")
-        if raw.ndim != 1 or raw.shape[0] < 1 or raw.dtype.kind not in "iu":
-            raise ValueError(f"offsets: expected a 1-D integer array of g + 1 entries, got {raw.dtype} {raw.shape}")
-        if (raw < 0).any():
-            raise ValueError("offsets: entries must be non-negative")
-        offs = np.array(raw, dtype=np.uintp)
+        `positions`, `normals`, `tangents` (each `n x 3`; tangents None: chosen by the library),
+        `friction` (one for all or n) and `models` (n `Model` values, one per contact; None: all
+        hard), and the wrench `wrenches[i]` (`g x 6`). `offsets` holds g + 1 non-negative
+        integers from 0 to n, each grasp 1 to 256 contacts (else GraspforceError,
+        INVALID_ARGUMENT). Arrays and models are checked as `Solver.from_contacts` checks them
+        (non-finite values raise ValueError); a grasp the library refuses is its status.
+
+        Each grasp's result is bitwise what a new `Solver` of its contacts, models and the
+        batch's options computes. The call runs without the GIL, so other Python threads
+        (another `Batch` included) run while it solves; this batch's lock is held throughout."""
+        offs = _offsets_array(offsets)
         g = len(offs) - 1
         w = _array(wrenches, (g, 6), "wrenches")
         shape = _asarray(positions, "positions").shape
@@ -567,30 +681,35 @@ class Batch:
         nrm = _array(normals, (n, 3), "normals")
         t = np.zeros((n, 3)) if tangents is None else _array(tangents, (n, 3), "tangents")
         mu = _per_contact(friction, n, "friction")
+        c_models = None if models is None else _batch_models(models, n)
         # GfContact is 10 packed doubles: position, normal, tangent, friction.
         contacts = np.ascontiguousarray(np.concatenate([p, nrm, t, mu[:, None]], axis=1))
         assert ctypes.sizeof(_capi.GfContact) == 10 * 8
-        forces = np.empty(3 * n)
+        # The library checks the offsets' values; with models it computes the force offsets
+        # first (so that they, and the forces' length, come from checked offsets).
+        starts = 3 * offs.astype(np.intp) if c_models is None else _force_offsets(c_models, n, offs)
+        forces = np.empty(3 * n if c_models is None else int(starts[-1]))
         reports = (_capi.GfReport * max(g, 1))()
         statuses = np.empty(g, dtype=np.uint32)
+        head = [self._handle, contacts.ctypes.data_as(ctypes.POINTER(_capi.GfContact))]
+        tail = [
+            n,
+            offs.ctypes.data_as(ctypes.POINTER(ctypes.c_size_t)),
+            g,
+            _doubles(w),
+            _doubles(forces),
+            forces.size,
+            reports,
+            g,
+            statuses.ctypes.data_as(_capi._Uint32s),
+            g,
+        ]
         with self._lock:
-            self._check(
-                _capi.lib.gf_batch_solve(
-                    self._handle,
-                    contacts.ctypes.data_as(ctypes.POINTER(_capi.GfContact)),
-                    n,
-                    offs.ctypes.data_as(ctypes.POINTER(ctypes.c_size_t)),
-                    g,
-                    _doubles(w),
-                    _doubles(forces),
-                    forces.size,
-                    reports,
-                    g,
-                    statuses.ctypes.data_as(_capi._Uint32s),
-                    g,
-                )
-            )
-        return BatchResult(forces, [Solver._report(reports[i]) for i in range(g)], statuses)
+            if c_models is None:
+                self._check(_capi.lib.gf_batch_solve(*head, *tail))
+            else:
+                self._check(_capi.lib.gf_batch_solve_with_models(*head, c_models, *tail))
+        return BatchResult(forces, [Solver._report(reports[i]) for i in range(g)], statuses, starts)
 
     def close(self) -> None:
         """Releases the handle and its threads (further calls raise GF_NULL_POINTER)."""
@@ -604,6 +723,50 @@ class Batch:
     __enter__ = Solver.__enter__
     __exit__ = Solver.__exit__
     __del__ = Solver.__del__
+
+
+def _offsets_array(offsets: ArrayLike) -> np.ndarray:
+    """A batch's g + 1 grasp offsets as the `size_t` array C reads (values checked by the library)."""
+    raw = _asarray(offsets, "offsets")
+    if raw.ndim != 1 or raw.shape[0] < 1 or raw.dtype.kind not in "iu":
+        raise ValueError(f"offsets: expected a 1-D integer array of g + 1 entries, got {raw.dtype} {raw.shape}")
+    if (raw < 0).any():
+        raise ValueError("offsets: entries must be non-negative")
+    return np.array(raw, dtype=np.uintp)
+
+
+def _batch_models(models: Sequence["Model"], n: int) -> Any:
+    """The C array of a batch's n models, checked as `Solver.from_contacts` checks them (a
+    torsion that is not finite and positive raises here, before any C call)."""
+    if n == 0:
+        if isinstance(models, Sequence) and len(models) == 0:
+            return (_capi.GfContactModel * 1)()  # a valid pointer for no contact
+        raise ValueError(f"models: expected one Model per contact (0), got {models!r}")
+    return _models(models, n)[0]
+
+
+def _force_offsets(c_models: Any, n: int, offs: np.ndarray) -> np.ndarray:
+    g = len(offs) - 1
+    out = np.empty(g + 1, dtype=np.uintp)
+    status = _capi.lib.gf_batch_force_offsets(
+        c_models, n, offs.ctypes.data_as(ctypes.POINTER(ctypes.c_size_t)), g,
+        out.ctypes.data_as(ctypes.POINTER(ctypes.c_size_t)), g + 1,
+    )
+    if status != Status.OK:
+        raise GraspforceError(status, _capi.lib.gf_batch_last_error(None).decode())
+    return out.astype(np.intp)
+
+
+def force_offsets(models: Sequence["Model"], offsets: ArrayLike) -> np.ndarray:
+    """Where each grasp's forces start in `Batch.solve`'s flat forces (`gf_batch_force_offsets`):
+    g + 1 entries, entry i the components of every contact before `offsets[i]` (3 hard, 4 soft,
+    1 frictionless), so the last is the forces' length. `models` holds one `Model` per contact,
+    `offsets` the g + 1 grasp offsets (checked as `Batch.solve` checks them)."""
+    offs = _offsets_array(offsets)
+    n = len(models) if isinstance(models, Sequence) else -1
+    if n < 0:
+        raise TypeError(f"models: expected a sequence of graspforce.Model, got {type(models).__name__}")
+    return _force_offsets(_batch_models(models, n), n, offs)
 
 
 # Grasp files (docs/grasp-format.md). Imported last: the module builds on Solver and options above.

@@ -178,6 +178,48 @@ SIGNATURES.update(
     }
 )
 
+# Contact models (soft fingers, frictionless contacts), the solvers that take them and the batch
+# of mixed grasps.
+class ContactKind(enum.IntEnum):
+    """`GfContactKind`: the kind of `GfContactModel.kind`."""
+
+    HARD = 0
+    SOFT = 1
+    FRICTIONLESS = 2
+
+
+ENUM_PREFIXES["GfContactKind"] = (ContactKind, "GF_CONTACT_")
+
+
+class GfContactModel(ctypes.Structure):
+    """`struct GfContactModel`."""
+
+    _fields_ = [("kind", ctypes.c_uint32), ("torsion", ctypes.c_double)]
+
+
+STRUCTS["GfContactModel"] = GfContactModel
+_Models = ctypes.POINTER(GfContactModel)
+
+SIGNATURES.update(
+    {
+        "gf_solver_create_with_models": (
+            _Status,
+            [ctypes.POINTER(GfContact), _Models, _Size, ctypes.POINTER(GfOptions), ctypes.POINTER(Handle)],
+        ),
+        "gf_solver_create_from_grasp_matrix_with_models": (
+            _Status,
+            [_Doubles, _Doubles, _Models, _Size, ctypes.POINTER(GfOptions), ctypes.POINTER(Handle)],
+        ),
+        "gf_solver_num_forces": (_Status, [Handle, ctypes.POINTER(_Size)]),
+        # gf_batch_solve's parameters with the models after the contacts.
+        "gf_batch_solve_with_models": (
+            _Status,
+            SIGNATURES["gf_batch_solve"][1][:2] + [_Models] + SIGNATURES["gf_batch_solve"][1][2:],
+        ),
+        "gf_batch_force_offsets": (_Status, [_Models, _Size, ctypes.POINTER(_Size), _Size, ctypes.POINTER(_Size), _Size]),
+    }
+)
+
 
 def _load() -> ctypes.CDLL:
     if not LIBRARY.exists():

@@ -12,10 +12,12 @@ that overflow a double are refused on read; NaN and infinities are refused on wr
 raises `GraspFormatError`, a `ValueError` whose message starts with the path of the offending
 value, `grasp/case/key` as the format names cases (`report_contacts/contacts/1/friction: ...`).
 
-Contact models: the format defines hard, soft and frictionless contacts; this version of the
-library solves hard contacts only, so the other kinds are refused with a message, never skipped
-(`_SUPPORTED_MODELS`, the one place that decides it). The file's free-text `description` is not
-kept by `load`; `dumps` takes one to write.
+Contact models: the format defines hard, soft and frictionless contacts, and the library solves
+all three (`_SUPPORTED_MODELS`, the one place that decides which kinds are accepted; a kind it
+does not hold is refused with a message, never skipped). `Grasp.solver()` passes the models to
+the solver. This reader still requires `friction` on every contact, a frictionless one's
+included (the solver ignores that coefficient), where the format lets it be omitted. The file's
+free-text `description` is not kept by `load`; `dumps` takes one to write.
 """
 
 from __future__ import annotations
@@ -48,7 +50,7 @@ STATUSES = {"optimal": Status.OK, "infeasible": Status.INFEASIBLE}
 # Each model kind: its other keys and its number of force components.
 _MODEL_KINDS = {"hard": ((), 3), "soft": (("torsion",), 4), "frictionless": ((), 1)}
 # The kinds this library version solves; a file with another kind is refused.
-_SUPPORTED_MODELS = frozenset({"hard"})
+_SUPPORTED_MODELS = frozenset({"hard", "soft", "frictionless"})
 
 _DOCUMENT_KEYS = ("format", "version", "description", "grasps")
 _GRASP_KEYS = ("name", "contacts", "grasp_matrix", "friction", "models", "normal_force_limits", "options", "cases")
@@ -127,7 +129,9 @@ def _unique(names: Iterable[str], where: str, what: str) -> None:
 @dataclasses.dataclass(frozen=True)
 class Model:
     """A contact's force model: `kind` "hard" (3 components), "soft" (4; `torsion` gamma > 0) or
-    "frictionless" (1). Only hard contacts are accepted by this library version."""
+    "frictionless" (1). Also the argument of `Solver.from_contacts(..., models=...)`,
+    `Solver.from_grasp_matrix` and `Batch.solve`; `Model.hard()`, `Model.soft(torsion)` and
+    `Model.frictionless()` build each kind."""
 
     kind: str = "hard"
     torsion: Optional[float] = None
@@ -149,6 +153,22 @@ class Model:
                 f"contact model {self.kind!r} is not supported by this version of graspforce "
                 f"(it solves {', '.join(sorted(_SUPPORTED_MODELS))} contacts)",
             )
+
+    @classmethod
+    def hard(cls) -> "Model":
+        """A point contact with friction: `[fn, ft1, ft2]`."""
+        return cls("hard")
+
+    @classmethod
+    def soft(cls, torsion: float) -> "Model":
+        """A soft finger of torsion `gamma` (a length, > 0): `[fn, ft1, ft2, tau]`, `tau` the
+        moment about the inward normal."""
+        return cls("soft", torsion)
+
+    @classmethod
+    def frictionless(cls) -> "Model":
+        """A push without friction: `[fn]`, `fn >= 0`."""
+        return cls("frictionless")
 
     @property
     def components(self) -> int:
@@ -392,12 +412,15 @@ class Grasp:
         return library_options(**changes)
 
     def solver(self) -> Solver:
-        """A new `Solver` of this grasp: its geometry, friction, options and limits (per-contact
-        limits set with `set_normal_force_limits`); no wrench set yet."""
+        """A new `Solver` of this grasp: its geometry, friction, contact models, options and limits
+        (per-contact limits set with `set_normal_force_limits`); no wrench set yet."""
+        models = None if all(m == HARD for m in self.models) else self.models
         if self.positions is not None:
-            solver = Solver.from_contacts(self.positions, self.normals, self.tangents, self.friction, self.settings())
+            solver = Solver.from_contacts(
+                self.positions, self.normals, self.tangents, self.friction, self.settings(), models
+            )
         else:
-            solver = Solver.from_grasp_matrix(self.grasp_matrix, self.friction, self.settings())
+            solver = Solver.from_grasp_matrix(self.grasp_matrix, self.friction, self.settings(), models)
         if self.limits is not None and self.limits.per_contact:
             solver.set_normal_force_limits(*self.limits.arrays(self.num_contacts))
         return solver

@@ -1,6 +1,8 @@
 """The report's three-finger grasp and wrenches (docs/design.md §2), shared by the tests."""
 
+import importlib.util
 import math
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -34,3 +36,14 @@ def solve_copy(solver):
     """Solves a solver received by pickling (in a worker process): its status, norm and forces."""
     report = solver.solve()
     return int(report.status), report.force_norm, solver.forces()
+
+
+def example(name):
+    """The module of examples/<name>.py, imported once (and registered in sys.modules, so that
+    its functions pickle)."""
+    if name not in sys.modules:
+        spec = importlib.util.spec_from_file_location(name, ROOT / "examples" / f"{name}.py")
+        module = importlib.util.module_from_spec(spec)
+        sys.modules[name] = module
+        spec.loader.exec_module(module)
+    return sys.modules[name]

@@ -154,12 +154,10 @@ BAD = [
     ("negative friction", document(contact={"friction": -0.5}), "g/friction"),
     ("unknown model", document(contact={"model": {"kind": "sticky"}}), "g/contacts/0/model/kind"),
     ("torsion on hard", document(contact={"model": {"kind": "hard", "torsion": 0.1}}), "g/contacts/0/model/torsion"),
-    ("soft contact", document(contact={"model": {"kind": "soft", "torsion": 0.1}}), "not supported"),
-    ("frictionless contact", document(contact={"model": {"kind": "frictionless"}}), "not supported"),
     ("soft without torsion", document(contact={"model": {"kind": "soft"}}), "torsion is required"),
     ("soft with a negative torsion", document(contact={"model": {"kind": "soft", "torsion": -1}}), "model/torsion"),
     ("model kind not a string", document(contact={"model": {"kind": ["hard"]}}), "g/contacts/0/model/kind"),
-    ("soft in models", document(grasp={**MATRIX, "models": [{"kind": "soft", "torsion": 0.1}]}), "g/models/0"),
+    ("soft in models, 3 columns", document(grasp={**MATRIX, "models": [{"kind": "soft", "torsion": 0.1}]}), "g/grasp_matrix"),
     ("models beside contacts", document(grasp={"models": [{"kind": "hard"}]}), "g/models"),
     ("max as a string", document(grasp={"normal_force_limits": {"max": "inf"}}), "g/normal_force_limits/max"),
     ("null min", document(grasp={"normal_force_limits": {"min": None}}), "g/normal_force_limits/min"),
@@ -223,9 +221,45 @@ def test_non_finite_numbers_are_refused_on_write():
         paper_grasp(limits=gf.Limits(math.inf, math.inf))
 
 
-def test_models_other_than_hard_are_refused_in_python_too():
-    with pytest.raises(gf.GraspFormatError, match="not supported"):
-        gf.Model("soft", torsion=0.01)
+def test_soft_and_frictionless_grasps_are_read_written_and_solved():
+    """A soft pinch with a frictionless palm, from a file: the models survive the round trip and
+    reach the solver, which holds a twist about the fingers' axis with the elliptic model's closed
+    form (fn = T / (2 gamma), |tau| = T / 2 on each finger; the palm pushes nothing)."""
+    pinch = {
+        "name": "pinch",
+        "contacts": [
+            {"position": [0, 0.05, 0], "normal": [0, -1, 0], "friction": 0.5, "model": {"kind": "soft", "torsion": 0.01}},
+            {"position": [0, -0.05, 0], "normal": [0, 1, 0], "friction": 0.5, "model": {"kind": "soft", "torsion": 0.01}},
+            {"position": [0.05, 0, 0], "normal": [-1, 0, 0], "friction": 0.5, "model": {"kind": "frictionless"}},
+        ],
+        "options": {"friction_model": "exact_cone"},
+        "cases": [{"name": "twist", "wrench": [0, 0, 0, 0, 0.2, 0], "expect": {"status": "optimal"}}],
+    }
+    [grasp] = gf.loads(json.dumps({"format": "graspforce-grasps", "version": 1, "grasps": [pinch]}))
+    assert grasp.models == (gf.Model.soft(0.01), gf.Model.soft(0.01), gf.Model.frictionless())
+    assert grasp.components == 9 and gf.loads(gf.dumps([grasp])) == [grasp]
+    solver = grasp.solver()
+    assert solver.models == grasp.models and solver.num_forces == 9
+    assert list(solver.offsets) == [0, 4, 8, 9]
+    solver.set_wrench(grasp.cases[0].wrench)
+    assert solver.solve().status == gf.Status.OK
+    f = solver.forces()
+    assert f[[0, 4]] == pytest.approx([10.0, 10.0], rel=1e-9)
+    assert abs(f[[3, 7]]) == pytest.approx([0.1, 0.1], rel=1e-9)
+    assert f[8] == pytest.approx(0.0, abs=1e-9)
+    # The same grasp as a raw grasp matrix with its models gives the same optimum.
+    matrix = gf.Grasp(name="m", grasp_matrix=solver.grasp_matrix(), friction=grasp.friction,
+                      models=grasp.models, options=grasp.options, cases=grasp.cases).solver()
+    matrix.set_wrench(grasp.cases[0].wrench)
+    assert matrix.solve().status == gf.Status.OK
+    assert matrix.forces() == pytest.approx(f, rel=1e-9, abs=1e-12)
+
+
+def test_models_are_checked():
     with pytest.raises(gf.GraspFormatError, match="unknown contact model"):
         gf.Model("sticky")
-    assert gf.Model().components == 3
+    with pytest.raises(gf.GraspFormatError, match="torsion is required"):
+        gf.Model("soft")
+    with pytest.raises(gf.GraspFormatError, match="model/torsion"):
+        gf.Model.soft(0.0)
+    assert [gf.Model.hard().components, gf.Model.soft(0.1).components, gf.Model.frictionless().components] == [3, 4, 1]

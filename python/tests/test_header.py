@@ -89,8 +89,8 @@ def same_ctype(a, b):
 
 
 def test_the_parser_sees_the_whole_header():
-    assert set(header_structs()) == {"GfOptions", "GfContact", "GfReport", "GfEvaluation"}
-    assert set(header_enums()) == {"GfStatus", "GfFrictionModel", "GfMethod"}
+    assert set(header_structs()) == {"GfOptions", "GfContact", "GfReport", "GfEvaluation", "GfContactModel"}
+    assert set(header_enums()) == {"GfStatus", "GfFrictionModel", "GfMethod", "GfContactKind"}
     assert set(header_functions()) == set(re.findall(r"\b(gf_\w+)\(", CODE))
 
 
