@@ -9,14 +9,15 @@ come from the solver's grasp matrix, so a grasp given as a raw grasp matrix is d
 i's columns `[e_k; p_i x e_k]` give its frame `E = [n t1 t2]` and `[p_i]x = T E^-1`. The cones
 open from each contact along its inward normal; the forces are those the contacts apply on the
 object (`Solver.object_forces()`), to one scale; the wrench's force and torque are drawn at the
-origin. Needs matplotlib (`pip install 'graspforce[plot]'`).
+origin. A frictionless contact (one column, no frame) gets no cone and is drawn at the file's
+point. Needs matplotlib (`pip install 'graspforce[plot]'`).
 """
 
 from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Tuple
+from typing import Optional, Tuple
 
 import numpy as np
 
@@ -30,13 +31,21 @@ __all__ = ["contact_frames", "draw", "friction_surface"]
 CONE_SEGMENTS = 48
 
 
-def contact_frames(grasp_matrix: np.ndarray) -> Tuple[np.ndarray, np.ndarray]:
-    """The contact points (`n x 3`) and frames (`n x 3 x 3`, rows n, t1, t2) of a `6 x 3n` grasp
-    matrix of hard contacts; ValueError if a contact's force columns are singular."""
-    n = grasp_matrix.shape[1] // 3
-    positions, frames = np.empty((n, 3)), np.empty((n, 3, 3))
+def contact_frames(grasp_matrix: np.ndarray, offsets: Optional[np.ndarray] = None) -> Tuple[np.ndarray, np.ndarray]:
+    """The contact points (`n x 3`) and frames (`n x 3 x 3`, rows n, t1, t2) of a grasp matrix
+    whose contact i owns the columns `offsets[i]:offsets[i + 1]` (default: 3 per contact, all
+    hard): the first three of a hard or soft contact are its frame's; a frictionless contact's
+    one column holds neither, its rows are NaN. ValueError if a contact's force columns are
+    singular."""
+    if offsets is None:
+        offsets = np.arange(0, grasp_matrix.shape[1] + 1, 3)
+    n = len(offsets) - 1
+    positions, frames = np.full((n, 3), np.nan), np.full((n, 3, 3), np.nan)
     for i in range(n):
-        forces, torques = grasp_matrix[:3, 3 * i : 3 * i + 3], grasp_matrix[3:, 3 * i : 3 * i + 3]
+        a = offsets[i]
+        if offsets[i + 1] - a < 3:
+            continue
+        forces, torques = grasp_matrix[:3, a : a + 3], grasp_matrix[3:, a : a + 3]
         if abs(np.linalg.det(forces)) < 1e-12 * max(1.0, np.abs(forces).max()) ** 3:
             raise ValueError(f"contact {i}: its force columns do not span 3D, no frame to draw")
         cross = torques @ np.linalg.inv(forces)
@@ -71,7 +80,13 @@ def draw(grasp: Grasp, case: Case):
     with grasp.solver() as solver:
         solver.set_wrench(case.wrench)
         report = solver.solve()
-        positions, frames = contact_frames(solver.grasp_matrix())
+        positions, frames = contact_frames(solver.grasp_matrix(), solver.offsets)
+        # A frictionless contact has no frame (its cone is not drawn); its point is the file's.
+        cones = [m.kind != "frictionless" for m in grasp.models]
+        if not all(cones):
+            if grasp.positions is None:
+                raise ValueError(f"{grasp.name}: a grasp matrix holds no point for a frictionless contact")
+            positions = np.array(grasp.positions, dtype=float)
         forces = solver.object_forces() if report.status == Status.OK else None
     # The view holds the contacts and the origin (where the wrench is drawn).
     points = np.vstack([positions, np.zeros((1, 3))])
@@ -85,6 +100,9 @@ def draw(grasp: Grasp, case: Case):
     if settings.friction_model != FrictionModel.EXACT_CONE:
         model_name += f", m = {settings.pyramid_faces}"
     for i, (p, frame, mu) in enumerate(zip(positions, frames, grasp.friction)):
+        if not cones[i]:
+            ax.text(*p, f"  {i + 1}", fontsize=9)
+            continue
         rim = p + friction_surface(frame, mu, settings.friction_model, settings.pyramid_faces, height)
         sides = [[p, rim[k], rim[(k + 1) % len(rim)]] for k in range(len(rim))]
         edges = 0.0 if settings.friction_model == FrictionModel.EXACT_CONE else 0.4  # a pyramid shows its edges

@@ -15,9 +15,9 @@ value, `grasp/case/key` as the format names cases (`report_contacts/contacts/1/f
 Contact models: the format defines hard, soft and frictionless contacts, and the library solves
 all three (`_SUPPORTED_MODELS`, the one place that decides which kinds are accepted; a kind it
 does not hold is refused with a message, never skipped). `Grasp.solver()` passes the models to
-the solver. This reader still requires `friction` on every contact, a frictionless one's
-included (the solver ignores that coefficient), where the format lets it be omitted. The file's
-free-text `description` is not kept by `load`; `dumps` takes one to write.
+the solver. A frictionless contact may omit `friction` (the solver ignores it): its coefficient
+is then NaN in `Grasp.friction`, and not written back. The file's free-text `description` is not
+kept by `load`; `dumps` takes one to write.
 """
 
 from __future__ import annotations
@@ -350,13 +350,16 @@ class Grasp:
         if friction.ndim != 1 or len(friction) == 0:
             raise _fail(f"{where}/friction", f"expected one coefficient per contact, found shape {friction.shape}")
         n = len(friction)
-        _set(self, "friction", _vectors(friction, (n,), f"{where}/friction"))
-        if not (self.friction > 0).all():
-            raise _fail(f"{where}/friction", f"mu must be > 0, found {self.friction.min()}")
         models = (HARD,) * n if self.models is None else tuple(self.models)
         if len(models) != n or not all(isinstance(m, Model) for m in models):
             raise _fail(f"{where}/models", f"expected one Model per contact ({n})")
         _set(self, "models", models)
+        # A frictionless contact's coefficient may be absent (None or NaN): kept as NaN.
+        absent = np.array([m.kind == "frictionless" and _absent(mu) for m, mu in zip(models, friction)])
+        _set(self, "friction", _vectors(np.where(absent, 1.0, friction), (n,), f"{where}/friction"))
+        self.friction[absent] = math.nan
+        if not (self.friction[~absent] > 0).all():
+            raise _fail(f"{where}/friction", f"mu must be > 0, found {self.friction[~absent].min()}")
         if self.positions is not None:
             if self.normals is None:
                 raise _fail(f"{where}/contacts", "normals are required with positions")
@@ -415,12 +418,12 @@ class Grasp:
         """A new `Solver` of this grasp: its geometry, friction, contact models, options and limits
         (per-contact limits set with `set_normal_force_limits`); no wrench set yet."""
         models = None if all(m == HARD for m in self.models) else self.models
+        # An absent coefficient (frictionless contacts only) is not read by the library.
+        friction = np.where(np.isnan(self.friction), 1.0, self.friction)
         if self.positions is not None:
-            solver = Solver.from_contacts(
-                self.positions, self.normals, self.tangents, self.friction, self.settings(), models
-            )
+            solver = Solver.from_contacts(self.positions, self.normals, self.tangents, friction, self.settings(), models)
         else:
-            solver = Solver.from_grasp_matrix(self.grasp_matrix, self.friction, self.settings(), models)
+            solver = Solver.from_grasp_matrix(self.grasp_matrix, friction, self.settings(), models)
         if self.limits is not None and self.limits.per_contact:
             solver.set_normal_force_limits(*self.limits.arrays(self.num_contacts))
         return solver
@@ -476,8 +479,9 @@ class Grasp:
                     "position": _write_numbers(p, f"{at}/position"),
                     "normal": _write_numbers(nrm, f"{at}/normal"),
                     "tangent": _write_numbers(t, f"{at}/tangent"),
-                    "friction": _write_number(mu, f"{at}/friction"),
                 }
+                if not (model.kind == "frictionless" and math.isnan(mu)):
+                    contact["friction"] = _write_number(mu, f"{at}/friction")
                 if not hard:
                     contact["model"] = model._json()
                 out["contacts"].append(contact)
@@ -494,11 +498,18 @@ class Grasp:
         return out
 
 
+def _absent(value: Any) -> bool:
+    """No friction coefficient: None, or NaN (how a `Grasp` keeps an absent one)."""
+    return value is None or (isinstance(value, (float, np.floating)) and math.isnan(value))
+
+
 def _fields_equal(a: Any, b: Any) -> bool:
     for field in dataclasses.fields(a):
         x, y = getattr(a, field.name), getattr(b, field.name)
         if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
-            if not (isinstance(x, np.ndarray) and isinstance(y, np.ndarray) and np.array_equal(x, y)):
+            # NaN: an absent friction coefficient, equal to another.
+            same = isinstance(x, np.ndarray) and isinstance(y, np.ndarray) and x.shape == y.shape
+            if not (same and np.array_equal(x, y, equal_nan=x.dtype.kind == "f" and y.dtype.kind == "f")):
                 return False
         elif x != y:
             return False
@@ -572,13 +583,13 @@ def _read_contact(obj: Any, where: str) -> Tuple[Any, Any, Any, Any, Model]:
     _object(obj, _CONTACT_KEYS, where)
     _required(obj, ("position", "normal"), where)
     model = Model._read(obj["model"], f"{where}/model") if "model" in obj else HARD
-    if "friction" not in obj:
+    if "friction" not in obj and model.kind != "frictionless":
         raise _fail(f"{where}/friction", f"required for a {model.kind} contact")
     return (
         _vectors(obj["position"], (3,), f"{where}/position"),
         _vectors(obj["normal"], (3,), f"{where}/normal"),
         _vectors(obj.get("tangent", [0.0, 0.0, 0.0]), (3,), f"{where}/tangent"),
-        _number(obj["friction"], f"{where}/friction"),
+        _number(obj["friction"], f"{where}/friction") if "friction" in obj else math.nan,
         model,
     )
 

@@ -255,6 +255,51 @@ def test_soft_and_frictionless_grasps_are_read_written_and_solved():
     assert matrix.forces() == pytest.approx(f, rel=1e-9, abs=1e-12)
 
 
+def test_a_frictionless_contact_may_omit_its_friction():
+    pinch = {
+        "name": "palm",
+        "contacts": [
+            {"position": [0, 0.05, 0], "normal": [0, -1, 0], "friction": 0.5},
+            {"position": [0, -0.05, 0], "normal": [0, 1, 0], "friction": 0.5},
+            {"position": [0, 0, 0.05], "normal": [0, 0, -1], "model": {"kind": "frictionless"}},
+        ],
+        "cases": [{"name": "press", "wrench": [0, 0, 1, 0, 0, 0], "expect": {"status": "optimal"}}],
+    }
+    text = json.dumps({"format": "graspforce-grasps", "version": 1, "grasps": [pinch]})
+    [grasp] = gf.loads(text)
+    assert grasp.friction[:2].tolist() == [0.5, 0.5] and math.isnan(grasp.friction[2])
+    written = json.loads(gf.dumps([grasp]))["grasps"][0]["contacts"]
+    assert "friction" not in written[2] and written[0]["friction"] == 0.5
+    assert gf.loads(gf.dumps([grasp])) == [grasp]
+    with grasp.solver() as solver:
+        solver.set_wrench(grasp.cases[0].wrench)
+        assert solver.solve().status == gf.Status.OK
+        # The palm pushes p, each finger's friction carries t of the press with fn = t / mu = 2t
+        # (squeezing each other): least p^2 + 2 (t^2 + 4 t^2) with p + 2t = 1 is t = 1/7, p = 5/7.
+        assert solver.forces()[6] == pytest.approx(5 / 7, rel=1e-9)
+    # A hard contact still needs one.
+    del pinch["contacts"][0]["friction"]
+    with pytest.raises(gf.GraspFormatError, match="contacts/0/friction: required for a hard contact"):
+        gf.loads(json.dumps({"format": "graspforce-grasps", "version": 1, "grasps": [pinch]}))
+
+
+def test_mixed_grasps_are_drawn(tmp_path):
+    pytest.importorskip("matplotlib", reason="the pictures need matplotlib (the plot extra)")
+    [grasp] = gf.loads(json.dumps({"format": "graspforce-grasps", "version": 1, "grasps": [{
+        "name": "mixed",
+        "contacts": [
+            {"position": [0, 0.05, 0], "normal": [0, -1, 0], "friction": 0.5, "model": {"kind": "soft", "torsion": 0.01}},
+            {"position": [0, -0.05, 0], "normal": [0, 1, 0], "friction": 0.5},
+            {"position": [0, 0, 0.05], "normal": [0, 0, -1], "model": {"kind": "frictionless"}},
+        ],
+        "cases": [{"name": "press", "wrench": [0, 0, 1, 0, 0, 0], "expect": {"status": "optimal"}}],
+    }]}))
+    from graspforce.drawing import plot
+
+    plot(grasp, grasp.cases[0], tmp_path / "mixed.svg")
+    assert (tmp_path / "mixed.svg").stat().st_size > 1000
+
+
 def test_models_are_checked():
     with pytest.raises(gf.GraspFormatError, match="unknown contact model"):
         gf.Model("sticky")
