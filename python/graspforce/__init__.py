@@ -250,20 +250,25 @@ def _models(models: Optional[Sequence["Model"]], n: int) -> Tuple[Any, Tuple["Mo
         raise TypeError(f"models: expected a sequence of graspforce.Model, got {type(models).__name__}")
     if len(models) != n:
         raise ValueError(f"models: expected one Model per contact ({n}), got {len(models)}")
-    array = (_capi.GfContactModel * n)()
+    array = np.zeros(n, _MODEL_DTYPE)
     for i, m in enumerate(models):
         if not isinstance(m, Model):
             raise TypeError(f"models[{i}]: expected a graspforce.Model, got {type(m).__name__}")
         m._check(f"models[{i}]")  # the fields of a frozen Model can still be forced
-        torsion = 0.0 if m.torsion is None else float(m.torsion)
-        if not torsion <= _capi.MAX_MAGNITUDE:
-            raise ValueError(f"models[{i}]: torsion {torsion} is above {_capi.MAX_MAGNITUDE:g}")
-        array[i] = _capi.GfContactModel(_KINDS[m.kind], torsion)
-    return array, tuple(models)
+        array[i] = (_KINDS[m.kind], 0.0 if m.torsion is None else m.torsion)
+    above = np.flatnonzero(array["torsion"] > _capi.MAX_MAGNITUDE)
+    if len(above):
+        i = above[0]
+        raise ValueError(f"models[{i}]: torsion {array['torsion'][i]} is above {_capi.MAX_MAGNITUDE:g}")
+    return array.ctypes.data_as(ctypes.POINTER(_capi.GfContactModel)), tuple(models)
 
 
-# The C kind of each of `Model`'s kinds.
+# The C kind of each of `Model`'s kinds, and `GfContactModel` as a numpy record (the pointer of
+# an array of them, which it keeps alive, is what the C functions read).
 _KINDS = {"hard": ContactKind.HARD, "soft": ContactKind.SOFT, "frictionless": ContactKind.FRICTIONLESS}
+_MODEL_DTYPE = np.dtype([("kind", np.uint32), ("torsion", np.float64)], align=True)
+assert _MODEL_DTYPE.itemsize == ctypes.sizeof(_capi.GfContactModel)
+assert _MODEL_DTYPE.fields["torsion"][1] == _capi.GfContactModel.torsion.offset
 
 
 def _offsets(models: Sequence["Model"]) -> np.ndarray:
@@ -506,8 +511,9 @@ class Solver:
 
     @staticmethod
     def _report(report: _capi.GfReport) -> Report:
-        figures = _from_c(Report, report)
-        return dataclasses.replace(figures, status=_status(figures.status))
+        figures = {name: getattr(report, name) for name, _ in _capi.GfReport._fields_}
+        figures["status"] = _status(figures["status"])
+        return Report(**figures)
 
     def reset_warm_start(self) -> None:
         """Forgets the warm start: the next solve starts cold, as the paper's method does."""
