@@ -209,4 +209,86 @@ fn batch_calls(b: &mut Bytes, contacts: &[GfContact], options: &GfOptions) {
         assert_eq!(bits(&expected), bits(&f[3 * a..3 * z]), "grasp {g}");
         assert!(st[g] == report.status || (report.status == GfStatus::GfNotSolved as u32 && st[g] == 3));
     }
+    batch_models_calls(b, contacts, &offsets, &wrenches, (&f[..], &r[..], &st[..]));
+}
+
+/// `gf_batch_solve_with_models` on the grasps `gf_batch_solve` just solved: with every contact
+/// hard it must give that call's outputs bit for bit; with fuzzed models (now and then an
+/// unknown kind, which fails the call with nothing written, or a torsion the library refuses,
+/// which fails its grasp) the forces fill `gf_batch_force_offsets`' layout and every optimal
+/// grasp's forces are finite.
+fn batch_models_calls(
+    b: &mut Bytes,
+    contacts: &[GfContact],
+    offsets: &[usize],
+    wrenches: &[[f64; 6]],
+    hard: (&[f64], &[GfReport], &[u32]),
+) {
+    let (n, grasps) = (contacts.len(), wrenches.len());
+    let solve = |models: &[GfContactModel], len: usize| {
+        let (mut f, mut r, mut st) = (vec![7.0; len], vec![GfReport::default(); grasps], vec![99u32; grasps]);
+        let status = BATCH.with(|&batch| {
+            // SAFETY: the thread's live batch; `models` holds n values; buffers of the lengths passed.
+            unsafe {
+                gf_batch_solve_with_models(
+                    batch,
+                    contacts.as_ptr(),
+                    models.as_ptr(),
+                    n,
+                    offsets.as_ptr(),
+                    grasps,
+                    wrenches.as_ptr().cast(),
+                    f.as_mut_ptr(),
+                    f.len(),
+                    r.as_mut_ptr(),
+                    r.len(),
+                    st.as_mut_ptr(),
+                    st.len(),
+                )
+            }
+        });
+        (status, f, r, st)
+    };
+    let all_hard = vec![GfContactModel { kind: 0, torsion: f64::NAN }; n];
+    let (status, f, r, st) = solve(&all_hard, 3 * n);
+    assert_eq!(status, GfStatus::GfOk);
+    assert_eq!(bits(&f), bits(hard.0));
+    assert_eq!(format!("{r:?}"), format!("{:?}", hard.1));
+    assert_eq!(st, hard.2);
+
+    let models: Vec<GfContactModel> = (0..n)
+        .map(|_| GfContactModel {
+            kind: match b.byte() {
+                255 => 3,
+                k => u32::from(k % 3),
+            },
+            torsion: b.f64().abs() * 0.05,
+        })
+        .collect();
+    let mut starts = vec![0usize; grasps + 1];
+    // SAFETY: n models, grasps + 1 offsets and outputs.
+    let counted = unsafe {
+        gf_batch_force_offsets(models.as_ptr(), n, offsets.as_ptr(), grasps, starts.as_mut_ptr(), starts.len())
+    };
+    let unknown = models.iter().any(|m| m.kind > 2);
+    let len = if unknown { 4 * n } else { starts[grasps] };
+    let (status, f, r, st) = solve(&models, len);
+    if unknown {
+        assert_eq!((counted, status), (GfStatus::GfInvalidArgument, GfStatus::GfInvalidArgument));
+        assert!(f.iter().all(|&x| x == 7.0) && st.iter().all(|&s| s == 99), "nothing written");
+        return;
+    }
+    assert_eq!((counted, status), (GfStatus::GfOk, GfStatus::GfOk));
+    let components: usize = models.iter().map(|m| [3, 4, 1][m.kind as usize]).sum();
+    assert_eq!(starts[grasps], components);
+    for g in 0..grasps {
+        let block = &f[starts[g]..starts[g + 1]];
+        // A refused grasp's report is the no-solve one.
+        assert!(r[g].status == st[g] || (st[g] == 3 && r[g].status == GfStatus::GfNotSolved as u32));
+        if st[g] == GfStatus::GfOk as u32 {
+            assert!(block.iter().all(|x| x.is_finite()), "grasp {g}: optimal forces finite");
+        } else if st[g] == GfStatus::GfInvalidArgument as u32 || st[g] == GfStatus::GfInfeasible as u32 {
+            assert!(block.iter().all(|x| x.is_nan()), "grasp {g}: no forces held");
+        }
+    }
 }
