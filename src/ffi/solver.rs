@@ -52,7 +52,10 @@ fn check_len_eq(given: usize, expected: usize) -> Result<(), Error> {
 ///
 /// # Safety
 /// `models` is NULL or points to `num_contacts` readable `GfContactModel`s.
-unsafe fn models_or_hard(models: *const GfContactModel, num_contacts: usize) -> Result<Vec<ContactModel>, Error> {
+pub(super) unsafe fn models_or_hard(
+    models: *const GfContactModel,
+    num_contacts: usize,
+) -> Result<Vec<ContactModel>, Error> {
     if models.is_null() {
         return Ok(vec![ContactModel::Hard; num_contacts]);
     }
