@@ -49,19 +49,21 @@ fuzz_target!(|data: &[u8]| {
         assert_eq!(report.status, solved as u32);
         let len = if which == 254 { 3 * n - 1 } else { 3 * n };
         let read = unsafe { gf_solver_forces(h, forces.as_mut_ptr(), len) };
+        // The documented check order: a short buffer is refused before the handle's state.
         match solved {
-            GfStatus::GfOk => assert!(read == GfStatus::GfOk || (len < 3 * n && read == GfStatus::GfBufferTooSmall)),
-            GfStatus::GfMaxIterations | GfStatus::GfDiverged => {
-                assert!(read == solved || read == GfStatus::GfBufferTooSmall)
-            }
+            _ if len < 3 * n => assert_eq!(read, GfStatus::GfBufferTooSmall),
+            GfStatus::GfOk => assert_eq!(read, GfStatus::GfOk),
+            GfStatus::GfMaxIterations | GfStatus::GfDiverged => assert_eq!(read, solved),
             _ => assert_eq!(read, GfStatus::GfNotSolved),
         }
         if solved == GfStatus::GfOk && read == GfStatus::GfOk {
             let mu: Vec<f64> = contacts.iter().map(|c| c.friction).collect();
             // The same independent checks, on the Rust view of the handle.
             // SAFETY: a live handle created above.
-            let solver = unsafe { graspforce::ffi::solver_of(h) };
-            check(solver, &w, &mu, solver.report());
+            // A copy: the check may build the copy's null-space basis, the handle stays as it is.
+            let mut solver = unsafe { graspforce::ffi::solver_of(h) }.clone();
+            let report = *solver.report();
+            check(&mut solver, &w, &mu, report);
         }
     }
     // SAFETY: the live handle created above, destroyed once.

@@ -20,7 +20,7 @@ fuzz_target!(|data: &[u8]| {
             continue;
         }
         let report = solver.solve();
-        check(&solver, &w, &mu, &report);
+        check(&mut solver, &w, &mu, report);
         cold.set_wrench(&w).expect("the same wrench");
         check_against_cold(&solver, &report, &mut cold, &w);
     }

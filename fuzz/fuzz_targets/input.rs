@@ -121,7 +121,13 @@ fn norm(v: &[f64]) -> f64 {
 
 /// Checks a solve's outcome: within its iteration limit, and every success balanced and inside
 /// the friction model (recomputed here, not read from the report).
-pub fn check(solver: &Solver, w: &[f64; 6], mu: &[f64], report: &graspforce::SolveReport) {
+pub fn check(solver: &mut Solver, w: &[f64; 6], mu: &[f64], report: graspforce::SolveReport) {
+    // The dual gradient's step may build the null-space basis: asked for before the reads below.
+    let step = match solver.settings().method {
+        Method::DualGradient => solver.dual_gradient_step().0,
+        _ => 0.0,
+    };
+    let solver = &*solver;
     let s = solver.settings();
     assert!(report.iterations <= s.max_iterations, "{report:?}");
     if report.status != Status::Optimal {
@@ -139,7 +145,7 @@ pub fn check(solver: &Solver, w: &[f64; 6], mu: &[f64], report: &graspforce::Sol
     let violation = model_violation(s, mu, s.min_normal_force, s.max_normal_force, f);
     let allowed = match s.method {
         Method::Exact | Method::ActiveSet => 1.01e-9 * norm(f),
-        Method::DualGradient => 1.01 * s.tolerance / solver.dual_gradient_step().0,
+        Method::DualGradient => 1.01 * s.tolerance / step,
         Method::AdaptiveGradient => 1.01 * s.tolerance,
         other => panic!("no acceptance tolerance known for {other:?}"),
     };
