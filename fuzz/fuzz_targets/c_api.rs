@@ -22,7 +22,12 @@ fuzz_target!(|data: &[u8]| {
     let contacts: Vec<GfContact> = (0..n.max(1))
         .map(|_| {
             let c = b.contact();
-            GfContact { position: c.position, normal: c.normal, tangent: c.tangent, friction: c.friction }
+            GfContact {
+                position: c.position,
+                normal: c.normal,
+                tangent: c.tangent,
+                friction: c.friction,
+            }
         })
         .collect();
     let mut h = null_mut();
@@ -111,8 +116,14 @@ fn batch_calls(b: &mut Bytes, contacts: &[GfContact], options: &GfOptions) {
     let (mut seq, mut one) = (null_mut(), null_mut());
     // SAFETY: `contacts` holds n values (n >= 1: the handle above was created from them).
     unsafe {
-        assert_eq!(gf_solver_create(contacts.as_ptr(), n, options, &mut seq), GfStatus::GfOk);
-        assert_eq!(gf_solver_create(contacts.as_ptr(), n, options, &mut one), GfStatus::GfOk);
+        assert_eq!(
+            gf_solver_create(contacts.as_ptr(), n, options, &mut seq),
+            GfStatus::GfOk
+        );
+        assert_eq!(
+            gf_solver_create(contacts.as_ptr(), n, options, &mut one),
+            GfStatus::GfOk
+        );
     }
     let nf = 3 * n;
     let mut forces = vec![7.0; nf * wrenches.len()];
@@ -141,7 +152,11 @@ fn batch_calls(b: &mut Bytes, contacts: &[GfContact], options: &GfOptions) {
             assert_eq!(bits(&expected), bits(&forces[k * nf..(k + 1) * nf]), "wrench {k}");
         }
     } else {
-        assert_eq!(status, GfStatus::GfInvalidArgument, "only a wrench's values can be refused");
+        assert_eq!(
+            status,
+            GfStatus::GfInvalidArgument,
+            "only a wrench's values can be refused"
+        );
         assert!(forces.iter().all(|&x| x == 7.0), "nothing written");
     }
     // SAFETY: live handles, destroyed once.
@@ -183,7 +198,10 @@ fn batch_calls(b: &mut Bytes, contacts: &[GfContact], options: &GfOptions) {
     });
     if hostile == 253 {
         assert_eq!(status, GfStatus::GfInvalidArgument);
-        assert!(f.iter().all(|&x| x == 7.0) && st.iter().all(|&s| s == 99), "nothing written");
+        assert!(
+            f.iter().all(|&x| x == 7.0) && st.iter().all(|&s| s == 99),
+            "nothing written"
+        );
         return;
     }
     assert_eq!(status, GfStatus::GfOk);
@@ -251,7 +269,13 @@ fn batch_models_calls(
         });
         (status, f, r, st)
     };
-    let all_hard = vec![GfContactModel { kind: 0, torsion: f64::NAN }; n];
+    let all_hard = vec![
+        GfContactModel {
+            kind: 0,
+            torsion: f64::NAN
+        };
+        n
+    ];
     let (status, f, r, st) = solve(&all_hard, 3 * n);
     assert_eq!(status, GfStatus::GfOk);
     assert_eq!(bits(&f), bits(hard.0));
@@ -270,14 +294,27 @@ fn batch_models_calls(
     let mut starts = vec![0usize; grasps + 1];
     // SAFETY: n models, grasps + 1 offsets and outputs.
     let counted = unsafe {
-        gf_batch_force_offsets(models.as_ptr(), n, offsets.as_ptr(), grasps, starts.as_mut_ptr(), starts.len())
+        gf_batch_force_offsets(
+            models.as_ptr(),
+            n,
+            offsets.as_ptr(),
+            grasps,
+            starts.as_mut_ptr(),
+            starts.len(),
+        )
     };
     let unknown = models.iter().any(|m| m.kind > 2);
     let len = if unknown { 4 * n } else { starts[grasps] };
     let (status, f, r, st) = solve(&models, len);
     if unknown {
-        assert_eq!((counted, status), (GfStatus::GfInvalidArgument, GfStatus::GfInvalidArgument));
-        assert!(f.iter().all(|&x| x == 7.0) && st.iter().all(|&s| s == 99), "nothing written");
+        assert_eq!(
+            (counted, status),
+            (GfStatus::GfInvalidArgument, GfStatus::GfInvalidArgument)
+        );
+        assert!(
+            f.iter().all(|&x| x == 7.0) && st.iter().all(|&s| s == 99),
+            "nothing written"
+        );
         return;
     }
     assert_eq!((counted, status), (GfStatus::GfOk, GfStatus::GfOk));

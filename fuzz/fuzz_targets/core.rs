@@ -11,7 +11,9 @@ fuzz_target!(|data: &[u8]| {
     let n = 1 + usize::from(b.byte() % 8);
     let settings = b.settings();
     let contacts: Vec<_> = (0..n).map(|_| b.contact()).collect();
-    let Ok(mut solver) = Solver::new(&contacts, &settings) else { return };
+    let Ok(mut solver) = Solver::new(&contacts, &settings) else {
+        return;
+    };
     let mut cold = Solver::new(&contacts, &settings).expect("the same inputs");
     let mu: Vec<f64> = contacts.iter().map(|c| c.friction).collect();
     for _ in 0..3 {

@@ -47,7 +47,12 @@ impl Bytes<'_> {
         let normal = self.vec3();
         let tangent = if self.byte() < 128 { [0.0; 3] } else { self.vec3() };
         let friction = self.f64().abs() + if self.byte() < 250 { 0.05 } else { 0.0 };
-        Contact { position, normal, tangent, friction }
+        Contact {
+            position,
+            normal,
+            tangent,
+            friction,
+        }
     }
 
     pub fn settings(&mut self) -> Settings {
@@ -71,7 +76,11 @@ impl Bytes<'_> {
             tolerance: 1e-6,
             max_iterations: 1 + u32::from(self.byte()) * 8,
             min_normal_force: if limits & 1 == 1 { self.f64().abs() } else { 0.0 },
-            max_normal_force: if limits & 2 == 2 { self.f64().abs() * 10.0 } else { f64::INFINITY },
+            max_normal_force: if limits & 2 == 2 {
+                self.f64().abs() * 10.0
+            } else {
+                f64::INFINITY
+            },
         }
     }
 
@@ -89,7 +98,11 @@ fn model_violation(settings: &Settings, mu: &[f64], fmin: f64, fmax: f64, f: &[f
         let friction = match settings.friction_model {
             FrictionModel::ExactCone => t1.hypot(t2) - mu * fnormal,
             model => {
-                let mu_face = if model == FrictionModel::InnerPyramid { mu * (std::f64::consts::PI / m as f64).cos() } else { mu };
+                let mu_face = if model == FrictionModel::InnerPyramid {
+                    mu * (std::f64::consts::PI / m as f64).cos()
+                } else {
+                    mu
+                };
                 (0..m)
                     .map(|k| {
                         let th = 2.0 * std::f64::consts::PI * k as f64 / m as f64;
@@ -141,7 +154,10 @@ pub fn check(solver: &mut Solver, w: &[f64; 6], mu: &[f64], report: graspforce::
         .sum::<f64>()
         .sqrt();
     let scale = norm(w) + norm(g) * norm(f);
-    assert!(residual <= 1.01e-9 * scale, "equilibrium {residual:e} vs {scale:e}: {report:?}");
+    assert!(
+        residual <= 1.01e-9 * scale,
+        "equilibrium {residual:e} vs {scale:e}: {report:?}"
+    );
     let violation = model_violation(s, mu, s.min_normal_force, s.max_normal_force, f);
     let allowed = match s.method {
         Method::Exact | Method::ActiveSet => 1.01e-9 * norm(f),
@@ -152,7 +168,10 @@ pub fn check(solver: &mut Solver, w: &[f64; 6], mu: &[f64], report: graspforce::
     // Below f64::MIN_POSITIVE this recomputation itself runs in subnormal arithmetic, whose
     // absolute round-off (and the underflow of `norm`) no relative bound covers.
     let floor = f64::MIN_POSITIVE;
-    assert!(violation <= allowed + 1e-15 * norm(f) + floor, "friction {violation:e} > {allowed:e}: {report:?}");
+    assert!(
+        violation <= allowed + 1e-15 * norm(f) + floor,
+        "friction {violation:e} > {allowed:e}: {report:?}"
+    );
 }
 
 /// A warm-started exact solve and a cold one of the same problem reach the same optimum: the
