@@ -68,7 +68,7 @@ VectorCounts count_vectors(const std::vector<Vector>& vectors);
  * What tests/data/vectors.json holds: the same numbers as tests/vectors.rs and
  * python/tests/test_vectors.py (update all three when the file changes).
  */
-constexpr VectorCounts kSharedVectorCounts{46, 64, 6, 11, 9, 2, 12, 21, 6, 13};
+constexpr VectorCounts kSharedVectorCounts{66, 92, 11, 16, 14, 3, 13, 29, 6, 27, 18, 15};
 
 }  // namespace gftest
 

@@ -5,22 +5,25 @@
 
 mod common;
 use common::{S3, report_contacts, report_grasp_matrix};
-use graspforce::{Contact, FrictionModel, Method, Settings, SolveReport, Solver, Status};
+use graspforce::{Contact, ContactModel, FrictionModel, Method, Settings, SolveReport, Solver, Status};
 use serde::Deserialize;
 use std::path::PathBuf;
 
 /// What the file holds; a regenerated file with other counts must update these (and the C++ and
 /// Python readers' copies), so a file that parses to less fails.
-const GRASPS: usize = 46;
-const CASES: usize = 64;
-const INFEASIBLE_CASES: usize = 6;
-const CASES_WITH_NORM: usize = 11;
-const CASES_WITH_FORCES: usize = 9;
-const MATRIX_GRASPS: usize = 2;
-const MATRIX_CASES: usize = 12;
-const LIMITED_GRASPS: usize = 21;
+const GRASPS: usize = 66;
+const CASES: usize = 92;
+const INFEASIBLE_CASES: usize = 11;
+const CASES_WITH_NORM: usize = 16;
+const CASES_WITH_FORCES: usize = 14;
+const MATRIX_GRASPS: usize = 3;
+const MATRIX_CASES: usize = 13;
+const LIMITED_GRASPS: usize = 29;
 const PER_CONTACT_LIMITED_GRASPS: usize = 6;
-const CONE_CASES: usize = 13;
+const CONE_CASES: usize = 27;
+/// Grasps with at least one soft finger, and with at least one frictionless contact.
+const SOFT_GRASPS: usize = 18;
+const FRICTIONLESS_GRASPS: usize = 15;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -59,8 +62,7 @@ struct ContactSpec {
     model: Model,
 }
 
-/// A contact's force model. Only `Hard` is solved by this version of the library: the others are
-/// read (so the format is pinned) and refused with a message.
+/// A contact's force model (docs/grasp-format.md, MODEL).
 #[derive(Deserialize, Debug, PartialEq)]
 #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 enum Model {
@@ -83,6 +85,20 @@ impl Default for Model {
 enum PerContact<T> {
     Uniform(T),
     Each(Vec<T>),
+}
+
+impl Model {
+    fn library(&self) -> ContactModel {
+        match *self {
+            Model::Hard {} => ContactModel::Hard,
+            Model::Soft { torsion } => ContactModel::Soft { torsion },
+            Model::Frictionless {} => ContactModel::Frictionless,
+        }
+    }
+
+    fn is_soft(&self) -> bool {
+        matches!(self, Model::Soft { .. })
+    }
 }
 
 impl<T: Clone> PerContact<T> {
@@ -196,22 +212,56 @@ impl Grasp {
         }
     }
 
-    /// Refuses the models this version does not solve (issue 14 adds them).
-    fn check_models(&self) {
-        let models: Vec<&Model> = match (&self.contacts, &self.models) {
+    /// Each contact's model (hard where the file gives none).
+    fn models(&self) -> Vec<&Model> {
+        const HARD: Model = Model::Hard {};
+        match (&self.contacts, &self.models) {
             (Some(c), None) => c.iter().map(|c| &c.model).collect(),
-            (None, Some(m)) => m.iter().collect(),
-            (None, None) => vec![],
+            (None, Some(m)) => {
+                assert_eq!(m.len(), self.num_contacts(), "{}: one model per contact", self.name);
+                m.iter().collect()
+            }
+            (None, None) => vec![&HARD; self.num_contacts()],
             (Some(_), Some(_)) => panic!("{}: models belong to the contacts", self.name),
-        };
-        for m in models {
-            assert_eq!(
-                *m,
-                Model::Hard {},
-                "{}: contact model {m:?} is not supported yet",
-                self.name
-            );
         }
+    }
+
+    fn library_models(&self) -> Vec<ContactModel> {
+        self.models().into_iter().map(Model::library).collect()
+    }
+
+    /// Each contact's friction coefficient (a frictionless contact's is not read: 0 here).
+    fn mu(&self) -> Vec<f64> {
+        match (&self.contacts, &self.friction) {
+            (Some(c), None) => c
+                .iter()
+                .map(|c| match (c.friction, &c.model) {
+                    (Some(mu), _) => mu,
+                    (None, Model::Frictionless {}) => 0.0,
+                    (None, _) => panic!("{}: a contact with friction needs its coefficient", self.name),
+                })
+                .collect(),
+            (None, Some(mu)) => mu.clone(),
+            _ => panic!("{}: either contacts or grasp_matrix with friction", self.name),
+        }
+    }
+
+    /// The solver's objective `||f||` (docs/design.md §8): a soft finger's torsion counted as the
+    /// force `mu tau / gamma`.
+    fn objective_norm(&self, f: &[f64]) -> f64 {
+        let mut at = 0;
+        let mut sum = 0.0;
+        for (model, mu) in self.library_models().into_iter().zip(self.mu()) {
+            let k = model.components();
+            let block = &f[at..at + k];
+            sum += block[..k.min(3)].iter().map(|x| x * x).sum::<f64>();
+            if let ContactModel::Soft { torsion } = model {
+                sum += (mu * block[3] / torsion).powi(2);
+            }
+            at += k;
+        }
+        assert_eq!(at, f.len(), "{}: one block per contact", self.name);
+        sum.sqrt()
     }
 
     fn settings(&self) -> Settings {
@@ -268,13 +318,12 @@ impl Grasp {
     fn contacts(&self) -> Option<Vec<Contact>> {
         self.contacts.as_ref().map(|cs| {
             cs.iter()
-                .map(|c| Contact {
+                .zip(self.mu())
+                .map(|(c, friction)| Contact {
                     position: c.position,
                     normal: c.normal,
                     tangent: c.tangent,
-                    friction: c
-                        .friction
-                        .unwrap_or_else(|| panic!("{}: a hard contact needs friction", self.name)),
+                    friction,
                 })
                 .collect()
         })
@@ -282,22 +331,18 @@ impl Grasp {
 
     fn column_major(&self) -> Option<Vec<f64>> {
         self.grasp_matrix.as_ref().map(|cols| {
-            assert_eq!(
-                cols.len(),
-                3 * self.num_contacts(),
-                "{}: 3 columns per hard contact",
-                self.name
-            );
+            let columns: usize = self.library_models().iter().map(ContactModel::components).sum();
+            assert_eq!(cols.len(), columns, "{}: one column per force component", self.name);
             cols.iter().flatten().copied().collect()
         })
     }
 
     fn solver(&self) -> Solver {
-        self.check_models();
         let settings = self.settings();
+        let models = self.library_models();
         let mut solver = match (self.contacts(), self.column_major()) {
-            (Some(c), None) => Solver::new(&c, &settings),
-            (None, Some(g)) => Solver::from_grasp_matrix(&g, self.friction.as_ref().unwrap(), &settings),
+            (Some(c), None) => Solver::with_models(&c, &models, &settings),
+            (None, Some(g)) => Solver::from_grasp_matrix_with_models(&g, &self.mu(), &models, &settings),
             _ => panic!("{}: either contacts or grasp_matrix", self.name),
         }
         .unwrap_or_else(|e| panic!("{}: {e}", self.name));
@@ -332,7 +377,7 @@ fn check(grasp: &Grasp, solver: &mut Solver, case: &Case) {
     }
     assert_eq!(r.status, Status::Optimal, "{name}: {r:?}");
     let f = solver.forces().unwrap();
-    let norm = f.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let norm = grasp.objective_norm(f);
     assert!((norm - r.force_norm).abs() <= 1e-12 * norm, "{name}: {norm} vs {r:?}");
     let w_norm = case.wrench.iter().map(|x| x * x).sum::<f64>().sqrt();
     assert!(r.equilibrium_residual <= 1e-9 * (w_norm + norm), "{name}: {r:?}");
@@ -368,6 +413,8 @@ struct Counts {
     limited: usize,
     per_contact_limited: usize,
     cone_cases: usize,
+    soft_grasps: usize,
+    frictionless_grasps: usize,
 }
 
 impl Counts {
@@ -391,6 +438,9 @@ impl Counts {
         if matches!(g.options.friction_model, Some(FrictionName::ExactCone)) {
             self.cone_cases += cases;
         }
+        let models = g.models();
+        self.soft_grasps += usize::from(models.iter().any(|m| m.is_soft()));
+        self.frictionless_grasps += usize::from(models.iter().any(|m| **m == Model::Frictionless {}));
     }
 }
 
@@ -405,6 +455,8 @@ const EXPECTED: Counts = Counts {
     limited: LIMITED_GRASPS,
     per_contact_limited: PER_CONTACT_LIMITED_GRASPS,
     cone_cases: CONE_CASES,
+    soft_grasps: SOFT_GRASPS,
+    frictionless_grasps: FRICTIONLESS_GRASPS,
 };
 
 #[test]

@@ -14,16 +14,16 @@ VECTORS = ROOT / "tests" / "data" / "vectors.json"
 # What the file holds: the numbers of tests/vectors.rs and cpp_tests/vectors.hpp (update all three
 # when the file changes), so a file that parses to fewer cases, or a skipped case, fails.
 EXPECTED_COUNTS = {
-    "grasps": 46,
-    "cases": 64,
-    "infeasible": 6,
-    "with_norm": 11,
-    "with_forces": 9,
-    "matrix_grasps": 2,
-    "matrix_cases": 12,
-    "limited_grasps": 21,
+    "grasps": 66,
+    "cases": 92,
+    "infeasible": 11,
+    "with_norm": 16,
+    "with_forces": 14,
+    "matrix_grasps": 3,
+    "matrix_cases": 13,
+    "limited_grasps": 29,
     "per_contact_limited_grasps": 6,
-    "cone_cases": 13,
+    "cone_cases": 27,
 }
 
 

@@ -19,6 +19,15 @@ Verdicts come from construction, never from graspforce:
 Expected norms come from the report's examples (docs/design.md section 2). Expected forces are
 given where this script proves them: the minimum-norm solution f_p = -G^T (G G^T)^-1 w of the
 equilibrium alone, computed here, lies strictly inside the friction model, so it is the optimum.
+
+Contact models (docs/design.md section 8): soft fingers ([fn, ft1, ft2, tau], grasp-matrix column
+[0; n] for tau) and frictionless contacts ([fn], column [n; p x n]). The solver's objective counts
+a soft finger's torsion as the force tau' = mu tau / gamma, so f_p is computed with the torsion
+column scaled by gamma / mu and its tau' turned back into tau. Mixed grasps use the outer pyramid
+and the exact cone only: a force with ||(ft1, ft2, tau')|| < mu fn is inside the elliptic set and
+so inside the outer pyramid that contains it. The soft pinch's expectations are the closed forms of
+docs/design.md section 8: a moment T about the fingers' axis is held with fn = T / (2 gamma) and
+tau = T / 2 on each finger, and a squeeze limited to F holds at most 2 gamma F.
 """
 
 import json
@@ -112,18 +121,32 @@ class Grasp:
         self.options = options
         self.contacts = None  # list of (p, n, t, mu)
         self.explicit_model = False  # write each contact's (default) model
+        self.models = None  # one model per contact: HARD, FRICTIONLESS or soft(gamma); None: all hard
         self.columns = None  # grasp matrix columns (6 numbers each)
         self.friction = None
         self.limits = None  # (min, max): numbers, or lists of per-contact numbers
         self.cases = []
 
-    def grasp_columns(self):
+    def model_list(self):
+        return self.models if self.models is not None else [HARD] * len(self.mu())
+
+    def grasp_columns(self, scaled=False):
+        """G's columns, each contact's as many as its model has components; `scaled`: a soft
+        finger's torsion column times gamma / mu (the column of tau', the solver's variable)."""
         if self.columns is not None:
-            return self.columns
+            columns = [list(c) for c in self.columns]
+            if scaled:
+                for offset, model, mu in zip(offsets(self.model_list()), self.model_list(), self.mu()):
+                    if model[0] == "soft":
+                        columns[offset + 3] = scale(model[1] / mu, columns[offset + 3])
+            return columns
         columns = []
-        for p, n, t, _ in self.contacts:
-            for e in contact_frame(n, t):
+        for (p, n, t, mu), model in zip(self.contacts, self.model_list()):
+            frame = contact_frame(n, t)
+            for e in frame[: components(model)]:
                 columns.append(e + cross(p, e))
+            if model[0] == "soft":
+                columns.append([0.0, 0.0, 0.0] + scale(model[1] / mu if scaled else 1.0, frame[0]))
         return columns
 
     def mu(self):
@@ -139,9 +162,14 @@ class Grasp:
         """f strictly inside every constraint of the friction model and the limits."""
         model, faces, _ = self.options
         margin = INTERIOR_MARGIN * math.sqrt(dot(f, f))
-        for i, mu in enumerate(self.mu()):
-            fn, t1, t2 = f[3 * i : 3 * i + 3]
-            if model == CONE:
+        for i, (mu, kind, at) in enumerate(zip(self.mu(), self.model_list(), offsets(self.model_list()))):
+            fn, t1, t2 = (f[at : at + 3] + [0.0, 0.0])[:3]
+            if kind[0] == "frictionless":
+                worst = -fn
+            elif kind[0] == "soft":
+                assert model != INNER, "the inner soft pyramid has no interior bound in this script"
+                worst = math.sqrt(t1 * t1 + t2 * t2 + (mu * f[at + 3] / kind[1]) ** 2) - mu * fn
+            elif model == CONE:
                 worst = math.hypot(t1, t2) - mu * fn
             else:
                 mu_face = mu * (math.cos(math.pi / faces) if model == INNER else 1.0)
@@ -156,26 +184,35 @@ class Grasp:
 
     def prove_forces(self):
         """Sets each optimal case's forces where f_p is strictly inside the model."""
-        g = self.grasp_columns()
+        g = self.grasp_columns(scaled=True)
         for case in self.cases:
-            if case.status != "optimal":
+            if case.status != "optimal" or case.forces is not None:
                 continue
             fp = min_norm_solution(g, case.wrench)
-            if fp is not None and self.strictly_inside(fp):
+            if fp is None:
+                continue
+            for at, model, mu in zip(offsets(self.model_list()), self.model_list(), self.mu()):
+                if model[0] == "soft":
+                    fp[at + 3] *= model[1] / mu
+            if self.strictly_inside(fp):
                 case.forces = fp
 
     def json(self):
         out = {"name": self.name}
         if self.contacts is not None:
             out["contacts"] = []
-            for p, n, t, mu in self.contacts:
-                c = {"position": p, "normal": n, "tangent": t, "friction": mu}
-                if self.explicit_model:
-                    c["model"] = {"kind": "hard"}
+            for (p, n, t, mu), model in zip(self.contacts, self.model_list()):
+                c = {"position": p, "normal": n, "tangent": t}
+                if model != FRICTIONLESS:
+                    c["friction"] = mu
+                if self.explicit_model or self.models is not None:
+                    c["model"] = model_json(model)
                 out["contacts"].append(c)
         else:
             out["grasp_matrix"] = self.columns
             out["friction"] = self.friction
+            if self.models is not None:
+                out["models"] = [model_json(m) for m in self.models]
         if self.limits is not None:
             lo, hi = self.limits
             unbounded = lambda x: None if x == math.inf else x  # noqa: E731
@@ -187,6 +224,31 @@ class Grasp:
         out["options"] = {"friction_model": model, "pyramid_faces": faces, "method": method}
         out["cases"] = [c.json() for c in self.cases]
         return out
+
+
+HARD = ("hard",)
+FRICTIONLESS = ("frictionless",)
+
+
+def soft(gamma):
+    return ("soft", gamma)
+
+
+def components(model):
+    return {"hard": 3, "soft": 4, "frictionless": 1}[model[0]]
+
+
+def offsets(models):
+    """Each contact's first index in the force vector."""
+    out, at = [], 0
+    for m in models:
+        out.append(at)
+        at += components(m)
+    return out
+
+
+def model_json(model):
+    return {"kind": "soft", "torsion": model[1]} if model[0] == "soft" else {"kind": model[0]}
 
 
 def solve6(a, b):
@@ -464,6 +526,158 @@ def palm_grasps():
     return [palm_grasp(rng, *palm) for palm in PALMS]
 
 
+# --- Soft fingers, frictionless contacts and mixed grasps (docs/design.md section 8) ---------
+
+PINCH_MU = 0.5
+PINCH_GAMMA = 0.02
+PINCH = [
+    ([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], PINCH_MU),
+    ([1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], PINCH_MU),
+]
+
+
+def pinch_twist(name, moment):
+    """A moment T about the fingers' axis x, nothing else: the closed form fn = |T| / (2 gamma) and
+    tau = T / 2 per finger (finger 0's normal is +x, finger 1's -x, so their tau have opposite
+    signs), no tangential force; ||f|| counts tau' = mu tau / gamma."""
+    fn = abs(moment) / (2.0 * PINCH_GAMMA)
+    case = Case(name, [0.0, 0.0, 0.0, moment, 0.0, 0.0])
+    case.forces = [fn, 0.0, 0.0, -moment / 2.0, fn, 0.0, 0.0, moment / 2.0]
+    tau_scaled = PINCH_MU * (moment / 2.0) / PINCH_GAMMA
+    case.norm = (math.sqrt(2.0 * (fn * fn + tau_scaled * tau_scaled)), FORCE_TOLERANCE)
+    return case
+
+
+def soft_pinches():
+    """Two soft fingers on the x axis. Exact cone and outer pyramid (its pure-torsion faces are
+    exact, so a pure twist has the elliptic optimum): the twist's closed form. With a squeeze
+    limited to F = fmax, a twist up to 2 gamma F is held and one above it is not."""
+    grasps = []
+    for model, faces, label in ((CONE, 12, "cone"), (OUTER, 12, "outer_m12")):
+        g = Grasp(f"soft_pinch_{label}", (model, faces, EXACT))
+        g.contacts = [(list(p), list(n), list(t), mu) for p, n, t, mu in PINCH]
+        g.models = [soft(PINCH_GAMMA)] * 2
+        g.cases = [pinch_twist("twist", 0.03), pinch_twist("twist_back", -0.01)]
+        grasps.append(g)
+    fmax = 1.5
+    limited = Grasp("soft_pinch_cone_limits_uniform", (CONE, 12, EXACT))
+    limited.contacts = [(list(p), list(n), list(t), mu) for p, n, t, mu in PINCH]
+    limited.models = [soft(PINCH_GAMMA)] * 2
+    limited.limits = (0.0, fmax)
+    limited.cases = [
+        pinch_twist("below_moment_limit", 0.99 * 2.0 * PINCH_GAMMA * fmax),
+        Case("above_moment_limit", [0.0, 0.0, 0.0, 1.01 * 2.0 * PINCH_GAMMA * fmax, 0.0, 0.0], status="infeasible"),
+    ]
+    grasps.append(limited)
+    return grasps
+
+
+def interior_contact_wrench(rng, contact, model, faces, fn):
+    """Object-frame force and moment of a contact's local force strictly inside its model: hard as
+    interior_force; soft with ||(ft1, ft2, tau')|| < 0.95 mu fn (inside the elliptic set and the
+    outer pyramid); frictionless the push fn n."""
+    p, normal, _, mu = contact
+    n = unit(normal)
+    if model[0] == "hard":
+        return interior_force(rng, n, mu, faces, fn), [0.0, 0.0, 0.0]
+    if model[0] == "frictionless":
+        return scale(fn, n), [0.0, 0.0, 0.0]
+    u, v = tangent_basis(n)
+    direction = random_unit(rng)
+    r = rng.uniform(0.0, 0.95) * mu * fn
+    force = [fn * n[k] + r * (direction[0] * u[k] + direction[1] * v[k]) for k in range(3)]
+    tau = r * direction[2] * model[1] / mu
+    return force, scale(tau, n)
+
+
+def held_wrench(contacts, forces, moments):
+    """w = -sum_i [F_i; p_i x F_i + M_i]: the wrench the contact forces and moments hold."""
+    w = wrench_balanced_by(contacts, forces)
+    for k in range(3):
+        w[3 + k] -= sum(m[k] for m in moments)
+    return w
+
+
+def mixed_grasp(rng, name, count, models, options, limits=None):
+    """Random contacts of the given models holding one wrench by interior forces (and, for
+    limits "uniform", limits bracketing those normal forces)."""
+    g = Grasp(name, options)
+    g.contacts = random_contacts(rng, count)
+    g.models = models
+    fns = [rng.uniform(0.5, 2.0) for _ in g.contacts]
+    wrenches = [interior_contact_wrench(rng, c, m, options[1], fn) for c, m, fn in zip(g.contacts, models, fns)]
+    g.cases = [Case("held", held_wrench(g.contacts, [f for f, _ in wrenches], [m for _, m in wrenches]))]
+    if limits == "uniform":
+        g.limits = (0.9 * min(fns), 1.1 * max(fns))
+    return g
+
+
+def mixed_grasps():
+    rng = random.Random(14)
+    gamma = lambda: soft(rng.uniform(0.02, 0.2))  # noqa: E731
+    kinds = [HARD, FRICTIONLESS, None]  # None: a soft finger with its own torsion
+    grasps = []
+    for count in (3, 4, 5):
+        for model, label in ((OUTER, "outer_m12"), (CONE, "cone")):
+            for limits in (None, "uniform"):
+                models = [kinds[(i + count) % 3] or gamma() for i in range(count)]
+                name = f"mixed_n{count}_{label}" + (f"_limits_{limits}" if limits else "")
+                grasps.append(mixed_grasp(rng, name, count, models, (model, 12, EXACT), limits))
+    for model, label in ((OUTER, "outer_m8"), (CONE, "cone")):
+        name = f"soft_n3_{label}"
+        grasps.append(mixed_grasp(rng, name, 3, [gamma() for _ in range(3)], (model, 8 if model == OUTER else 12, EXACT)))
+    # The same mixed grasp given by its grasp matrix (torsion columns [0; n], one column for a
+    # frictionless contact) with models; a frictionless contact's friction entry is not read.
+    source = mixed_grasp(rng, "mixed_n4_matrix_outer_m12", 4, [soft(0.05), HARD, FRICTIONLESS, soft(0.1)], (OUTER, 12, EXACT))
+    matrix = Grasp(source.name, source.options)
+    matrix.columns = source.grasp_columns()
+    matrix.friction = [c[3] for c in source.contacts]
+    matrix.models = source.models
+    matrix.cases = source.cases
+    grasps.append(matrix)
+    return grasps
+
+
+FRICTIONLESS_TABLE = [
+    ([0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0], 0.5),
+    ([1.0, 0.0, 0.0], [0.0, 0.0, 2.0], [0.0, 0.0, 0.0], 0.5),
+    ([0.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0], 0.5),
+    ([1.0, 1.0, 0.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0], 0.5),
+]
+
+
+def frictionless_grasps():
+    """Frictionless contacts hold w iff -w is in the cone of their wrenches (n_i, p_i x n_i). On
+    a table (normals +z): a weight over the support held; a pull up, a sideways push and a weight
+    outside the support are not. A frictionless box (normals +-x, +-y, +z at the faces' centres)
+    holds a weight and a sideways push, not a twist about z (every wrench has zero z-moment)."""
+    table = Grasp("frictionless_table", (OUTER, 12, EXACT))
+    table.contacts = FRICTIONLESS_TABLE
+    table.models = [FRICTIONLESS] * 4
+    table.cases = [
+        Case("weight", [0.0, 0.0, -2.0, -0.6, 1.0, 0.0]),  # weight 2 at (0.5, 0.3)
+        Case("lift", [0.0, 0.0, 1.0, 0.0, 0.0, 0.0], status="infeasible"),
+        Case("sideways", [0.1, 0.0, -1.0, 0.0, 0.0, 0.0], status="infeasible"),
+        Case("off_support", [0.0, 0.0, -1.0, 0.0, -2.0, 0.0], status="infeasible"),  # weight 1 at (-2, 0)
+    ]
+    box = Grasp("frictionless_box_limits_uniform", (CONE, 12, EXACT))
+    box.contacts = [
+        ([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0], 0.5),
+        ([1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 0.0], 0.5),
+        ([0.0, -1.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 0.0], 0.5),
+        ([0.0, 1.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 0.0], 0.5),
+        ([0.0, 0.0, -1.0], [0.0, 0.0, 1.0], [0.0, 0.0, 0.0], 0.5),
+    ]
+    box.models = [FRICTIONLESS] * 5
+    box.limits = (0.2, 3.0)
+    box.cases = [
+        Case("weight", [0.0, 0.0, -1.0, 0.0, 0.0, 0.0]),
+        Case("push", [0.5, -0.3, -1.0, 0.0, 0.0, 0.0]),
+        Case("twist", [0.0, 0.0, -1.0, 0.0, 0.0, 0.1], status="infeasible"),
+    ]
+    return [table, box]
+
+
 def dumps(value, indent=0):
     """JSON with objects and lists of objects one entry a line, lists of numbers on one line.
     allow_nan=False: JSON has no infinity (unbounded limits are written null)."""
@@ -479,6 +693,7 @@ def dumps(value, indent=0):
 def render():
     palms = palm_grasps()
     grasps = report_grasps() + random_grasps() + special_grasps() + palms
+    grasps += soft_pinches() + mixed_grasps() + frictionless_grasps()
     names = [g.name for g in grasps]
     assert len(set(names)) == len(names), "grasp names must be unique"
     for g in grasps:
