@@ -6,7 +6,7 @@ include(GoogleTest)
 
 add_executable(graspforce_cpp_tests
   vectors.cpp reference.cpp harness.cpp
-  test_cross_check.cpp test_c_api.cpp test_wrapper.cpp)
+  test_cross_check.cpp test_c_api.cpp test_wrapper.cpp test_models.cpp)
 target_link_libraries(graspforce_cpp_tests PRIVATE graspforce::graspforce Eigen3::Eigen GTest::gtest GTest::gtest_main
   nlohmann_json::nlohmann_json)
 target_compile_definitions(graspforce_cpp_tests PRIVATE

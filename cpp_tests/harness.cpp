@@ -14,7 +14,7 @@ namespace {
 constexpr std::size_t kMaxSubsets = 20000;
 
 Grasp given_grasp_matrix(const Vector& v) {
-  return Eigen::Map<const Grasp>(v.grasp_matrix.data(), 6, 3 * static_cast<Eigen::Index>(v.num_contacts));
+  return Eigen::Map<const Grasp>(v.grasp_matrix.data(), 6, static_cast<Eigen::Index>(num_forces(v)));
 }
 
 void update(double& worst_value, double value) { worst_value = std::max(worst_value, value); }
@@ -22,7 +22,7 @@ void update(double& worst_value, double value) { worst_value = std::max(worst_va
 void check_grasp_matrix(const Vector& v, const graspforce::Solver& solver, const Problem& p) {
   const std::vector<double> lib = solver.grasp_matrix();
   const Eigen::Map<const Grasp> g(lib.data(), 6, static_cast<Eigen::Index>(solver.num_forces()));
-  const double error = (g - p.g).cwiseAbs().maxCoeff();
+  const double error = (g - p.g_model).cwiseAbs().maxCoeff();
   if (v.contacts.empty()) {
     EXPECT_EQ(error, 0.0) << "the given grasp matrix must be used verbatim";
   } else {
@@ -46,7 +46,7 @@ void check_closed_form(const Problem& p, const Vec& f) {
   update(worst().equilibrium, equilibrium);
   update(worst().null_space, off_null);
   update(worst().pythagoras, pythagoras);
-  if (model_violation(p.con, p.friction, p.options, p.red.fp) <= 0.0) {
+  if (model_violation(p.con, p.friction, p.models, p.options, p.red.fp) <= 0.0) {
     const double gap = (f - p.red.fp).norm() / (1.0 + p.red.fp.norm());
     EXPECT_LE(gap, 1e-9) << "f_p satisfies the friction model, so it is the optimum";
     update(worst().particular, gap);
@@ -67,10 +67,10 @@ std::optional<bool> check_enumeration(const Problem& p, const Solution& s) {
     return std::nullopt;
   }
   ++worst().enumerated;
-  if (e->optimum && s.forces) {
+  if (e->optimum && s.variables) {
     const Vec& best = *e->optimum;
-    const double gap = std::abs(s.forces->squaredNorm() - best.squaredNorm()) / std::max(best.squaredNorm(), 1e-300);
-    const double force_gap = (*s.forces - best).norm() / (1.0 + best.norm());
+    const double gap = std::abs(s.variables->squaredNorm() - best.squaredNorm()) / std::max(best.squaredNorm(), 1e-300);
+    const double force_gap = (*s.variables - best).norm() / (1.0 + best.norm());
     EXPECT_LE(gap, 1e-9) << "objective vs enumeration of " << e->subsets << " active sets";
     EXPECT_LE(force_gap, 1e-8) << "forces vs enumeration (the optimum is unique)";
     update(worst().objective_gap, gap);
@@ -79,10 +79,15 @@ std::optional<bool> check_enumeration(const Problem& p, const Solution& s) {
   return e->optimum.has_value();
 }
 
-/** ||f|| of the library's optimum for the case with a 256-faced pyramid; infinite if infeasible. */
+/**
+ * ||f|| of the library's optimum for the case with a 256-faced pyramid (32 with a soft finger, whose
+ * pyramid has 482 faces then); infinite if infeasible.
+ */
 double pyramid_norm(Vector v, uint32_t model) {
+  const std::vector<GfContactModel> models = contact_models(v);
+  const bool soft = std::any_of(models.begin(), models.end(), [](const GfContactModel& m) { return m.kind == GF_CONTACT_SOFT; });
   v.options.friction_model = model;
-  v.options.pyramid_faces = 256;
+  v.options.pyramid_faces = soft ? 32 : 256;
   graspforce::Solver solver = library_solver(v);
   const GfReport report = solver.solve();
   return report.status == GF_OK ? report.force_norm : INFINITY;
@@ -110,22 +115,26 @@ void check_verdict(const Solution& s, std::optional<bool> feasible) {
 
 Problem reference_problem(const Vector& v) {
   Problem p;
-  p.g = v.contacts.empty() ? given_grasp_matrix(v) : grasp_matrix(v.contacts);
+  p.models = contact_models(v);
+  p.g_model = v.contacts.empty() ? given_grasp_matrix(v) : grasp_matrix(v.contacts, p.models);
+  p.scale = objective_scale(v.friction, p.models);
+  p.g = p.g_model * p.scale.cwiseInverse().asDiagonal();
   p.w = Eigen::Map<const Wrench>(v.wrench.data());
   p.friction = v.friction;
   p.options = v.options;
   const auto [min_normal_force, max_normal_force] = normal_force_limits(v);
-  p.con = friction_constraints(v.friction, v.options, min_normal_force, max_normal_force);
+  p.con = friction_constraints(v.friction, p.models, v.options, min_normal_force, max_normal_force);
   p.red = reduce(p.g, p.w);
   p.in_range = in_range(p.g, p.w, p.red);
   return p;
 }
 
 graspforce::Solver library_solver(const Vector& v) {
+  const std::vector<GfContactModel> models = contact_models(v);
   graspforce::Solver solver =
-      v.contacts.empty()
-          ? graspforce::Solver::from_grasp_matrix(v.grasp_matrix.data(), v.num_contacts, v.friction.data(), v.options)
-          : graspforce::Solver(v.contacts, v.options);
+      v.contacts.empty() ? graspforce::Solver::from_grasp_matrix_with_models(v.grasp_matrix.data(), v.friction.data(),
+                                                                            models.data(), v.num_contacts, v.options)
+                         : graspforce::Solver::with_models(v.contacts, models, v.options);
   if (!v.min_normal_force.empty()) {
     const GfStatus set = gf_solver_set_normal_force_limits(solver.handle(), v.min_normal_force.data(),
                                                            v.max_normal_force.data(), v.num_contacts);
@@ -135,7 +144,7 @@ graspforce::Solver library_solver(const Vector& v) {
   return solver;
 }
 
-Solution library_solve(graspforce::Solver& solver) {
+Solution library_solve(graspforce::Solver& solver, const Vec& scale) {
   Solution s;
   s.report = solver.solve();
   Vec f(static_cast<Eigen::Index>(solver.num_forces()));
@@ -143,6 +152,7 @@ Solution library_solve(graspforce::Solver& solver) {
   EXPECT_EQ(held, s.report.status == GF_OK ? GF_OK : GF_NOT_SOLVED) << "forces held after the solve";
   if (held == GF_OK) {
     s.forces = f;
+    s.variables = scale.cwiseProduct(f);
   }
   return s;
 }
@@ -152,7 +162,7 @@ void check_case(const Vector& v, std::optional<bool> feasible) {
   const Problem p = reference_problem(v);
   graspforce::Solver solver = library_solver(v);
   check_grasp_matrix(v, solver, p);
-  const Solution s = library_solve(solver);
+  const Solution s = library_solve(solver, p.scale);
   ++worst().cases;
   const std::optional<bool> enumerated = check_enumeration(p, s);
   check_verdict(s, feasible ? feasible : enumerated);
@@ -164,11 +174,19 @@ void check_case(const Vector& v, std::optional<bool> feasible) {
     return;
   }
   ++worst().solved;
-  const double norm = s.forces->norm();
+  const double norm = s.variables->norm();
   EXPECT_NEAR(s.report.force_norm, norm, 1e-12 * norm);
   EXPECT_LE(s.report.model_violation, 1e-9 * norm);
   update(worst().model_violation, s.report.model_violation / norm);
-  check_closed_form(p, *s.forces);
+  const double own_violation = model_violation(p.con, p.friction, p.models, p.options, *s.variables);
+  EXPECT_LE(own_violation, 1e-9 * norm) << "the model's set (the harness's own rows and cones)";
+  update(worst().own_violation, own_violation / norm);
+  if (is_cone(v.options)) {
+    const double exact = exact_set_violation(p.friction, p.models, *s.forces);
+    EXPECT_LE(exact, 1e-9 * norm) << "the exact sets (elliptic soft fingers) at the returned forces";
+    update(worst().own_violation, exact / norm);
+  }
+  check_closed_form(p, *s.variables);
   if (is_cone(v.options)) {
     check_cone_between_pyramids(v, norm);
   }
@@ -200,11 +218,12 @@ class WorstFiguresPrinter : public ::testing::Environment {
         "[ figures  ] %d cases (%d solved, %d infeasible), %d enumerated, %d with feasible f_p\n"
         "[ figures  ] worst |G_lib - G_model| %.3g, ||Gf+w||/scale %.3g, off null(G) %.3g, "
         "Pythagoras %.3g\n"
-        "[ figures  ] worst f vs f_p %.3g, objective gap %.3g, force gap %.3g, model violation/||f|| %.3g\n"
+        "[ figures  ] worst f vs f_p %.3g, objective gap %.3g, force gap %.3g, model violation/||f|| %.3g "
+        "(own sets %.3g)\n"
         "[ figures  ] %d exact-cone cases, worst outside [outer, inner] pyramid bracket %.3g\n",
         w.cases, w.solved, w.infeasible, w.enumerated, w.particular_cases, w.grasp_matrix, w.equilibrium,
-        w.null_space, w.pythagoras, w.particular, w.objective_gap, w.force_gap, w.model_violation, w.cone_cases,
-        w.cone_bracket);
+        w.null_space, w.pythagoras, w.particular, w.objective_gap, w.force_gap, w.model_violation, w.own_violation,
+        w.cone_cases, w.cone_bracket);
   }
 };
 

@@ -97,62 +97,221 @@ Eigen::Matrix3d contact_frame(const GfContact& contact) {
   return frame;
 }
 
-Grasp grasp_matrix(const std::vector<GfContact>& contacts) {
-  Grasp g(6, 3 * static_cast<Eigen::Index>(contacts.size()));
+Grasp grasp_matrix(const std::vector<GfContact>& contacts, const std::vector<GfContactModel>& models) {
+  const std::vector<GfContactModel> all =
+      models.empty() ? std::vector<GfContactModel>(contacts.size(), GfContactModel{GF_CONTACT_HARD, 0.0}) : models;
+  std::vector<Eigen::Matrix<double, 6, 1>> columns;
   for (std::size_t i = 0; i < contacts.size(); ++i) {
     const Eigen::Matrix3d e = contact_frame(contacts[i]);
     const Eigen::Vector3d p = vec3(contacts[i].position);
-    for (Eigen::Index k = 0; k < 3; ++k) {
-      const Eigen::Index col = 3 * static_cast<Eigen::Index>(i) + k;
-      g.block<3, 1>(0, col) = e.col(k);
-      g.block<3, 1>(3, col) = p.cross(Eigen::Vector3d(e.col(k)));
+    const Eigen::Index forces = all[i].kind == GF_CONTACT_FRICTIONLESS ? 1 : 3;
+    for (Eigen::Index k = 0; k < forces; ++k) {
+      Eigen::Matrix<double, 6, 1> column;
+      column << e.col(k), p.cross(Eigen::Vector3d(e.col(k)));
+      columns.push_back(column);
     }
+    if (all[i].kind == GF_CONTACT_SOFT) {  // the moment about the normal: no force, torque n
+      Eigen::Matrix<double, 6, 1> column;
+      column << Eigen::Vector3d::Zero(), e.col(0);
+      columns.push_back(column);
+    }
+  }
+  Grasp g(6, static_cast<Eigen::Index>(columns.size()));
+  for (std::size_t c = 0; c < columns.size(); ++c) {
+    g.col(static_cast<Eigen::Index>(c)) = columns[c];
   }
   return g;
 }
 
-Constraints friction_constraints(const std::vector<double>& friction, const GfOptions& options,
-                                 const std::vector<double>& min_normal_force,
-                                 const std::vector<double>& max_normal_force) {
-  const auto n = static_cast<Eigen::Index>(friction.size());
-  const Eigen::Index m = is_cone(options) ? 0 : options.pyramid_faces;
-  Eigen::Index rows = n * m;
-  for (std::size_t i = 0; i < friction.size(); ++i) {
-    rows += (min_normal_force[i] > 0.0 ? 1 : 0) + (std::isfinite(max_normal_force[i]) ? 1 : 0);
+Vec objective_scale(const std::vector<double>& friction, const std::vector<GfContactModel>& models) {
+  std::vector<double> d;
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    d.insert(d.end(), components(models[i]), 1.0);
+    if (models[i].kind == GF_CONTACT_SOFT) {
+      d.back() = friction[i] / models[i].torsion;
+    }
   }
-  const double shrink =
-      options.friction_model == GF_FRICTION_MODEL_INNER_PYRAMID ? std::cos(kPi / static_cast<double>(m)) : 1.0;
-  Constraints con{Matrix::Zero(rows, 3 * n), Vec::Zero(rows)};
-  Eigen::Index row = 0;
-  for (Eigen::Index i = 0; i < n; ++i) {
-    const auto ci = static_cast<std::size_t>(i);
-    const double mu = shrink * friction[ci];
-    for (Eigen::Index k = 0; k < m; ++k, ++row) {
-      const double theta = 2.0 * kPi * static_cast<double>(k) / static_cast<double>(m);
-      con.a.block<1, 3>(row, 3 * i) << -mu, std::cos(theta), std::sin(theta);
+  return Eigen::Map<const Vec>(d.data(), static_cast<Eigen::Index>(d.size()));
+}
+
+double soft_pyramid_circumradius(uint32_t m) {
+  const uint32_t q = (m + 3) / 4;
+  const double delta = kPi / (2.0 * q);
+  // Latitude l's face on the half-way meridian: a_l r + b_l z = 1 (the poles: a = 0, b = -+1).
+  const auto line = [&](uint32_t l) {
+    if (l == 0 || l == 2 * q) {
+      return Eigen::Vector2d(0.0, l == 0 ? -1.0 : 1.0);
     }
-    if (min_normal_force[ci] > 0.0) {  // fn >= fmin
-      con.a(row, 3 * i) = -1.0;
-      con.c[row++] = -min_normal_force[ci];
+    const double phi = -kPi / 2.0 + l * delta;
+    return Eigen::Vector2d(std::cos(phi) * std::cos(kPi / m), std::sin(phi));
+  };
+  double radius = 0.0;
+  for (uint32_t l = 0; l < 2 * q; ++l) {
+    Eigen::Matrix2d a;
+    a << line(l).transpose(), line(l + 1).transpose();
+    radius = std::max(radius, a.partialPivLu().solve(Eigen::Vector2d::Ones()).norm());
+  }
+  return radius;
+}
+
+std::vector<Eigen::Vector3d> soft_pyramid_directions(uint32_t m) {
+  const uint32_t q = (m + 3) / 4;
+  const double delta = kPi / (2.0 * q);
+  std::vector<Eigen::Vector3d> c;
+  for (uint32_t l = 1; l < 2 * q; ++l) {
+    const double phi = -kPi / 2.0 + l * delta;
+    for (uint32_t k = 0; k < m; ++k) {
+      const double theta = 2.0 * kPi * k / m;
+      c.emplace_back(std::cos(phi) * std::cos(theta), std::cos(phi) * std::sin(theta), std::sin(phi));
     }
-    if (std::isfinite(max_normal_force[ci])) {  // fn <= fmax
-      con.a(row, 3 * i) = 1.0;
-      con.c[row++] = max_normal_force[ci];
+  }
+  c.emplace_back(0.0, 0.0, -1.0);
+  c.emplace_back(0.0, 0.0, 1.0);
+  return c;
+}
+
+Constraints friction_constraints(const std::vector<double>& friction, const std::vector<GfContactModel>& models,
+                                 const GfOptions& options, const std::vector<double>& min_normal_force,
+                                 const std::vector<double>& max_normal_force) {
+  const uint32_t m = options.pyramid_faces;
+  const bool inner = options.friction_model == GF_FRICTION_MODEL_INNER_PYRAMID;
+  const std::vector<Eigen::Vector3d> soft_faces = is_cone(options) ? std::vector<Eigen::Vector3d>{} : soft_pyramid_directions(m);
+  const double soft_shrink = inner ? 1.0 / soft_pyramid_circumradius(m) : 1.0;
+  const double hard_shrink = inner ? std::cos(kPi / static_cast<double>(m)) : 1.0;
+  struct Row {
+    std::size_t contact;
+    Eigen::Vector4d a;  // on the contact's components (the first `components` entries)
+    double c;
+  };
+  std::vector<Row> rows;
+  std::vector<Eigen::Index> offsets;
+  Eigen::Index at = 0;
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    offsets.push_back(at);
+    const GfContactModel& model = models[i];
+    if (model.kind == GF_CONTACT_HARD && !is_cone(options)) {
+      for (uint32_t k = 0; k < m; ++k) {
+        const double theta = 2.0 * kPi * static_cast<double>(k) / static_cast<double>(m);
+        rows.push_back({i, Eigen::Vector4d(-hard_shrink * friction[i], std::cos(theta), std::sin(theta), 0.0), 0.0});
+      }
+    } else if (model.kind == GF_CONTACT_SOFT) {
+      for (const Eigen::Vector3d& c : soft_faces) {
+        rows.push_back({i, Eigen::Vector4d(-soft_shrink * friction[i], c[0], c[1], c[2]), 0.0});
+      }
+    } else if (model.kind == GF_CONTACT_FRICTIONLESS && !(min_normal_force[i] > 0.0)) {  // fn >= 0
+      rows.push_back({i, Eigen::Vector4d(-1.0, 0.0, 0.0, 0.0), 0.0});
     }
+    if (min_normal_force[i] > 0.0) {  // fn >= fmin
+      rows.push_back({i, Eigen::Vector4d(-1.0, 0.0, 0.0, 0.0), -min_normal_force[i]});
+    }
+    if (std::isfinite(max_normal_force[i])) {  // fn <= fmax
+      rows.push_back({i, Eigen::Vector4d(1.0, 0.0, 0.0, 0.0), max_normal_force[i]});
+    }
+    at += static_cast<Eigen::Index>(components(model));
+  }
+  Constraints con{Matrix::Zero(static_cast<Eigen::Index>(rows.size()), at), Vec::Zero(static_cast<Eigen::Index>(rows.size()))};
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const auto row = static_cast<Eigen::Index>(r);
+    const auto width = static_cast<Eigen::Index>(components(models[rows[r].contact]));
+    con.a.block(row, offsets[rows[r].contact], 1, width) = rows[r].a.head(width).transpose();
+    con.c[row] = rows[r].c;
   }
   return con;
 }
 
 bool is_cone(const GfOptions& options) { return options.friction_model == GF_FRICTION_MODEL_EXACT_CONE; }
 
-double model_violation(const Constraints& con, const std::vector<double>& friction, const GfOptions& options,
-                       const Vec& f) {
+double model_violation(const Constraints& con, const std::vector<double>& friction,
+                       const std::vector<GfContactModel>& models, const GfOptions& options, const Vec& f) {
   double worst = con.a.rows() > 0 ? (con.a * f - con.c).maxCoeff() : -INFINITY;
-  for (std::size_t i = 0; is_cone(options) && i < friction.size(); ++i) {
-    const Eigen::Vector3d fi = f.segment<3>(3 * static_cast<Eigen::Index>(i));
-    worst = std::max(worst, fi.tail<2>().norm() - friction[i] * fi[0]);
+  Eigen::Index at = 0;
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    const auto width = static_cast<Eigen::Index>(components(models[i]));
+    if (is_cone(options) && width > 1) {
+      worst = std::max(worst, f.segment(at + 1, width - 1).norm() - friction[i] * f[at]);
+    }
+    at += width;
   }
   return worst;
+}
+
+double exact_set_violation(const std::vector<double>& friction, const std::vector<GfContactModel>& models,
+                           const Vec& f) {
+  double worst = -INFINITY;
+  Eigen::Index at = 0;
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    const double mu = friction[i];
+    const double fn = f[at];
+    if (models[i].kind == GF_CONTACT_FRICTIONLESS) {
+      worst = std::max(worst, -fn);
+    } else if (models[i].kind == GF_CONTACT_SOFT) {
+      const double gamma = models[i].torsion;
+      const double t1 = f[at + 1], t2 = f[at + 2], tau = f[at + 3];
+      worst = std::max(worst, mu * (std::sqrt((t1 * t1 + t2 * t2) / (mu * mu) + tau * tau / (gamma * gamma)) - fn));
+    } else {
+      worst = std::max(worst, std::hypot(f[at + 1], f[at + 2]) - mu * fn);
+    }
+    at += static_cast<Eigen::Index>(components(models[i]));
+  }
+  return worst;
+}
+
+Vec nnls(const Matrix& a, const Vec& b) {
+  const Eigen::Index n = a.cols();
+  Vec x = Vec::Zero(n);
+  std::vector<bool> passive(static_cast<std::size_t>(n), false);
+  const double tol = 1e-12 * (1.0 + a.norm()) * (1.0 + b.norm());
+  const auto solve_passive = [&]() {
+    std::vector<Eigen::Index> cols;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (passive[static_cast<std::size_t>(j)]) {
+        cols.push_back(j);
+      }
+    }
+    Matrix ap(a.rows(), static_cast<Eigen::Index>(cols.size()));
+    for (std::size_t k = 0; k < cols.size(); ++k) {
+      ap.col(static_cast<Eigen::Index>(k)) = a.col(cols[k]);
+    }
+    const Vec zp = ap.completeOrthogonalDecomposition().solve(b);
+    Vec z = Vec::Zero(n);
+    for (std::size_t k = 0; k < cols.size(); ++k) {
+      z[cols[k]] = zp[static_cast<Eigen::Index>(k)];
+    }
+    return z;
+  };
+  for (Eigen::Index outer = 0; outer < 3 * n + 10; ++outer) {
+    const Vec w = a.transpose() * (b - a * x);
+    Eigen::Index best = -1;
+    for (Eigen::Index j = 0; j < n; ++j) {
+      if (!passive[static_cast<std::size_t>(j)] && w[j] > tol && (best < 0 || w[j] > w[best])) {
+        best = j;
+      }
+    }
+    if (best < 0) {
+      break;  // KKT: every zero variable's gradient points into x >= 0
+    }
+    passive[static_cast<std::size_t>(best)] = true;
+    for (;;) {
+      const Vec z = solve_passive();
+      double alpha = 1.0;
+      for (Eigen::Index j = 0; j < n; ++j) {
+        if (passive[static_cast<std::size_t>(j)] && z[j] <= 0.0) {
+          alpha = std::min(alpha, x[j] / (x[j] - z[j]));
+        }
+      }
+      x += alpha * (z - x);
+      if (alpha == 1.0) {
+        break;
+      }
+      for (Eigen::Index j = 0; j < n; ++j) {  // the variables the step stopped at leave the passive set
+        if (passive[static_cast<std::size_t>(j)] && x[j] <= 1e-15 * (1.0 + x.norm())) {
+          passive[static_cast<std::size_t>(j)] = false;
+          x[j] = 0.0;
+        }
+      }
+    }
+  }
+  return x;
 }
 
 Reduction reduce(const Grasp& g, const Wrench& w) {

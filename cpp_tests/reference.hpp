@@ -5,6 +5,7 @@
 #define GRASPFORCE_CPP_TESTS_REFERENCE_HPP
 
 #include "graspforce.h"
+#include "vectors.hpp"
 
 #include <Eigen/Dense>
 
@@ -28,8 +29,30 @@ constexpr double kRankTolerance = 1e-10;
  */
 Eigen::Matrix3d contact_frame(const GfContact& contact);
 
-/** G, 6 x 3n: column block i = [[n t1 t2]; [p x n, p x t1, p x t2]]. */
-Grasp grasp_matrix(const std::vector<GfContact>& contacts);
+/**
+ * G, 6 x num_forces: a hard contact's column block [[n t1 t2]; [p x n, p x t1, p x t2]], a soft
+ * finger's the same and the torsion column [0; n], a frictionless contact's the one column
+ * [n; p x n] (docs/design.md section 8). No models: all hard.
+ */
+Grasp grasp_matrix(const std::vector<GfContact>& contacts, const std::vector<GfContactModel>& models = {});
+
+/**
+ * The diagonal D of the solver's variables f' = D f: 1 for every component except a soft finger's
+ * torsion, mu / gamma (tau' = mu tau / gamma, a force). The objective is ||D f||^2, the equilibrium
+ * G D^-1 f' = -w. With the harness working in f', every check of the hard contacts carries over.
+ */
+Vec objective_scale(const std::vector<double>& friction, const std::vector<GfContactModel>& models);
+
+/**
+ * The inner soft pyramid's shrink: the circumradius R of the outer soft polytope with m azimuths
+ * (for mu fn = 1), the largest radius of the vertices where adjacent latitudes' faces meet on the
+ * meridian half-way between azimuths (docs/design.md section 8).
+ */
+double soft_pyramid_circumradius(uint32_t m);
+
+/** The soft pyramid's unit face directions c in (ft1, ft2, tau'): m azimuths on each latitude
+ *  strictly between the poles (2 ceil(m/4) - 1 of them), then the two poles. */
+std::vector<Eigen::Vector3d> soft_pyramid_directions(uint32_t m);
 
 /**
  * The linear part of the friction model as rows A f <= c: per contact the m pyramid faces (none
@@ -41,22 +64,39 @@ struct Constraints {
 };
 
 /**
- * Pyramid rows (outer: mu, inner: mu cos(pi/m)) and each contact's normal-force limits (a row
- * where min > 0, a row where max is finite).
+ * In the variables f' (objective_scale): a hard contact's pyramid rows (outer: mu, inner:
+ * mu cos(pi/m)), a soft finger's c . (ft1, ft2, tau') <= mu' fn (outer mu' = mu, inner mu / R), a
+ * frictionless contact's fn >= 0 (when no minimum row implies it), and each contact's
+ * normal-force limits (a row where min > 0, a row where max is finite).
  */
-Constraints friction_constraints(const std::vector<double>& friction, const GfOptions& options,
-                                 const std::vector<double>& min_normal_force,
+Constraints friction_constraints(const std::vector<double>& friction, const std::vector<GfContactModel>& models,
+                                 const GfOptions& options, const std::vector<double>& min_normal_force,
                                  const std::vector<double>& max_normal_force);
 
 /** Whether the options choose the exact (nonlinear) Coulomb cone. */
 bool is_cone(const GfOptions& options);
 
 /**
- * Largest violation of the friction model at f (negative: strictly inside): a_j . f - c_j over
- * the rows and, for the exact cone, ||ft_i|| - mu_i fn_i.
+ * Largest violation of the friction model at f' (negative: strictly inside): a_j . f' - c_j over
+ * the rows and, for the exact cone, ||(ft1, ft2)|| - mu fn (hard) or ||(ft1, ft2, tau')|| - mu fn
+ * (soft).
  */
-double model_violation(const Constraints& con, const std::vector<double>& friction, const GfOptions& options,
-                       const Vec& f);
+double model_violation(const Constraints& con, const std::vector<double>& friction,
+                       const std::vector<GfContactModel>& models, const GfOptions& options, const Vec& f);
+
+/**
+ * The exact sets at the library's forces f (tau a moment), in force units: for a soft finger
+ * mu (sqrt((ft1^2 + ft2^2) / mu^2 + tau^2 / gamma^2) - fn) (the elliptic model), for a hard one
+ * ||(ft1, ft2)|| - mu fn, for a frictionless one -fn; the largest over the contacts.
+ */
+double exact_set_violation(const std::vector<double>& friction, const std::vector<GfContactModel>& models,
+                           const Vec& f);
+
+/**
+ * Nonnegative least squares min ||A x - b|| over x >= 0 (Lawson and Hanson's active set): the
+ * frictionless grasp's reference, independent of the solver's methods.
+ */
+Vec nnls(const Matrix& a, const Vec& b);
 
 /** The reduction of G f = -w: f = f_p + N h. */
 struct Reduction {

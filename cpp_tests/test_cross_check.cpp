@@ -39,6 +39,8 @@ TEST(SharedVectors, CoverTheTestPlan) {
   EXPECT_EQ(n.limited_grasps, want.limited_grasps);
   EXPECT_EQ(n.per_contact_limited_grasps, want.per_contact_limited_grasps);
   EXPECT_EQ(n.cone_cases, want.cone_cases);
+  EXPECT_EQ(n.soft_grasps, want.soft_grasps);
+  EXPECT_EQ(n.frictionless_grasps, want.frictionless_grasps);
 }
 
 Eigen::Vector3d random_unit(std::mt19937_64& rng) {

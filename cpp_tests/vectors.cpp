@@ -55,32 +55,36 @@ void copy3(const json& j, double out[3], const std::string& where) {
   std::copy(x.begin(), x.end(), out);
 }
 
-/** Only hard contacts are solved by this library version; the others are refused, not skipped. */
-void check_model(const json& model, const std::string& where) {
+/** A MODEL object: hard and frictionless take no other key, soft its torsion. */
+GfContactModel read_model(const json& model, const std::string& where) {
   const std::string kind = object(model, {"kind", "torsion"}, where).at("kind").get<std::string>();
-  if (kind == "hard") {
-    object(model, {"kind"}, where);
-  } else if (kind == "soft" || kind == "frictionless") {
-    fail(where, "contact model '" + kind + "' is not supported by this version");
-  } else {
-    fail(where, "unknown contact model '" + kind + "'");
+  if (kind == "soft") {
+    return GfContactModel{GF_CONTACT_SOFT, number(model.at("torsion"), where + " torsion")};
   }
+  object(model, {"kind"}, where);
+  if (kind == "hard") {
+    return GfContactModel{GF_CONTACT_HARD, 0.0};
+  }
+  if (kind == "frictionless") {
+    return GfContactModel{GF_CONTACT_FRICTIONLESS, 0.0};
+  }
+  fail(where, "unknown contact model '" + kind + "'");
 }
 
 void read_contacts(const json& contacts, Vector& v) {
   for (const json& c : contacts) {
     const std::string where = v.grasp + " contact " + std::to_string(v.contacts.size());
     object(c, {"position", "normal", "tangent", "friction", "model"}, where);
-    if (c.contains("model")) {
-      check_model(c["model"], where);
-    }
+    const GfContactModel model = c.contains("model") ? read_model(c["model"], where) : GfContactModel{GF_CONTACT_HARD, 0.0};
+    v.models.push_back(model);
     GfContact out{};
     copy3(c.at("position"), out.position, where);
     copy3(c.at("normal"), out.normal, where);
     if (c.contains("tangent")) {
       copy3(c["tangent"], out.tangent, where);
     }
-    out.friction = number(c.at("friction"), where);
+    // A frictionless contact's friction may be omitted (it is not read): 0 here.
+    out.friction = model.kind == GF_CONTACT_FRICTIONLESS && !c.contains("friction") ? 0.0 : number(c.at("friction"), where);
     v.contacts.push_back(out);
     v.friction.push_back(out.friction);
   }
@@ -88,16 +92,19 @@ void read_contacts(const json& contacts, Vector& v) {
 }
 
 void read_grasp_matrix(const json& g, Vector& v) {
-  if (g.contains("models")) {
-    for (const json& m : g["models"]) {
-      check_model(m, v.grasp + " models");
-    }
-  }
   v.friction = g.at("friction").get<std::vector<double>>();
   v.num_contacts = v.friction.size();
+  if (g.contains("models")) {
+    for (const json& m : g["models"]) {
+      v.models.push_back(read_model(m, v.grasp + " models"));
+    }
+    if (v.models.size() != v.num_contacts) {
+      fail(v.grasp, "one model per contact");
+    }
+  }
   const json& columns = g.at("grasp_matrix");
-  if (!columns.is_array() || columns.size() != 3 * v.num_contacts) {
-    fail(v.grasp, "grasp_matrix needs 3 columns per hard contact");
+  if (!columns.is_array() || columns.size() != num_forces(v)) {
+    fail(v.grasp, "grasp_matrix needs one column per force component");
   }
   for (const json& column : columns) {
     const std::vector<double> x = numbers(column, 6, v.grasp + " grasp_matrix");
@@ -200,7 +207,7 @@ void read_case(const json& c, Vector& v) {
     v.norm = std::make_pair(number(e["force_norm"], v.name), v.tolerance);
   }
   if (e.contains("forces")) {
-    v.forces = numbers(e["forces"], 3 * v.num_contacts, v.name + " forces");
+    v.forces = numbers(e["forces"], num_forces(v), v.name + " forces");
   }
 }
 
@@ -239,6 +246,23 @@ void read_grasp(const json& g, std::vector<Vector>& out) {
 
 }  // namespace
 
+std::vector<GfContactModel> contact_models(const Vector& v) {
+  return v.models.empty() ? std::vector<GfContactModel>(v.num_contacts, GfContactModel{GF_CONTACT_HARD, 0.0})
+                          : v.models;
+}
+
+std::size_t components(const GfContactModel& model) {
+  return model.kind == GF_CONTACT_SOFT ? 4 : model.kind == GF_CONTACT_FRICTIONLESS ? 1 : 3;
+}
+
+std::size_t num_forces(const Vector& v) {
+  std::size_t n = 0;
+  for (const GfContactModel& m : contact_models(v)) {
+    n += components(m);
+  }
+  return n;
+}
+
 std::pair<std::vector<double>, std::vector<double>> normal_force_limits(const Vector& v) {
   if (!v.min_normal_force.empty()) {
     return {v.min_normal_force, v.max_normal_force};
@@ -270,7 +294,7 @@ const std::vector<Vector>& shared_vectors() {
 }
 
 VectorCounts count_vectors(const std::vector<Vector>& vectors) {
-  std::set<std::string> grasps, matrix, limited, per_contact;
+  std::set<std::string> grasps, matrix, limited, per_contact, soft, frictionless;
   VectorCounts n;
   for (const Vector& v : vectors) {
     grasps.insert(v.grasp);
@@ -289,11 +313,20 @@ VectorCounts count_vectors(const std::vector<Vector>& vectors) {
       limited.insert(v.grasp);
     }
     n.cone_cases += v.options.friction_model == GF_FRICTION_MODEL_EXACT_CONE ? 1 : 0;
+    for (const GfContactModel& m : v.models) {
+      if (m.kind == GF_CONTACT_SOFT) {
+        soft.insert(v.grasp);
+      } else if (m.kind == GF_CONTACT_FRICTIONLESS) {
+        frictionless.insert(v.grasp);
+      }
+    }
   }
   n.grasps = grasps.size();
   n.matrix_grasps = matrix.size();
   n.limited_grasps = limited.size();
   n.per_contact_limited_grasps = per_contact.size();
+  n.soft_grasps = soft.size();
+  n.frictionless_grasps = frictionless.size();
   return n;
 }
 

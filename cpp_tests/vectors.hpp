@@ -22,8 +22,10 @@ struct Vector {
   std::size_t num_contacts = 0;
   /** Geometry, when the case gives contacts; empty when it gives a grasp matrix. */
   std::vector<GfContact> contacts;
-  /** The given grasp matrix, column-major 6 x 3n (only when contacts is empty). */
+  /** The given grasp matrix, column-major 6 x num_forces (only when contacts is empty). */
   std::vector<double> grasp_matrix;
+  /** Each contact's model; empty means all hard. */
+  std::vector<GfContactModel> models;
   /** Friction coefficient of each contact (both forms). */
   std::vector<double> friction;
   /** Uniform normal-force limits live in options; these hold per-contact ones (else empty). */
@@ -38,6 +40,15 @@ struct Vector {
   std::optional<std::vector<double>> forces;
   double tolerance = 0.0;
 };
+
+/** Each contact's model of a case (all hard when the case gives none). */
+std::vector<GfContactModel> contact_models(const Vector& v);
+
+/** Force components of a model: 3 (hard), 4 (soft), 1 (frictionless). */
+std::size_t components(const GfContactModel& model);
+
+/** Length of a case's force vector: the sum of its contacts' components. */
+std::size_t num_forces(const Vector& v);
 
 /** Per-contact (min, max) normal-force limits of a case, from either form. */
 std::pair<std::vector<double>, std::vector<double>> normal_force_limits(const Vector& v);
@@ -60,6 +71,8 @@ struct VectorCounts {
   std::size_t limited_grasps = 0;
   std::size_t per_contact_limited_grasps = 0;
   std::size_t cone_cases = 0;
+  std::size_t soft_grasps = 0;          // grasps with at least one soft finger
+  std::size_t frictionless_grasps = 0;  // grasps with at least one frictionless contact
 };
 
 VectorCounts count_vectors(const std::vector<Vector>& vectors);
