@@ -41,19 +41,7 @@ fn graspforce_cases() -> [(&'static str, Settings); 4] {
 fn bench_graspforce(group: &mut BenchmarkGroup<WallTime>, grasp: &Grasp, records: &mut Vec<Record>) {
     for (id, settings) in graspforce_cases() {
         let mut s = grasp.solved(&settings);
-        let r = *s.report();
-        println!(
-            "{} {id}: ||f|| = {:.10}, {} iterations, {} active, equilibrium residual {:.1e}, model violation {:.1e}",
-            grasp.name, r.force_norm, r.iterations, r.active_constraints, r.equilibrium_residual, r.model_violation
-        );
-        records.push(
-            Record::new()
-                .str("case", &grasp.name)
-                .str("solver", id)
-                .num("force_norm", r.force_norm)
-                .num("iterations", r.iterations as f64)
-                .num("active_constraints", r.active_constraints as f64),
-        );
+        records.push(graspforce_record(&grasp.name, id, s.report()));
         let w = grasp.wrench;
         group.bench_function(id, |b| b.iter(|| black_box(cold_solve(&mut s, black_box(&w)))));
     }

@@ -8,26 +8,9 @@ mod common;
 
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
-use common::{Object, SplitMix, random_contacts};
+use common::{Object, SplitMix, random_contacts, soft_faces};
 use graspforce::{Contact, ContactModel, Error, FrictionModel, Settings, Solver, Status};
-use std::f64::consts::{FRAC_PI_2, PI};
-
-/// The unit face directions `c` of a soft finger's pyramid with `m` azimuths, from the
-/// documented grid: latitudes `-pi/2 + l pi / (2 q)`, `q = ceil(m / 4)`, strictly between the
-/// poles, `m` azimuths `2 pi k / m` each, and the two poles.
-fn soft_faces(m: u32) -> Vec<[f64; 3]> {
-    let q = m.div_ceil(4) as usize;
-    let mut faces = vec![];
-    for l in 1..2 * q {
-        let phi = -FRAC_PI_2 + l as f64 * PI / (2 * q) as f64;
-        for k in 0..m {
-            let theta = 2.0 * PI * f64::from(k) / f64::from(m);
-            faces.push([phi.cos() * theta.cos(), phi.cos() * theta.sin(), phi.sin()]);
-        }
-    }
-    faces.extend([[0.0, 0.0, -1.0], [0.0, 0.0, 1.0]]);
-    faces
-}
+use std::f64::consts::PI;
 
 /// The inner soft pyramid's `mu' / mu`: one over the largest vertex radius of the polytope
 /// `c . x <= 1` over the faces, found by brute force over triples of faces (small `m` only).

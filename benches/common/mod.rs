@@ -5,12 +5,16 @@
 //! Problem, in every solver: variables `f` in R^{3n} (local `[fn, ft1, ft2]` per contact),
 //! minimise `||f||^2` (`P = 2I`, `q = 0`) subject to `G f = -w` and the friction model: the outer
 //! pyramid `cos(theta_k) ft1 + sin(theta_k) ft2 - mu fn <= 0` (docs/design.md §1) or the Coulomb cone
-//! `||(ft1, ft2)|| <= mu fn`.
+//! `||(ft1, ft2)|| <= mu fn`. A soft finger (docs/design.md §8) adds the moment `tau` (grasp
+//! matrix column `[0; n]`), counted in the objective as the force `tau' = mu tau / gamma`
+//! (`P`'s entry `2 (mu / gamma)^2`); its set is the outer pyramid's faces
+//! `c . (ft1, ft2, tau') <= mu fn` on the documented grid, or `(mu fn, ft1, ft2, tau')` in the
+//! second-order cone (the elliptic model).
 #![allow(dead_code)]
 
 use clarabel::algebra::CscMatrix as ClarabelCsc;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SupportedConeT};
-use graspforce::{Contact, FrictionModel, Settings, SolveReport, Solver, Status};
+use graspforce::{Contact, ContactModel, FrictionModel, Settings, SolveReport, Solver, Status};
 use std::f64::consts::PI;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -24,7 +28,7 @@ use std::path::PathBuf;
 pub mod fixtures;
 // Each bench binary uses its own subset of the shared items.
 #[allow(unused_imports)]
-pub use fixtures::{EX1, EX2, SplitMix, report_grasp_matrix};
+pub use fixtures::{EX1, EX2, SplitMix, report_grasp_matrix, soft_faces};
 
 /// Friction coefficient of the report's examples.
 pub const REPORT_MU: f64 = 0.3;
@@ -45,12 +49,14 @@ pub fn ex3_trajectory() -> Vec<[f64; 6]> {
 // Problems
 // ---------------------------------------------------------------------------------------------
 
-/// One benchmark problem: grasp matrix (6 x 3n, column-major), friction per contact, wrench.
+/// One benchmark problem: grasp matrix (6 x num_forces, column-major), friction and model per
+/// contact (hard or soft), wrench.
 #[derive(Clone, Debug)]
 pub struct Grasp {
     pub name: String,
     pub g: Vec<f64>,
     pub mu: Vec<f64>,
+    pub models: Vec<ContactModel>,
     pub wrench: [f64; 6],
 }
 
@@ -60,6 +66,7 @@ impl Grasp {
             name: name.to_string(),
             g: report_grasp_matrix(),
             mu: vec![REPORT_MU; 3],
+            models: vec![ContactModel::Hard; 3],
             wrench,
         }
     }
@@ -70,7 +77,8 @@ impl Grasp {
 
     /// A graspforce solver for this grasp, its wrench set, not yet solved.
     pub fn solver(&self, settings: &Settings) -> Solver {
-        let mut s = Solver::from_grasp_matrix(&self.g, &self.mu, settings).expect("valid grasp");
+        let mut s =
+            Solver::from_grasp_matrix_with_models(&self.g, &self.mu, &self.models, settings).expect("valid grasp");
         s.set_wrench(&self.wrench).expect("valid wrench");
         s
     }
@@ -176,6 +184,7 @@ pub fn random_grasp(n: usize, seed: u64, faces: &[u32]) -> Grasp {
                 name: format!("random n={n} seed={seed} attempt={attempt}"),
                 g: g.unwrap(),
                 mu: contacts.iter().map(|c| c.friction).collect(),
+                models: vec![ContactModel::Hard; n],
                 wrench,
             };
         }
@@ -246,32 +255,59 @@ impl Csc {
     }
 }
 
-/// Rows of the equality `G f = -w` (the first 6) and of the friction model, per contact.
-fn constraint_rows(grasp: &Grasp, model: Model) -> (usize, Vec<(usize, usize, f64)>) {
-    let n = grasp.num_contacts();
-    let mut t: Vec<(usize, usize, f64)> = (0..3 * n)
+/// `tau' / tau = mu / gamma` for a soft finger (1 otherwise: no torsion component).
+fn torsion_scale(model: &ContactModel, mu: f64) -> f64 {
+    match *model {
+        ContactModel::Soft { torsion } => mu / torsion,
+        _ => 1.0,
+    }
+}
+
+/// Rows of the equality `G f = -w` (the first 6) and of the friction model, per contact, and
+/// the second-order cones' sizes (one per contact for `Model::Cone`).
+fn constraint_rows(grasp: &Grasp, model: Model) -> (usize, Vec<(usize, usize, f64)>, Vec<usize>) {
+    let vars = grasp.g.len() / 6;
+    let mut t: Vec<(usize, usize, f64)> = (0..vars)
         .flat_map(|c| (0..6).map(move |r| (r, c, grasp.g[6 * c + r])))
         .collect();
     let mut row = 6;
-    for (i, &mu) in grasp.mu.iter().enumerate() {
-        let c = 3 * i;
+    let mut cones = vec![];
+    let mut c = 0;
+    for (&mu, cm) in grasp.mu.iter().zip(&grasp.models) {
+        let width = cm.components();
+        assert!(width > 1, "no peer rows for frictionless contacts");
+        let ts = torsion_scale(cm, mu);
         match model {
             // Clarabel and OSQP both read these rows as `A f <= 0`.
-            Model::Pyramid(m) => {
+            Model::Pyramid(m) if width == 3 => {
                 for k in 0..m {
                     let th = 2.0 * PI * k as f64 / m as f64;
                     t.extend([(row, c, -mu), (row, c + 1, th.cos()), (row, c + 2, th.sin())]);
                     row += 1;
                 }
             }
-            // Clarabel's `s = b - A f` in SOC(3) with `b = 0`: `s = (mu fn, ft1, ft2)`.
+            Model::Pyramid(m) => {
+                for d in soft_faces(m) {
+                    t.extend([
+                        (row, c, -mu),
+                        (row, c + 1, d[0]),
+                        (row, c + 2, d[1]),
+                        (row, c + 3, d[2] * ts),
+                    ]);
+                    row += 1;
+                }
+            }
+            // Clarabel's `s = b - A f` in SOC with `b = 0`: `s = (mu fn, ft1, ft2[, tau'])`.
             Model::Cone => {
-                t.extend([(row, c, -mu), (row + 1, c + 1, -1.0), (row + 2, c + 2, -1.0)]);
-                row += 3;
+                t.push((row, c, -mu));
+                t.extend((1..width).map(|k| (row + k, c + k, if k == 3 { -ts } else { -1.0 })));
+                cones.push(width);
+                row += width;
             }
         }
+        c += width;
     }
-    (row, t)
+    (row, t, cones)
 }
 
 /// The same problem laid out for one peer; the wrench enters only through `b` (Clarabel) or
@@ -281,6 +317,8 @@ pub struct Peer {
     pub model: Model,
     vars: usize,
     rows: usize,
+    /// Sizes of the second-order cones after the equality rows (`Model::Cone`).
+    cones: Vec<usize>,
     p: Csc,
     a: Csc,
 }
@@ -316,14 +354,27 @@ impl Peer {
         if lib == PeerLib::Osqp && model == Model::Cone {
             return None;
         }
-        let vars = 3 * grasp.num_contacts();
-        let (rows, t) = constraint_rows(grasp, model);
+        let vars = grasp.g.len() / 6;
+        let (rows, t, cones) = constraint_rows(grasp, model);
+        // P = 2 D^2: D the objective's scale, mu / gamma on a soft finger's torsion.
+        let mut p = vec![];
+        for (&mu, cm) in grasp.mu.iter().zip(&grasp.models) {
+            let j = p.len();
+            p.extend((0..cm.components()).map(|k| {
+                (
+                    j + k,
+                    j + k,
+                    2.0 * if k == 3 { torsion_scale(cm, mu).powi(2) } else { 1.0 },
+                )
+            }));
+        }
         Some(Peer {
             lib,
             model,
             vars,
             rows,
-            p: Csc::from_triplets(vars, vars, (0..vars).map(|j| (j, j, 2.0)).collect()),
+            cones,
+            p: Csc::from_triplets(vars, vars, p),
             a: Csc::from_triplets(rows, vars, t),
         })
     }
@@ -356,7 +407,7 @@ impl Peer {
                 let cones: Vec<SupportedConeT<f64>> = match self.model {
                     Model::Pyramid(_) => vec![SupportedConeT::ZeroConeT(6), SupportedConeT::NonnegativeConeT(friction)],
                     Model::Cone => std::iter::once(SupportedConeT::ZeroConeT(6))
-                        .chain((0..friction / 3).map(|_| SupportedConeT::SecondOrderConeT(3)))
+                        .chain(self.cones.iter().map(|&k| SupportedConeT::SecondOrderConeT(k)))
                         .collect(),
                 };
                 let s = DefaultSolver::new(
@@ -552,6 +603,21 @@ pub fn check_peer(case: &str, grasp: &Grasp, peer: &Peer) -> Record {
 // ---------------------------------------------------------------------------------------------
 // Side outputs for the results script
 // ---------------------------------------------------------------------------------------------
+
+/// Prints one graspforce solve's figures (case `case`, configuration `id`) and returns its record
+/// for the results file.
+pub fn graspforce_record(case: &str, id: &str, r: &SolveReport) -> Record {
+    println!(
+        "{case} {id}: ||f|| = {:.10}, {} iterations, {} active, equilibrium residual {:.1e}, model violation {:.1e}",
+        r.force_norm, r.iterations, r.active_constraints, r.equilibrium_residual, r.model_violation
+    );
+    Record::new()
+        .str("case", case)
+        .str("solver", id)
+        .num("force_norm", r.force_norm)
+        .num("iterations", r.iterations as f64)
+        .num("active_constraints", r.active_constraints as f64)
+}
 
 /// True under `cargo bench` (criterion's benchmark mode), false under `cargo test --benches`
 /// (criterion's test mode), `--list` and `--profile-time`: the side files are written, and the

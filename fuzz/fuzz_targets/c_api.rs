@@ -1,11 +1,19 @@
 #![no_main]
 //! The C ABI: hostile pointers, lengths and integers, then the same success checks; then the
-//! batch functions against their one-at-a-time equivalents.
+//! batch functions against their one-at-a-time equivalents. Solvers are created all hard
+//! (`gf_solver_create`, then also batched), with fuzzed models (`gf_solver_create_with_models`:
+//! unknown kinds, hostile torsions, NULL models) or from a fuzzed raw grasp matrix with models
+//! (`gf_solver_create_from_grasp_matrix_with_models`).
 
-use fuzz_input::{Bytes, check};
+use fuzz_input::{Bytes, check, torsion_accepted};
+use graspforce::ContactModel;
 use graspforce::ffi::*;
 use libfuzzer_sys::fuzz_target;
 use std::ptr::{null, null_mut};
+
+const HARD: u32 = GfContactKind::GfContactHard as u32;
+const SOFT: u32 = GfContactKind::GfContactSoft as u32;
+const FRICTIONLESS: u32 = GfContactKind::GfContactFrictionless as u32;
 
 fuzz_target!(|data: &[u8]| {
     let mut b = Bytes(data);
@@ -19,20 +27,81 @@ fuzz_target!(|data: &[u8]| {
     options.step_size = settings.step_size;
     options.min_normal_force = settings.min_normal_force;
     options.max_normal_force = settings.max_normal_force;
+    // The models before the contacts, so that short inputs reach them.
+    let creator = b.byte() % 3;
+    let models: Vec<GfContactModel> = (0..n.max(1))
+        .map(|_| {
+            if creator == 0 {
+                GfContactModel {
+                    kind: HARD,
+                    torsion: 0.0,
+                }
+            } else {
+                model(&mut b)
+            }
+        })
+        .collect();
     let contacts: Vec<GfContact> = (0..n.max(1))
         .map(|_| {
             let c = b.contact();
-            GfContact { position: c.position, normal: c.normal, tangent: c.tangent, friction: c.friction }
+            GfContact {
+                position: c.position,
+                normal: c.normal,
+                tangent: c.tangent,
+                friction: c.friction,
+            }
         })
         .collect();
+    let null_models = creator != 0 && b.byte() == 255;
+    let models_ptr = if null_models { null() } else { models.as_ptr() };
+    // Enough values for 4 columns per contact, whatever the models' kinds say.
+    let matrix: Vec<f64> = (0..24 * n.max(1)).map(|_| b.f64()).collect();
+    let mu: Vec<f64> = contacts.iter().map(|c| c.friction).collect();
     let mut h = null_mut();
-    // SAFETY: `contacts` holds at least `n` values (the one extra contact of n = 0 is never read).
-    let status = unsafe { gf_solver_create(contacts.as_ptr(), n, &options, &mut h) };
+    // SAFETY: `contacts`, `models` and `mu` hold at least `n` values (the one extra of n = 0 is
+    // never read), `matrix` 24 n >= 6 num_forces; `models_ptr` is NULL or `models`.
+    let status = unsafe {
+        match creator {
+            0 => gf_solver_create(contacts.as_ptr(), n, &options, &mut h),
+            1 => gf_solver_create_with_models(contacts.as_ptr(), models_ptr, n, &options, &mut h),
+            _ => gf_solver_create_from_grasp_matrix_with_models(
+                matrix.as_ptr(),
+                mu.as_ptr(),
+                models_ptr,
+                n,
+                &options,
+                &mut h,
+            ),
+        }
+    };
+    let bad_model = models[..n].iter().any(|m| match m.kind {
+        HARD | FRICTIONLESS => false,
+        SOFT => !torsion_accepted(m.torsion),
+        _ => true,
+    });
+    if null_models && n > 0 {
+        assert_eq!(status, GfStatus::GfNullPointer);
+    } else if bad_model {
+        assert_eq!(status, GfStatus::GfInvalidArgument, "{:?}", &models[..n]);
+    }
     if status != GfStatus::GfOk {
         assert!(h.is_null());
         return;
     }
-    let mut forces = vec![0.0; 3 * n];
+    let rust_models: Vec<ContactModel> = models[..n]
+        .iter()
+        .map(|m| match m.kind {
+            HARD => ContactModel::Hard,
+            SOFT => ContactModel::Soft { torsion: m.torsion },
+            _ => ContactModel::Frictionless,
+        })
+        .collect();
+    let nf: usize = rust_models.iter().map(ContactModel::components).sum();
+    let mut reported = 0;
+    // SAFETY: the live handle created above, a writable output.
+    assert_eq!(unsafe { gf_solver_num_forces(h, &mut reported) }, GfStatus::GfOk);
+    assert_eq!(reported, nf);
+    let mut forces = vec![0.0; nf];
     for _ in 0..3 {
         let w = b.wrench();
         let which = b.byte();
@@ -47,27 +116,36 @@ fuzz_target!(|data: &[u8]| {
         // SAFETY: written by the solve that ran (zeroed otherwise, a valid GfReport either way).
         let report = unsafe { report.assume_init() };
         assert_eq!(report.status, solved as u32);
-        let len = if which == 254 { 3 * n - 1 } else { 3 * n };
+        let len = if which == 254 { nf - 1 } else { nf };
         let read = unsafe { gf_solver_forces(h, forces.as_mut_ptr(), len) };
         match solved {
-            GfStatus::GfOk => assert!(read == GfStatus::GfOk || (len < 3 * n && read == GfStatus::GfBufferTooSmall)),
+            GfStatus::GfOk => assert!(read == GfStatus::GfOk || (len < nf && read == GfStatus::GfBufferTooSmall)),
             GfStatus::GfMaxIterations | GfStatus::GfDiverged => {
                 assert!(read == solved || read == GfStatus::GfBufferTooSmall)
             }
             _ => assert_eq!(read, GfStatus::GfNotSolved),
         }
         if solved == GfStatus::GfOk && read == GfStatus::GfOk {
-            let mu: Vec<f64> = contacts.iter().map(|c| c.friction).collect();
             // The same independent checks, on the Rust view of the handle.
             // SAFETY: a live handle created above.
             let solver = unsafe { graspforce::ffi::solver_of(h) };
-            check(solver, &w, &mu, solver.report());
+            check(solver, &w, &mu[..n], &rust_models, solver.report());
         }
     }
     // SAFETY: the live handle created above, destroyed once.
     unsafe { gf_solver_destroy(h) };
-    batch_calls(&mut b, &contacts[..n], &options);
+    if creator == 0 {
+        batch_calls(&mut b, &contacts[..n], &options);
+    }
 });
+
+/// A C contact model: a kind (now and then unknown) and a torsion (now and then hostile).
+fn model(b: &mut Bytes) -> GfContactModel {
+    GfContactModel {
+        kind: b.model_kind(),
+        torsion: b.torsion(),
+    }
+}
 
 thread_local! {
     /// One batch of two threads for every run (a pool per run would be thread churn); it lives
@@ -109,8 +187,14 @@ fn batch_calls(b: &mut Bytes, contacts: &[GfContact], options: &GfOptions) {
     let (mut seq, mut one) = (null_mut(), null_mut());
     // SAFETY: `contacts` holds n values (n >= 1: the handle above was created from them).
     unsafe {
-        assert_eq!(gf_solver_create(contacts.as_ptr(), n, options, &mut seq), GfStatus::GfOk);
-        assert_eq!(gf_solver_create(contacts.as_ptr(), n, options, &mut one), GfStatus::GfOk);
+        assert_eq!(
+            gf_solver_create(contacts.as_ptr(), n, options, &mut seq),
+            GfStatus::GfOk
+        );
+        assert_eq!(
+            gf_solver_create(contacts.as_ptr(), n, options, &mut one),
+            GfStatus::GfOk
+        );
     }
     let nf = 3 * n;
     let mut forces = vec![7.0; nf * wrenches.len()];
@@ -139,7 +223,11 @@ fn batch_calls(b: &mut Bytes, contacts: &[GfContact], options: &GfOptions) {
             assert_eq!(bits(&expected), bits(&forces[k * nf..(k + 1) * nf]), "wrench {k}");
         }
     } else {
-        assert_eq!(status, GfStatus::GfInvalidArgument, "only a wrench's values can be refused");
+        assert_eq!(
+            status,
+            GfStatus::GfInvalidArgument,
+            "only a wrench's values can be refused"
+        );
         assert!(forces.iter().all(|&x| x == 7.0), "nothing written");
     }
     // SAFETY: live handles, destroyed once.
@@ -181,7 +269,10 @@ fn batch_calls(b: &mut Bytes, contacts: &[GfContact], options: &GfOptions) {
     });
     if hostile == 253 {
         assert_eq!(status, GfStatus::GfInvalidArgument);
-        assert!(f.iter().all(|&x| x == 7.0) && st.iter().all(|&s| s == 99), "nothing written");
+        assert!(
+            f.iter().all(|&x| x == 7.0) && st.iter().all(|&s| s == 99),
+            "nothing written"
+        );
         return;
     }
     assert_eq!(status, GfStatus::GfOk);

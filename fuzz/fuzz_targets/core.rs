@@ -1,18 +1,46 @@
 #![no_main]
-//! The Rust API: build, solve a few warm-started wrenches, check every outcome, and every
+//! The Rust API: build (all hard, or one fuzzed model per contact: hard, soft with hostile
+//! torsions, frictionless), solve a few warm-started wrenches, check every outcome, and every
 //! warm-started optimum against a cold solve.
 
-use fuzz_input::{Bytes, check, check_against_cold};
-use graspforce::Solver;
+use fuzz_input::{Bytes, check, check_against_cold, torsion_accepted};
+use graspforce::{ContactModel, Error, Solver};
 use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     let mut b = Bytes(data);
     let n = 1 + usize::from(b.byte() % 8);
     let settings = b.settings();
+    // The models before the contacts, so that short inputs reach them.
+    let models: Vec<ContactModel> = if b.byte() < 64 {
+        vec![ContactModel::Hard; n]
+    } else {
+        (0..n).map(|_| b.model()).collect()
+    };
     let contacts: Vec<_> = (0..n).map(|_| b.contact()).collect();
-    let Ok(mut solver) = Solver::new(&contacts, &settings) else { return };
-    let mut cold = Solver::new(&contacts, &settings).expect("the same inputs");
+    let build = || {
+        if models.iter().all(|m| *m == ContactModel::Hard) {
+            Solver::new(&contacts, &settings)
+        } else {
+            Solver::with_models(&contacts, &models, &settings)
+        }
+    };
+    let built = build();
+    let bad_torsion = models
+        .iter()
+        .any(|m| matches!(*m, ContactModel::Soft { torsion } if !torsion_accepted(torsion)));
+    if bad_torsion {
+        assert!(
+            matches!(built, Err(Error::InvalidArgument(_))),
+            "a bad torsion was accepted: {models:?}"
+        );
+    }
+    let Ok(mut solver) = built else { return };
+    assert_eq!(
+        solver.num_forces(),
+        models.iter().map(ContactModel::components).sum::<usize>()
+    );
+    let mut cold = build().expect("the same inputs");
     let mu: Vec<f64> = contacts.iter().map(|c| c.friction).collect();
     for _ in 0..3 {
         let w = b.wrench();
@@ -20,7 +48,7 @@ fuzz_target!(|data: &[u8]| {
             continue;
         }
         let report = solver.solve();
-        check(&solver, &w, &mu, &report);
+        check(&solver, &w, &mu, &models, &report);
         cold.set_wrench(&w).expect("the same wrench");
         check_against_cold(&solver, &report, &mut cold, &w);
     }

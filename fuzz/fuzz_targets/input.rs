@@ -2,7 +2,7 @@
 //! 1e308, zero vectors, degenerate counts), and checks every success independently of the
 //! library's own report, and warm-started optima against cold ones.
 
-use graspforce::{Contact, FrictionModel, Method, Settings, Solver, Status};
+use graspforce::{Contact, ContactModel, FrictionModel, Method, Settings, Solver, Status};
 
 pub struct Bytes<'a>(pub &'a [u8]);
 
@@ -47,7 +47,12 @@ impl Bytes<'_> {
         let normal = self.vec3();
         let tangent = if self.byte() < 128 { [0.0; 3] } else { self.vec3() };
         let friction = self.f64().abs() + if self.byte() < 250 { 0.05 } else { 0.0 };
-        Contact { position, normal, tangent, friction }
+        Contact {
+            position,
+            normal,
+            tangent,
+            friction,
+        }
     }
 
     pub fn settings(&mut self) -> Settings {
@@ -71,32 +76,135 @@ impl Bytes<'_> {
             tolerance: 1e-6,
             max_iterations: 1 + u32::from(self.byte()) * 8,
             min_normal_force: if limits & 1 == 1 { self.f64().abs() } else { 0.0 },
-            max_normal_force: if limits & 2 == 2 { self.f64().abs() * 10.0 } else { f64::INFINITY },
+            max_normal_force: if limits & 2 == 2 {
+                self.f64().abs() * 10.0
+            } else {
+                f64::INFINITY
+            },
         }
     }
 
     pub fn wrench(&mut self) -> [f64; 6] {
         std::array::from_fn(|_| self.f64())
     }
+
+    /// A soft finger's torsion: mostly a length in [0.005, 0.5], sometimes any `f64()` (NaN,
+    /// infinities, 0, negative, 1e308, subnormal).
+    pub fn torsion(&mut self) -> f64 {
+        if self.byte() < 200 {
+            0.005 + self.f64().abs() / 4.0
+        } else {
+            self.f64()
+        }
+    }
+
+    /// A contact model kind as the C ABI reads it: mostly 0..=2, sometimes an unknown one.
+    pub fn model_kind(&mut self) -> u32 {
+        match self.byte() {
+            0..=249 => u32::from(self.byte() % 3),
+            250 => u32::MAX,
+            other => u32::from(other),
+        }
+    }
+
+    /// A contact model for the Rust API (whose enum has no unknown kinds): hard, soft with a
+    /// fuzzed torsion, or frictionless.
+    pub fn model(&mut self) -> ContactModel {
+        match self.byte() % 3 {
+            0 => ContactModel::Hard,
+            1 => ContactModel::Soft {
+                torsion: self.torsion(),
+            },
+            _ => ContactModel::Frictionless,
+        }
+    }
 }
 
-/// The largest violation of the friction model of `settings`, every face scanned.
-fn model_violation(settings: &Settings, mu: &[f64], fmin: f64, fmax: f64, f: &[f64]) -> f64 {
+/// Whether the library must accept a soft finger's torsion (docs/design.md section 8: finite,
+/// positive, at most 1e100 as every magnitude).
+pub fn torsion_accepted(torsion: f64) -> bool {
+    torsion > 0.0 && torsion <= 1e100
+}
+
+/// Unit face directions in `(ft1, ft2, tau')` of a soft finger's pyramid of `m` azimuths
+/// (docs/design.md section 8): `m` azimuths on each latitude strictly between the poles,
+/// `2 ceil(m / 4) - 1` of them, and the two poles.
+fn soft_directions(m: usize) -> Vec<[f64; 3]> {
+    use std::f64::consts::PI;
+    let q = m.div_ceil(4);
+    let delta = PI / (2 * q) as f64;
+    let mut out = vec![[0.0, 0.0, -1.0], [0.0, 0.0, 1.0]];
+    for l in 1..2 * q {
+        let phi = -PI / 2.0 + l as f64 * delta;
+        for k in 0..m {
+            let th = 2.0 * PI * k as f64 / m as f64;
+            out.push([phi.cos() * th.cos(), phi.cos() * th.sin(), phi.sin()]);
+        }
+    }
+    out
+}
+
+/// The inner soft pyramid's shrink `R`: the largest radius of the intersections, on the meridian
+/// half-way between azimuths, of adjacent latitudes' faces `cos(phi) cos(pi / m) r + sin(phi) z =
+/// 1` (the poles `z = -+1`), for `mu fn = 1`.
+fn soft_circumradius(m: usize) -> f64 {
+    use std::f64::consts::PI;
+    let q = m.div_ceil(4);
+    let line = |l: usize| {
+        if l == 0 || l == 2 * q {
+            (0.0, if l == 0 { -1.0 } else { 1.0 })
+        } else {
+            let phi = -PI / 2.0 + l as f64 * PI / (2 * q) as f64;
+            (phi.cos() * (PI / m as f64).cos(), phi.sin())
+        }
+    };
+    (0..2 * q)
+        .map(|l| {
+            let ((a0, b0), (a1, b1)) = (line(l), line(l + 1));
+            let det = a0 * b1 - a1 * b0;
+            let (r, z) = ((b1 - b0) / det, (a0 - a1) / det);
+            r.hypot(z)
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The largest violation of the friction model of `settings`, every face scanned, each contact
+/// read at its offset with its model (docs/design.md section 8): a soft finger's torsion as the
+/// force `tau' = mu tau / gamma`, a frictionless contact's `fn >= 0`.
+fn model_violation(settings: &Settings, mu: &[f64], models: &[ContactModel], f: &[f64]) -> f64 {
+    use std::f64::consts::PI;
+    let (fmin, fmax) = (settings.min_normal_force, settings.max_normal_force);
     let m = settings.pyramid_faces as usize;
+    let inner = settings.friction_model == FrictionModel::InnerPyramid;
     let mut worst = 0.0f64;
-    for (i, &mu) in mu.iter().enumerate() {
-        let (fnormal, t1, t2) = (f[3 * i], f[3 * i + 1], f[3 * i + 2]);
-        let friction = match settings.friction_model {
-            FrictionModel::ExactCone => t1.hypot(t2) - mu * fnormal,
-            model => {
-                let mu_face = if model == FrictionModel::InnerPyramid { mu * (std::f64::consts::PI / m as f64).cos() } else { mu };
+    let mut at = 0;
+    for (&mu, model) in mu.iter().zip(models) {
+        let fnormal = f[at];
+        let friction = match (*model, settings.friction_model) {
+            (ContactModel::Frictionless, _) => -fnormal,
+            (ContactModel::Hard, FrictionModel::ExactCone) => f[at + 1].hypot(f[at + 2]) - mu * fnormal,
+            (ContactModel::Hard, _) => {
+                let mu_face = if inner { mu * (PI / m as f64).cos() } else { mu };
                 (0..m)
                     .map(|k| {
-                        let th = 2.0 * std::f64::consts::PI * k as f64 / m as f64;
-                        th.cos() * t1 + th.sin() * t2 - mu_face * fnormal
+                        let th = 2.0 * PI * k as f64 / m as f64;
+                        th.cos() * f[at + 1] + th.sin() * f[at + 2] - mu_face * fnormal
                     })
                     .fold(f64::MIN, f64::max)
             }
+            (ContactModel::Soft { torsion }, model) => {
+                let t = [f[at + 1], f[at + 2], mu * f[at + 3] / torsion];
+                if model == FrictionModel::ExactCone {
+                    norm(&t) - mu * fnormal
+                } else {
+                    let mu_face = if inner { mu / soft_circumradius(m) } else { mu };
+                    soft_directions(m)
+                        .iter()
+                        .map(|c| c[0] * t[0] + c[1] * t[1] + c[2] * t[2] - mu_face * fnormal)
+                        .fold(f64::MIN, f64::max)
+                }
+            }
+            (other, _) => panic!("no set known for the contact model {other:?}"),
         };
         worst = worst.max(friction);
         if fmin > 0.0 {
@@ -105,7 +213,9 @@ fn model_violation(settings: &Settings, mu: &[f64], fmin: f64, fmax: f64, f: &[f
         if fmax.is_finite() {
             worst = worst.max(fnormal - fmax);
         }
+        at += model.components();
     }
+    assert_eq!(at, f.len(), "one block of forces per contact");
     worst
 }
 
@@ -120,8 +230,8 @@ fn norm(v: &[f64]) -> f64 {
 }
 
 /// Checks a solve's outcome: within its iteration limit, and every success balanced and inside
-/// the friction model (recomputed here, not read from the report).
-pub fn check(solver: &Solver, w: &[f64; 6], mu: &[f64], report: &graspforce::SolveReport) {
+/// the friction model of each contact's model (recomputed here, not read from the report).
+pub fn check(solver: &Solver, w: &[f64; 6], mu: &[f64], models: &[ContactModel], report: &graspforce::SolveReport) {
     let s = solver.settings();
     assert!(report.iterations <= s.max_iterations, "{report:?}");
     if report.status != Status::Optimal {
@@ -134,9 +244,25 @@ pub fn check(solver: &Solver, w: &[f64; 6], mu: &[f64], report: &graspforce::Sol
         .map(|r| ((0..cols).map(|c| g[r + 6 * c] * f[c]).sum::<f64>() + w[r]).powi(2))
         .sum::<f64>()
         .sqrt();
-    let scale = norm(w) + norm(g) * norm(f);
-    assert!(residual <= 1.01e-9 * scale, "equilibrium {residual:e} vs {scale:e}: {report:?}");
-    let violation = model_violation(s, mu, s.min_normal_force, s.max_normal_force, f);
+    // The solver's variables f' = D f (a soft finger's torsion as the force mu tau / gamma) and
+    // their grasp matrix G D^-1: the acceptance test's scale is theirs, which differs from
+    // ||G|| ||f|| when mu / gamma is far from 1.
+    let mut d = Vec::with_capacity(cols);
+    for (&mu, model) in mu.iter().zip(models) {
+        d.extend(std::iter::repeat_n(1.0, model.components()));
+        if let ContactModel::Soft { torsion } = *model {
+            *d.last_mut().unwrap() = mu / torsion;
+        }
+    }
+    let scaled_f: Vec<f64> = f.iter().zip(&d).map(|(x, d)| x * d).collect();
+    let scaled_g: Vec<f64> = g.iter().enumerate().map(|(k, x)| x / d[k / 6]).collect();
+    let scale = norm(w) + (norm(g) * norm(f)).max(norm(&scaled_g) * norm(&scaled_f));
+    assert!(
+        residual <= 1.01e-9 * scale,
+        "equilibrium {residual:e} vs {scale:e}: {report:?}"
+    );
+    let violation = model_violation(s, mu, models, f);
+    let f = &scaled_f[..];
     let allowed = match s.method {
         Method::Exact | Method::ActiveSet => 1.01e-9 * norm(f),
         Method::DualGradient => 1.01 * s.tolerance / solver.dual_gradient_step().0,
@@ -146,7 +272,10 @@ pub fn check(solver: &Solver, w: &[f64; 6], mu: &[f64], report: &graspforce::Sol
     // Below f64::MIN_POSITIVE this recomputation itself runs in subnormal arithmetic, whose
     // absolute round-off (and the underflow of `norm`) no relative bound covers.
     let floor = f64::MIN_POSITIVE;
-    assert!(violation <= allowed + 1e-15 * norm(f) + floor, "friction {violation:e} > {allowed:e}: {report:?}");
+    assert!(
+        violation <= allowed + 1e-15 * norm(f) + floor,
+        "friction {violation:e} > {allowed:e}: {report:?}"
+    );
 }
 
 /// A warm-started exact solve and a cold one of the same problem reach the same optimum: the

@@ -389,3 +389,20 @@ pub fn rel_diff(a: &[f64], b: &[f64]) -> f64 {
     let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| x - y).collect();
     norm(&d) / norm(a).max(norm(b)).max(1e-300)
 }
+
+/// The unit face directions `c` of a soft finger's pyramid with `m` azimuths, from the
+/// documented grid: latitudes `-pi/2 + l pi / (2 q)`, `q = ceil(m / 4)`, strictly between the
+/// poles, `m` azimuths `2 pi k / m` each, and the two poles.
+pub fn soft_faces(m: u32) -> Vec<[f64; 3]> {
+    let q = m.div_ceil(4) as usize;
+    let mut faces = vec![];
+    for l in 1..2 * q {
+        let phi = -std::f64::consts::FRAC_PI_2 + l as f64 * PI / (2 * q) as f64;
+        for k in 0..m {
+            let theta = 2.0 * PI * f64::from(k) / f64::from(m);
+            faces.push([phi.cos() * theta.cos(), phi.cos() * theta.sin(), phi.sin()]);
+        }
+    }
+    faces.extend([[0.0, 0.0, -1.0], [0.0, 0.0, 1.0]]);
+    faces
+}
