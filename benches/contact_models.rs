@@ -2,11 +2,13 @@
 //! pyramid (m = 12: 62 faces per finger) and on the elliptic model (exact cone), against
 //! Clarabel on identical problems (the QP of the documented face grid, the SOCP of
 //! `(mu fn, ft1, ft2, mu tau / gamma)` in a second-order cone; torsion counted as that force in
-//! the objective), Clarabel's solve phase only (wrench updated in place, setup excluded).
+//! the objective): Clarabel's solve phase (wrench updated in place, setup excluded), and its
+//! setup + solve.
 //!
 //! Benchmark ids (`soft_pinch/...`, `soft_three_fingers/...`): `gf_m12`, `gf_cone` (solver built
 //! once, each iteration `reset_warm_start` + `set_wrench` + `solve`), `clarabel_qp_solve`,
-//! `clarabel_socp_solve`.
+//! `clarabel_socp_solve` (the solve phase, the targets' measure) and `clarabel_qp`,
+//! `clarabel_socp` (setup + solve, as the report examples' targets measure it).
 
 mod common;
 
@@ -70,6 +72,9 @@ fn main() {
             group.bench_function(id, |b| b.iter(|| black_box(cold_solve(&mut s, black_box(&w)))));
             let peer = Peer::new(PeerLib::Clarabel, &grasp, model).expect("clarabel takes both models");
             accuracy.push(check_peer(&grasp.name, &grasp, &peer));
+            group.bench_function(peer.name(), |b| {
+                b.iter(|| black_box(peer.setup_and_solve(black_box(&w))))
+            });
             let mut inst = peer.setup(&w);
             group.bench_function(format!("{}_solve", peer.name()), |b| {
                 b.iter(|| {
