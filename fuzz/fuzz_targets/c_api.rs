@@ -123,7 +123,9 @@ fuzz_target!(|data: &[u8]| {
             GfStatus::GfMaxIterations | GfStatus::GfDiverged => {
                 assert!(read == solved || read == GfStatus::GfBufferTooSmall)
             }
-            _ => assert_eq!(read, GfStatus::GfNotSolved),
+            // Lengths are checked before the state (docs/abi.md, check order): a short buffer is
+            // GF_BUFFER_TOO_SMALL whether or not forces are held.
+            _ => assert!(read == GfStatus::GfNotSolved || (len < nf && read == GfStatus::GfBufferTooSmall)),
         }
         if solved == GfStatus::GfOk && read == GfStatus::GfOk {
             // The same independent checks, on the Rust view of the handle.
