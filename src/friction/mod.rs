@@ -13,6 +13,10 @@ mod projection;
 
 pub(crate) use projection::{Piece, project_onto_cone};
 
+mod pyramid_projection;
+
+pub(crate) use pyramid_projection::PyramidPiece;
+
 use crate::geometry::layout::Layout;
 use crate::linalg::max;
 use crate::settings::FrictionModel;
