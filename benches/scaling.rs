@@ -6,12 +6,19 @@
 //! * `scaling/gf_m{m}/{n}`: outer pyramid, exact method; `scaling/gf_cone/{n}`: exact cone.
 //! * `scaling_peers/{peer}_m{m}/{n}`, `scaling_peers/clarabel_socp_cone/{n}`: setup + solve;
 //!   `..._solve_...`: the solve phase only.
+//! * `pyramid_dual/{case}/{method}`: the pyramids' default (the dual Newton method, `exact`)
+//!   against the active set alone (`active_set`, `Method::ActiveSet`) and Clarabel's solve phase
+//!   (`clarabel_solve`): `n20_m64`, `n100_m{8,16,32}`, `n5_m{4..1024}` (outer pyramid, cold
+//!   solves of random grasps), `ex1` and `ex2` cold, `ex3_warm` (Example 3's 100 wrenches warm
+//!   started, one iteration being the whole trajectory).
 
 mod common;
 
 use common::*;
 use criterion::{BenchmarkId, Criterion, SamplingMode};
+use graspforce::{Method, Settings};
 use std::hint::black_box;
+use std::time::Duration;
 
 const CONTACTS: [usize; 4] = [3, 5, 10, 20];
 const FACES: [u32; 5] = [4, 8, 16, 32, 64];
@@ -91,5 +98,77 @@ fn main() {
     group.finish();
     write_records("scaling_graspforce", &records);
     write_records("scaling_accuracy", &accuracy);
+    pyramid_dual(&mut c);
     c.final_summary();
+}
+
+/// The pyramids' default and the active set alone, with `model`'s faces.
+fn both_methods(model: Model) -> [(&'static str, Settings); 2] {
+    let exact = model.settings();
+    let alone = Settings {
+        method: Method::ActiveSet,
+        ..exact
+    };
+    [("exact", exact), ("active_set", alone)]
+}
+
+/// The `pyramid_dual` group (see the module's documentation).
+fn pyramid_dual(c: &mut Criterion) {
+    let mut group = c.benchmark_group("pyramid_dual");
+    group
+        .sample_size(20)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(2))
+        .sampling_mode(SamplingMode::Flat);
+    let mut cases: Vec<(String, Grasp, Model, bool)> = vec![];
+    cases.push((
+        "n20_m64".into(),
+        random_grasp(20, SCALING_SEED + 20, &[64]),
+        Model::Pyramid(64),
+        false,
+    ));
+    for m in [8, 16, 32] {
+        let grasp = random_grasp(100, SCALING_SEED + 100, &[8, 16, 32]);
+        cases.push((format!("n100_m{m}"), grasp, Model::Pyramid(m), true));
+    }
+    let many = [4, 8, 16, 32, 64, 128, 256, 512, 1024];
+    let five = random_grasp(5, SCALING_SEED + 5, &many);
+    for m in many {
+        cases.push((format!("n5_m{m}"), five.clone(), Model::Pyramid(m), false));
+    }
+    cases.push(("ex1".into(), Grasp::report("ex1", EX1), Model::Pyramid(12), false));
+    cases.push(("ex2".into(), Grasp::report("ex2", EX2), Model::Pyramid(12), false));
+    for (case, grasp, model, clarabel) in &cases {
+        for (method, settings) in both_methods(*model) {
+            let mut s = grasp.solved(&settings);
+            println!("pyramid_dual {case} {method}: {} iterations", s.report().iterations);
+            let w = grasp.wrench;
+            group.bench_function(BenchmarkId::new(case, method), |b| {
+                b.iter(|| black_box(cold_solve(&mut s, black_box(&w))))
+            });
+        }
+        if *clarabel {
+            let peer = Peer::new(PeerLib::Clarabel, grasp, *model).expect("clarabel takes pyramids");
+            let mut inst = peer.setup(&grasp.wrench);
+            group.bench_function(BenchmarkId::new(case, "clarabel_solve"), |b| {
+                b.iter(|| {
+                    inst.set_wrench(black_box(&grasp.wrench));
+                    inst.solve();
+                })
+            });
+        }
+    }
+    let trajectory = ex3_trajectory();
+    for (method, settings) in both_methods(Model::Pyramid(12)) {
+        let mut s = Grasp::report("ex3", trajectory[0]).solved(&settings);
+        group.bench_function(BenchmarkId::new("ex3_warm", method), |b| {
+            b.iter(|| {
+                for w in &trajectory {
+                    s.set_wrench(black_box(w)).unwrap();
+                    black_box(s.solve());
+                }
+            })
+        });
+    }
+    group.finish();
 }

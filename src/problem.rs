@@ -216,6 +216,11 @@ impl Problem {
         &self.sets
     }
 
+    /// The friction model's rows (the pyramids' face tables and their `O(1)` lookups).
+    pub(crate) fn friction(&self) -> &Friction {
+        &self.friction
+    }
+
     /// Contact `i`'s friction set.
     pub(crate) fn friction_set(&self, i: usize) -> &FrictionSet {
         &self.sets[i]

@@ -76,9 +76,17 @@ fn example3_dual_gradient_matches_table1() {
 
 #[test]
 fn exact_method_finds_true_pyramid_optimum() {
-    for (w, norm) in [(EX1, 2.4872326232), (EX2, 12.5732000947)] {
-        let (s, r) = solved(&Settings::default(), &w);
-        assert!((r.force_norm - norm).abs() < 1e-7, "{r:?}");
+    // The default (the dual Newton method) and the active set alone, to the optima's ten digits.
+    let alone = Settings {
+        method: Method::ActiveSet,
+        ..Settings::default()
+    };
+    for (settings, (w, norm)) in [Settings::default(), alone]
+        .into_iter()
+        .flat_map(|s| [(s, (EX1, 2.4872326232)), (s, (EX2, 12.5732000947))])
+    {
+        let (s, r) = solved(&settings, &w);
+        assert!((r.force_norm - norm).abs() < 1e-10, "{r:?}");
         assert!(r.kkt_residual <= 1e-10, "{r:?}");
         assert!(r.model_violation <= 1e-12 * r.force_norm, "{r:?}");
         assert!(r.equilibrium_residual <= 1e-12 * r.force_norm);

@@ -1,21 +1,24 @@
 //! An independent reference: the `clarabel` conic solver on the force-space problem of docs/design.md §1,
 //! `min ||f||^2  s.t.  G f = -w,  pyramid faces,  fmin <= fn <= fmax`, against graspforce's exact
 //! method on hundreds of seeded random grasps (2..20 contacts on random convex objects, 3..64
-//! faces, both pyramids, normal-force limits, feasible and infeasible wrenches).
+//! faces, both pyramids, normal-force limits, feasible and infeasible wrenches), and the default
+//! (the dual Newton method, handing over to the active set) against `Method::ActiveSet` alone.
 //!
 //! Run with `cargo test --release --test reference -- --nocapture` to see the summary line.
 
 mod common;
 use common::clarabel::{Friction, Reference, tolerances};
 use common::*;
-use graspforce::{Contact, FrictionModel, Settings, Solver, Status};
+use graspforce::{Contact, FrictionModel, Method, Settings, Solver, Status};
 
 /// Cases compared (not counting the regenerated borderline ones).
 const CASES: usize = 1000;
 /// Fixed seed of the whole run.
 const SEED: u64 = 0x6772_6173_7066_6f72;
 /// Relative gap allowed between the two optimal objectives `||f||^2`.
-const OBJECTIVE_GAP: f64 = 1e-8;
+const OBJECTIVE_GAP: f64 = 1e-10;
+/// Relative difference allowed between the default's forces and `Method::ActiveSet`'s.
+const ALONE_FORCE_GAP: f64 = 1e-9;
 /// Relative perturbation of `mu`, `fmin` and `fmax` used to prove a free case's verdict clear.
 const MARGIN: f64 = 1e-3;
 
@@ -247,6 +250,8 @@ enum Compared {
     Feasible {
         gap: f64,
         force_gap: f64,
+        /// Relative force difference from `Method::ActiveSet`.
+        alone: f64,
     },
     Infeasible,
     /// Borderline: regenerate (the reason is printed).
@@ -264,6 +269,36 @@ fn build_solver(case: &Case, g: &[f64]) -> Solver {
         solver.set_normal_force_limits(lo, hi).unwrap();
     }
     solver
+}
+
+/// The default's verdict and forces `f` (empty when infeasible) against `Method::ActiveSet`'s on
+/// the same case (the same verdict, forces equal to [`ALONE_FORCE_GAP`] relative); returns the
+/// relative force difference.
+fn active_set_alone(case: &Case, g: &[f64], f: &[f64], label: &str) -> f64 {
+    let alone = Case {
+        settings: Settings {
+            method: Method::ActiveSet,
+            ..case.settings
+        },
+        ..case.clone()
+    };
+    let mut solver = build_solver(&alone, g);
+    solver.set_wrench(&case.wrench).unwrap();
+    let report = solver.solve();
+    if f.is_empty() {
+        assert!(
+            matches!(report.status, Status::Infeasible(_)),
+            "{label}: the active set alone: {report:?}"
+        );
+        return 0.0;
+    }
+    assert_eq!(report.status, Status::Optimal, "{label}: the active set alone");
+    let gap = rel_diff(f, solver.forces().unwrap());
+    assert!(
+        gap <= ALONE_FORCE_GAP,
+        "{label}: forces differ from the active set's by {gap:e}"
+    );
+    gap
 }
 
 fn compare(case: &Case, label: &str) -> Compared {
@@ -334,9 +369,11 @@ fn compare(case: &Case, label: &str) -> Compared {
                 gap <= OBJECTIVE_GAP,
                 "{label}: ||f||^2 = {obj:.15e} (graspforce) vs {obj_ref:.15e} (clarabel), relative gap {gap:e}\n{case:?}"
             );
+            let alone = active_set_alone(case, &g, f, label);
             Compared::Feasible {
                 gap,
                 force_gap: rel_diff(f, x_ref),
+                alone,
             }
         }
         (Reference::Infeasible, Status::Infeasible(_)) => {
@@ -346,6 +383,7 @@ fn compare(case: &Case, label: &str) -> Compared {
                 "{label}: both solvers refused a feasible case"
             );
             assert!(solver.forces().is_err(), "{label}: forces after an infeasible solve");
+            active_set_alone(case, &g, &[], label);
             Compared::Infeasible
         }
         (r, s) => panic!(
@@ -362,7 +400,7 @@ fn compare(case: &Case, label: &str) -> Compared {
 fn exact_method_agrees_with_clarabel_on_random_grasps() {
     let start = std::time::Instant::now();
     let (mut feasible, mut infeasible, mut skipped) = (0, 0, 0);
-    let (mut worst_gap, mut worst_force_gap) = (0.0f64, 0.0f64);
+    let (mut worst_gap, mut worst_force_gap, mut worst_alone) = (0.0f64, 0.0f64, 0.0f64);
     let mut by_kind = std::collections::BTreeMap::new();
     let mut failures = vec![];
     for index in 0..CASES as u64 {
@@ -386,10 +424,11 @@ fn exact_method_agrees_with_clarabel_on_random_grasps() {
                     assert!(attempt < 8, "{label}: too many regenerations");
                     continue;
                 }
-                Ok(Compared::Feasible { gap, force_gap }) => {
+                Ok(Compared::Feasible { gap, force_gap, alone }) => {
                     feasible += 1;
                     worst_gap = worst_gap.max(gap);
                     worst_force_gap = worst_force_gap.max(force_gap);
+                    worst_alone = worst_alone.max(alone);
                 }
                 Ok(Compared::Infeasible) => infeasible += 1,
                 Err(panic) => {
@@ -408,7 +447,7 @@ fn exact_method_agrees_with_clarabel_on_random_grasps() {
     println!(
         "reference: {CASES} cases ({feasible} feasible, {infeasible} infeasible, {} failed), {skipped} borderline \
          regenerated, worst relative objective gap {worst_gap:.3e}, worst relative force difference \
-         {worst_force_gap:.3e}, kinds {by_kind:?}, {:.2} s",
+         {worst_force_gap:.3e} (from the active set alone {worst_alone:.3e}), kinds {by_kind:?}, {:.2} s",
         failures.len(),
         start.elapsed().as_secs_f64()
     );

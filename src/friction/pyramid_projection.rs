@@ -30,7 +30,12 @@ pub(crate) enum PyramidPiece {
     /// On a limit's flat face, `fn` held at the limit and `ft` kept.
     Limit { kind: Kind, lambda: f64 },
     /// On the segment where face `k` meets a limit.
-    LimitFace { kind: Kind, limit: f64, k: u32, lambda: f64 },
+    LimitFace {
+        kind: Kind,
+        limit: f64,
+        k: u32,
+        lambda: f64,
+    },
     /// At the vertex where the edge between `k` and `next` meets a limit.
     LimitEdge {
         kind: Kind,
@@ -97,7 +102,7 @@ impl PyramidPiece {
                 // lies at `cos(pi/m)` from the centre).
                 let (k, share) = (k as usize, lambda[2]);
                 let face = |j: usize| Kind::Face((j % m) as u32);
-                if m % 2 == 0 {
+                if m.is_multiple_of(2) {
                     push(face(k), 0.5 * share);
                     push(face(k + m / 2), 0.5 * share);
                 } else {
@@ -213,7 +218,10 @@ impl Friction {
             let (ft, lambda) = tangential(t, piece);
             let piece = match piece {
                 0 => PyramidPiece::Inside,
-                1 => PyramidPiece::Face { k: s.k, lambda: lambda[0] },
+                1 => PyramidPiece::Face {
+                    k: s.k,
+                    lambda: lambda[0],
+                },
                 _ => PyramidPiece::Edge {
                     k: s.k,
                     next: s.next,
@@ -228,7 +236,14 @@ impl Friction {
             let (_, lambda) = tangential(0.0, 2);
             let total = -vn / mu;
             let lambda = [lambda[0], lambda[1], total - lambda[0] - lambda[1]];
-            return ([0.0; 3], PyramidPiece::Apex { k: s.k, next: s.next, lambda });
+            return (
+                [0.0; 3],
+                PyramidPiece::Apex {
+                    k: s.k,
+                    next: s.next,
+                    lambda,
+                },
+            );
         }
         // Held at the limit: the friction piece at that normal force.
         let piece = if mu * level >= s.a {
@@ -308,7 +323,11 @@ mod tests {
                     let worst = (0..friction.faces() as u32)
                         .map(|k| friction.value(Kind::Face(k), lim, &[0.0, f[1], f[2]]))
                         .fold(0.0f64, f64::max);
-                    let shrink = if worst > mu * t && worst > 0.0 { mu * t / worst } else { 1.0 };
+                    let shrink = if worst > mu * t && worst > 0.0 {
+                        mu * t / worst
+                    } else {
+                        1.0
+                    };
                     out.push([t, f[1] * shrink, f[2] * shrink]);
                 }
             }

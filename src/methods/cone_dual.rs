@@ -27,6 +27,10 @@
 //! prove it. When it does not converge within its step limit (infeasible wrenches, degenerate
 //! grasps) the cutting-plane active-set method takes over from scratch and settles the case with
 //! its Farkas certificate.
+//!
+//! The Newton iteration ([`DualNewton`]) knows the friction sets only through [`Projections`]:
+//! each contact's projection with its piece, the curvature the piece loses, its multipliers. The
+//! cone's are [`RoundCones`] here; the pyramids' are in [`super::pyramid_dual`].
 
 use super::kkt::Kkt;
 use super::outcome::Optimum;
@@ -136,9 +140,41 @@ struct Point {
     size: f64,
 }
 
+/// What the dual Newton method needs of a friction model: each contact's force as the projection
+/// of `v_i = B_i^T z` onto its set, with the piece of the set it lands on; the curvature that
+/// piece takes from the Hessian; the multipliers it gives the KKT residual.
+pub(crate) trait Projections {
+    /// Where one contact's projection lands, with its multipliers.
+    type Piece: Copy + std::fmt::Debug;
+    /// The piece every contact starts on.
+    const INSIDE: Self::Piece;
+    /// Planes per contact: rows of a piece whose release the step may model (see
+    /// [`DualNewton::cross`]).
+    const PLANES: usize;
+
+    /// Each contact's force `f_i = P(B_i^T z)` into `f` and its piece into `pieces`, its term
+    /// `-B_i f_i` added to `r`; returns `||f||^2`.
+    fn project(p: &Problem, z: &[f64; 6], f: &mut [f64], pieces: &mut [Self::Piece], r: &mut [f64; 6]) -> f64;
+
+    /// Subtracts `B_i (I - J_i) B_i^T` from `m` for each contact on its set's boundary (`J_i`
+    /// the projection's Jacobian), and sets each contact's [`Projections::PLANES`] planes (in
+    /// contact order): rows the piece holds it on, which a step may release.
+    fn lose_curvature(p: &Problem, pieces: &[Self::Piece], planes: &mut [Option<Plane>], m: &mut [[f64; 6]; 6]);
+
+    /// Adds each contact's active rows times their multipliers (of `1/2 ||f||^2`) to `g`, and
+    /// their complementarity and signs at the forces `f` to `kkt`.
+    fn multipliers(p: &Problem, pieces: &[Self::Piece], f: &[f64], g: &mut [f64], kkt: &mut Kkt);
+
+    /// Whether two pieces are the same piece of a contact's set.
+    fn same_piece(a: &Self::Piece, b: &Self::Piece) -> bool;
+}
+
+/// The dual Newton method on the exact cone.
+pub(crate) type ConeDual = DualNewton<RoundCones>;
+
 /// State of the method, sized once for `n` contacts.
 #[derive(Clone, Debug)]
-pub(crate) struct ConeDual {
+pub(crate) struct DualNewton<S: Projections> {
     /// The last solve's multipliers, and the problem scale they belong to, if it converged.
     warm: Option<([f64; 6], f64)>,
     target: [f64; 6],
@@ -148,22 +184,24 @@ pub(crate) struct ConeDual {
     lm: f64,
     /// Forces and projection pieces at the current point, and at a trial point.
     f: Vec<f64>,
-    pieces: Vec<Piece>,
+    pieces: Vec<S::Piece>,
     trial_f: Vec<f64>,
-    trial_pieces: Vec<Piece>,
-    /// Per contact, the plane its piece at the current point holds it on, if one (set with the
-    /// Hessian).
+    trial_pieces: Vec<S::Piece>,
+    /// Per contact, [`Projections::PLANES`] rows its piece at the current point holds it on, if
+    /// any (set with the Hessian).
     planes: Vec<Option<Plane>>,
 }
 
-/// The one row a contact's piece holds it on (the cone's tangent plane on the surface, a
-/// normal-force limit): `x = B_i a` and `scale = 1 / ||a||^2`, so that the row's multiplier
-/// after a step `dz` is `lambda + scale x . dz` to first order, and `lambda` now.
+/// A row a contact's piece holds it on (the cone's tangent plane on the surface, a normal-force
+/// limit, a pyramid's face): `x = B_i q` and `scale = 1 / ||q||^2`, `q` the part of the row's
+/// normal `a` orthogonal to the piece's other rows' normals (`a` itself when it is the only row),
+/// so that the row's multiplier after a step `dz` is `lambda + scale x . dz` to first order, and
+/// `lambda` now; releasing the row gives back the curvature `scale x x^T`.
 #[derive(Clone, Copy, Debug)]
-struct Plane {
-    x: [f64; 6],
-    scale: f64,
-    lambda: f64,
+pub(crate) struct Plane {
+    pub x: [f64; 6],
+    pub scale: f64,
+    pub lambda: f64,
 }
 
 impl Plane {
@@ -173,20 +211,20 @@ impl Plane {
     }
 }
 
-impl ConeDual {
+impl<S: Projections> DualNewton<S> {
     /// State for contacts laid out as `layout`.
     pub(crate) fn new(layout: &Layout) -> Self {
         let (n, cols) = (layout.num_contacts(), layout.num_forces());
-        ConeDual {
+        DualNewton {
             warm: None,
             target: [0.0; 6],
             inv_gram: [0.0; 6],
             lm: LM_START,
             f: vec![0.0; cols],
-            pieces: vec![Piece::Inside; n],
+            pieces: vec![S::INSIDE; n],
             trial_f: vec![0.0; cols],
-            trial_pieces: vec![Piece::Inside; n],
-            planes: vec![None; n],
+            trial_pieces: vec![S::INSIDE; n],
+            planes: vec![None; n * S::PLANES],
         }
     }
 
@@ -380,11 +418,10 @@ impl ConeDual {
     /// Whether every contact of the trial point is on the same piece of its set as at the
     /// current point.
     fn trial_keeps_pieces(&self) -> bool {
-        let kind = std::mem::discriminant::<Piece>;
         self.pieces
             .iter()
             .zip(&self.trial_pieces)
-            .all(|(a, b)| kind(a) == kind(b))
+            .all(|(a, b)| S::same_piece(a, b))
     }
 
     /// The negated generalised Hessian `sum_i B_i J_i B_i^T` at the current point.
@@ -398,22 +435,7 @@ impl ConeDual {
                 1.0
             };
         }
-        let contacts = p.friction_sets().iter().zip(&self.pieces).zip(&mut self.planes);
-        if p.all_hard() {
-            let (columns, _) = p.range_rows();
-            for (((lim, piece), plane), g) in contacts.zip(Layout::hard_contacts(columns)) {
-                *plane = lose_curvature(piece, lim, g, &mut m);
-            }
-            return m;
-        }
-        for (i, ((lim, piece), plane)) in contacts.enumerate() {
-            let g = p.contact_columns(i);
-            *plane = match g.len() {
-                3 => lose_curvature::<3>(piece, lim, fixed(g), &mut m),
-                4 => lose_curvature::<4>(piece, lim, fixed(g), &mut m),
-                _ => lose_curvature::<1>(piece, lim, fixed(g), &mut m),
-            };
-        }
+        S::lose_curvature(p, &self.pieces, &mut self.planes, &mut m);
         m
     }
 
@@ -431,24 +453,7 @@ impl ConeDual {
             residual: 0.0,
             size: 0.0,
         };
-        let mut squares = 0.0;
-        let (columns, _) = p.range_rows();
-        if p.all_hard() {
-            let contacts = Layout::hard_contacts(columns).iter().zip(Layout::hard_contacts_mut(f));
-            for (((g, fi), piece), lim) in contacts.zip(pieces.iter_mut()).zip(p.friction_sets()) {
-                squares += project_contact(lim, g, &z, fi, piece, &mut point.r);
-            }
-        } else {
-            for (i, (piece, lim)) in pieces.iter_mut().zip(p.friction_sets()).enumerate() {
-                let range = p.layout().range(i);
-                let (g, fi) = (&columns[range.clone()], &mut f[range]);
-                squares += match g.len() {
-                    3 => project_contact::<3>(lim, fixed(g), &z, fixed_mut(fi), piece, &mut point.r),
-                    4 => project_contact::<4>(lim, fixed(g), &z, fixed_mut(fi), piece, &mut point.r),
-                    _ => project_contact::<1>(lim, fixed(g), &z, fixed_mut(fi), piece, &mut point.r),
-                };
-            }
-        }
+        let squares = S::project(p, &z, f, pieces, &mut point.r);
         point.theta = dot6(&z, &self.target) - 0.5 * squares;
         point.size = squares.sqrt();
         point.residual = (0..6)
@@ -464,20 +469,7 @@ impl ConeDual {
         let g = &mut self.trial_f;
         g.copy_from_slice(&self.f);
         let mut kkt = Kkt::half();
-        for (i, piece) in self.pieces.iter().enumerate() {
-            let (rows, count) = piece.rows();
-            let gi = &mut g[p.layout().range(i)];
-            for &(kind, lambda) in &rows[..count] {
-                let (a, _) = p.row(i, kind);
-                axpy(lambda, &a, gi);
-                kkt.row(lambda, p.value(i, kind, &self.f));
-            }
-            if let Piece::Apex { v } = *piece {
-                // Multipliers of `f_i = 0`: `v` itself, which must lie in the polar cone.
-                axpy(1.0, &v, gi);
-                kkt.apex(v, p.friction_set(i).mu, [0.0; 4]);
-            }
-        }
+        S::multipliers(p, &self.pieces, &self.f, g, &mut kkt);
         let (kkt, active) = kkt.residual(p.null_basis(), p.null_dim(), g);
         Optimum {
             steps,
@@ -488,25 +480,122 @@ impl ConeDual {
     }
 }
 
-/// A contact's part of [`ConeDual::evaluate`]: its force `f_i = P(B_i^T z)` and piece, its
-/// term `-B_i f_i` of the gradient `r`; returns `||f_i||^2`.
+/// The exact cone's sets: each contact's round cone cut by its normal-force limits, projected in
+/// closed form by [`project_onto_cone`], for every contact model.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct RoundCones;
+
+impl Projections for RoundCones {
+    type Piece = Piece;
+    const INSIDE: Piece = Piece::Inside;
+    const PLANES: usize = 1;
+
+    fn project(p: &Problem, z: &[f64; 6], f: &mut [f64], pieces: &mut [Piece], r: &mut [f64; 6]) -> f64 {
+        let mut squares = 0.0;
+        let (columns, _) = p.range_rows();
+        if p.all_hard() {
+            let contacts = Layout::hard_contacts(columns).iter().zip(Layout::hard_contacts_mut(f));
+            for (((g, fi), piece), lim) in contacts.zip(pieces.iter_mut()).zip(p.friction_sets()) {
+                squares += project_contact(g, z, fi, piece, r, |v| project_onto_cone(lim, v));
+            }
+        } else {
+            for (i, (piece, lim)) in pieces.iter_mut().zip(p.friction_sets()).enumerate() {
+                let range = p.layout().range(i);
+                let (g, fi) = (&columns[range.clone()], &mut f[range]);
+                squares += match g.len() {
+                    3 => project_contact::<3, _>(fixed(g), z, fixed_mut(fi), piece, r, |v| project_onto_cone(lim, v)),
+                    4 => project_contact::<4, _>(fixed(g), z, fixed_mut(fi), piece, r, |v| project_onto_cone(lim, v)),
+                    _ => project_contact::<1, _>(fixed(g), z, fixed_mut(fi), piece, r, |v| project_onto_cone(lim, v)),
+                };
+            }
+        }
+        squares
+    }
+
+    fn lose_curvature(p: &Problem, pieces: &[Piece], planes: &mut [Option<Plane>], m: &mut [[f64; 6]; 6]) {
+        let contacts = p.friction_sets().iter().zip(pieces).zip(planes);
+        if p.all_hard() {
+            let (columns, _) = p.range_rows();
+            for (((lim, piece), plane), g) in contacts.zip(Layout::hard_contacts(columns)) {
+                *plane = lose_cone_curvature(piece, lim, g, m);
+            }
+            return;
+        }
+        for (i, ((lim, piece), plane)) in contacts.enumerate() {
+            let g = p.contact_columns(i);
+            *plane = match g.len() {
+                3 => lose_cone_curvature::<3>(piece, lim, fixed(g), m),
+                4 => lose_cone_curvature::<4>(piece, lim, fixed(g), m),
+                _ => lose_cone_curvature::<1>(piece, lim, fixed(g), m),
+            };
+        }
+    }
+
+    fn multipliers(p: &Problem, pieces: &[Piece], f: &[f64], g: &mut [f64], kkt: &mut Kkt) {
+        for (i, piece) in pieces.iter().enumerate() {
+            let (rows, count) = piece.rows();
+            let gi = &mut g[p.layout().range(i)];
+            add_rows(p, i, &rows[..count], f, gi, kkt);
+            if let Piece::Apex { v } = *piece {
+                // Multipliers of `f_i = 0`: `v` itself, which must lie in the polar cone.
+                axpy(1.0, &v, gi);
+                kkt.apex(v, p.friction_set(i).mu, [0.0; 4]);
+            }
+        }
+    }
+
+    fn same_piece(a: &Piece, b: &Piece) -> bool {
+        std::mem::discriminant(a) == std::mem::discriminant(b)
+    }
+}
+
+/// Contact `i`'s active rows `(kind, lambda)` at the forces `f`: `lambda a` added to its part
+/// `gi` of the stationarity vector, the rows' complementarity and signs to `kkt`.
+pub(crate) fn add_rows(p: &Problem, i: usize, rows: &[(Kind, f64)], f: &[f64], gi: &mut [f64], kkt: &mut Kkt) {
+    for &(kind, lambda) in rows {
+        let (a, _) = p.row(i, kind);
+        axpy(lambda, &a, gi);
+        kkt.row(lambda, p.value(i, kind, f));
+    }
+}
+
+/// A contact's part of [`Projections::project`]: its force `f_i = project(B_i^T z)` and piece
+/// (`g` its `W` columns of `B^T`), its term `-B_i f_i` of the gradient `r`; returns `||f_i||^2`.
 #[inline(always)]
-fn project_contact<const W: usize>(
-    lim: &FrictionSet,
+pub(crate) fn project_contact<const W: usize, P>(
     g: &[[f64; 6]; W],
     z: &[f64; 6],
     fi: &mut [f64; W],
-    piece: &mut Piece,
+    piece: &mut P,
     r: &mut [f64; 6],
+    project: impl FnOnce(&[f64; W]) -> ([f64; W], P),
 ) -> f64 {
     let v: [f64; W] = std::array::from_fn(|k| dot6(&g[k], z));
-    let (x, pc) = project_onto_cone(lim, &v);
+    let (x, pc) = project(&v);
     for k in 0..W {
         axpy6(-x[k], &g[k], r);
     }
     *fi = x;
     *piece = pc;
     x.iter().map(|a| a * a).sum()
+}
+
+/// Subtracts `coef x x^T` from `m` for `x = B_i d`, the force-space direction `d` (padded to
+/// four, zero beyond the contact's `W` components) seen through the contact's columns `g`;
+/// returns `x`.
+#[inline(always)]
+pub(crate) fn drop_direction<const W: usize>(
+    g: &[[f64; 6]; W],
+    coef: f64,
+    d: [f64; 4],
+    m: &mut [[f64; 6]; 6],
+) -> [f64; 6] {
+    let mut x = [0.0; 6];
+    for k in 0..W {
+        axpy6(d[k], &g[k], &mut x);
+    }
+    add_outer6(-coef, &x, m);
+    x
 }
 
 /// A contact's `W` components (or columns) of a per-component slice of that length.
@@ -523,21 +612,13 @@ fn fixed_mut<const W: usize, T>(values: &mut [T]) -> &mut [T; W] {
 /// on its set's boundary takes from the interior's `B_i B_i^T` (the sum of those over all
 /// contacts being `diag(sigma^2)`). Returns the plane of a piece held on one row.
 #[inline(always)]
-fn lose_curvature<const W: usize>(
+fn lose_cone_curvature<const W: usize>(
     piece: &Piece,
     lim: &FrictionSet,
     g: &[[f64; 6]; W],
     m: &mut [[f64; 6]; 6],
 ) -> Option<Plane> {
-    // `d` is padded to four; entries beyond the contact's components are zero.
-    let mut drop = |coef: f64, d: [f64; 4]| {
-        let mut x = [0.0; 6];
-        for k in 0..W {
-            axpy6(d[k], &g[k], &mut x);
-        }
-        add_outer6(-coef, &x, m);
-        x
-    };
+    let mut drop = |coef: f64, d: [f64; 4]| drop_direction(g, coef, d, m);
     // The tangential directions orthogonal to `u`, around the cone (one for a hard contact, two
     // for a soft finger), which the projection onto the surface shrinks by `ratio`.
     let around = |u: &[f64; 3]| perpendiculars::<W>(u).map(|q| [0.0, q[0], q[1], q[2]]);
@@ -611,8 +692,13 @@ pub(crate) mod tests {
     /// The paper's grasp on the exact cone with normal-force limits `[min, max]` and wrench `w`,
     /// its `f_p` computed.
     pub(crate) fn paper_cone(w: &[f64; 6], min: f64, max: f64) -> Problem {
+        paper_problem(FrictionModel::ExactCone, w, min, max)
+    }
+
+    /// [`paper_cone`] for any friction model (the pyramids with the default 12 faces).
+    pub(crate) fn paper_problem(model: FrictionModel, w: &[f64; 6], min: f64, max: f64) -> Problem {
         let settings = Settings {
-            friction_model: FrictionModel::ExactCone,
+            friction_model: model,
             ..Settings::default()
         };
         let mut p = Problem::new(&[crate::ContactModel::Hard; 3], &settings);
@@ -631,30 +717,48 @@ pub(crate) mod tests {
     fn hessian_is_the_derivative_of_the_gradient() {
         for (min, max) in [(0.0, f64::INFINITY), (0.4, 0.9), (0.0, 0.5)] {
             let p = report_problem(min, max);
-            let mut d = ConeDual::new(p.layout());
-            let _ = d.solve(&p, 0);
-            for scale in [1.0, 3.0, 10.0, -2.0] {
-                let z0: [f64; 6] = std::array::from_fn(|j| scale * (d.target[j] + 0.1 * j as f64));
-                d.evaluate(&p, z0, false);
-                let m = d.hessian(&p);
-                let h = 1e-6;
-                for k in 0..6 {
-                    let mut zp = z0;
-                    zp[k] += h;
-                    let mut zm = z0;
-                    zm[k] -= h;
-                    let (rp, rm) = (d.evaluate(&p, zp, true).r, d.evaluate(&p, zm, true).r);
-                    for j in 0..6 {
-                        let fd = -(rp[j] - rm[j]) / (2.0 * h);
-                        assert!(
-                            (fd - m[j][k]).abs() < 1e-6 * (1.0 + m[j][k].abs()),
-                            "{min} {max} {scale} ({j},{k}): fd {fd} vs {}",
-                            m[j][k]
-                        );
-                    }
+            assert_hessian_is_the_derivative(&mut ConeDual::new(p.layout()), &p, &[1.0, 3.0, 10.0, -2.0]);
+        }
+    }
+
+    /// At `z = scale (t + 0.1 j)` for each scale, at the start (`B^T z = f_p`) and at the optimum,
+    /// the negated Hessian is the central difference of the gradient; returns each point's
+    /// pieces, to show which ones the points reached.
+    pub(crate) fn assert_hessian_is_the_derivative<S: Projections>(
+        d: &mut DualNewton<S>,
+        p: &Problem,
+        scales: &[f64],
+    ) -> Vec<Vec<S::Piece>> {
+        let _ = d.solve(p, 100);
+        let optimum = d.warm.map(|(z, _)| z);
+        let start: [f64; 6] = std::array::from_fn(|j| d.target[j] * d.inv_gram[j]);
+        let target = d.target;
+        let scaled = scales
+            .iter()
+            .map(|&scale| std::array::from_fn(|j| scale * (target[j] + 0.1 * j as f64)));
+        let mut seen = vec![];
+        for z0 in scaled.chain([start]).chain(optimum) {
+            d.evaluate(p, z0, false);
+            seen.push(d.pieces.clone());
+            let m = d.hessian(p);
+            let h = 1e-6;
+            for k in 0..6 {
+                let mut zp = z0;
+                zp[k] += h;
+                let mut zm = z0;
+                zm[k] -= h;
+                let (rp, rm) = (d.evaluate(p, zp, true).r, d.evaluate(p, zm, true).r);
+                for j in 0..6 {
+                    let fd = -(rp[j] - rm[j]) / (2.0 * h);
+                    assert!(
+                        (fd - m[j][k]).abs() < 1e-6 * (1.0 + m[j][k].abs()),
+                        "{z0:?} ({j},{k}): fd {fd} vs {}",
+                        m[j][k]
+                    );
                 }
             }
         }
+        seen
     }
 
     /// At points of the paper's grasp (no limits, limits 1.5-3, a maximum of 1.5; two wrenches;

@@ -9,6 +9,7 @@ pub(crate) mod dual_gradient;
 pub(crate) mod exact_cone;
 pub(crate) mod kkt;
 pub(crate) mod outcome;
+pub(crate) mod pyramid_dual;
 pub(crate) mod warm_map;
 
 pub(crate) use outcome::Outcome;
@@ -19,6 +20,7 @@ use crate::settings::{FrictionModel, Method, Settings};
 use active_set::ActiveSet;
 use dual_gradient::DualGradient;
 use exact_cone::ExactCone;
+use pyramid_dual::ExactPyramids;
 
 /// Friction-model tolerance of the exact methods' acceptance test, relative to `||f||`. The
 /// methods themselves stop at `1e-13` (pyramids) and `1e-12` (the cone); this is the guarantee
@@ -40,6 +42,9 @@ pub(crate) enum Methods {
     /// The exact cone by the active-set method alone: cutting planes with the Newton polish,
     /// without the dual Newton method first.
     CuttingPlanes(Box<ExactCone>),
+    /// Pyramids with every contact hard, method exact: the dual Newton method, then the active
+    /// set where it stalls.
+    PyramidDual(Box<ExactPyramids>),
 }
 
 /// The paper's dual gradient (constant or adaptive step) with its certificate of infeasibility.
@@ -68,6 +73,8 @@ impl Methods {
             })),
             Method::Exact if cone => Methods::ExactCone(Box::new(ExactCone::new(layout))),
             Method::ActiveSet if cone => Methods::CuttingPlanes(Box::new(ExactCone::new(layout))),
+            // The dual method's projections are the hard contacts' pyramids.
+            Method::Exact if p.all_hard() => Methods::PyramidDual(Box::new(ExactPyramids::new(layout))),
             Method::Exact | Method::ActiveSet => Methods::ActiveSet(Box::new(ActiveSet::new(cols))),
         }
     }
@@ -78,6 +85,7 @@ impl Methods {
         match self {
             Methods::ActiveSet(a) => a.invalidate(),
             Methods::ExactCone(c) | Methods::CuttingPlanes(c) => c.invalidate(),
+            Methods::PyramidDual(d) => d.invalidate(),
             Methods::DualGradient(g) => g.gradient.update(p),
         }
     }
@@ -87,6 +95,7 @@ impl Methods {
         match self {
             Methods::ActiveSet(a) => a.reset(),
             Methods::ExactCone(c) | Methods::CuttingPlanes(c) => c.reset(),
+            Methods::PyramidDual(d) => d.reset(),
             Methods::DualGradient(g) => g.gradient.reset(),
         }
     }
@@ -108,6 +117,7 @@ impl Methods {
             Methods::ActiveSet(a) => a.solve(p, f, limit),
             Methods::ExactCone(c) => c.solve(p, f, limit),
             Methods::CuttingPlanes(c) => c.solve_without_dual(p, f, limit),
+            Methods::PyramidDual(d) => d.solve(p, f, limit),
             Methods::DualGradient(g) => {
                 let Gradient {
                     gradient,
