@@ -19,8 +19,8 @@ fn settings(model: FrictionModel, method: Method) -> Settings {
 #[test]
 fn examples_1_and_2_cold_by_both_methods() {
     for (model, want) in [
-        (FrictionModel::OuterPyramid, [(4, 7), (0, 9)]),
-        (FrictionModel::InnerPyramid, [(0, 0), (0, 0)]),
+        (FrictionModel::OuterPyramid, [(4, 7), (8, 9)]),
+        (FrictionModel::InnerPyramid, [(4, 7), (8, 9)]),
     ] {
         for (w, (steps, changes)) in [EX1, EX2].into_iter().zip(want) {
             let mut dual = report_solver(&settings(model, Method::Exact));
@@ -36,13 +36,13 @@ fn examples_1_and_2_cold_by_both_methods() {
             );
             assert!(gap <= 1e-12, "{model:?} {w:?}: {gap:e}");
             assert!(rd.kkt_residual <= 1e-12 * rd.force_norm, "{rd:?}");
-            let _ = (steps, changes);
+            assert_eq!((rd.iterations, ra.iterations), (steps, changes), "{model:?} {w:?}");
         }
     }
 }
 
 /// Example 3's rotation warm started: every step's forces equal the active set's (1e-12
-/// relative), and the counts in all.
+/// relative); the counts in all are the README's.
 #[test]
 fn example_3_warm_by_both_methods() {
     let (fd, rd) = example3_rotation(&Settings::default());
@@ -57,4 +57,5 @@ fn example_3_warm_by_both_methods() {
         total(&rd),
         total(&ra)
     );
+    assert_eq!((total(&rd), total(&ra)), (321, 15));
 }
