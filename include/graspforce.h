@@ -163,7 +163,9 @@ enum GfMethod
 #endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
  {
     /**
-     * Exact dual active-set method: finite termination at the optimum (default).
+     * Exact method (default): the dual active-set method, finite termination at the optimum;
+     * for pyramids with 8 or more contacts, all hard, and for the exact cone a dual Newton
+     * method first, which hands over to it where it stalls.
      */
     GF_METHOD_EXACT = 0,
     /**
@@ -176,8 +178,8 @@ enum GfMethod
      */
     GF_METHOD_ADAPTIVE_GRADIENT = 2,
     /**
-     * The dual active-set method alone (for the exact cone: cutting planes and polish, without
-     * the dual Newton method), for comparison with the default.
+     * The dual active-set method alone, without the dual Newton method (for the exact cone:
+     * cutting planes and polish), for comparison with the default.
      */
     GF_METHOD_ACTIVE_SET = 3,
 };

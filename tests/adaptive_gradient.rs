@@ -126,9 +126,8 @@ fn random_grasps_succeed_only_at_the_optimum() {
     assert!(2 * converged > feasible, "{converged} of {feasible}");
 }
 
-/// `Method::ActiveSet` alone reaches the default's optima: for the pyramids the active-set method
-/// without the dual Newton method the default runs first, for the exact cone the cutting planes
-/// with their polish.
+/// `Method::ActiveSet` alone reaches the default's optima: for the pyramids it is the default's
+/// method, for the exact cone the cutting planes with their polish, without the dual Newton.
 #[test]
 fn the_active_set_alone_finds_the_defaults_optima() {
     for model in [
@@ -151,10 +150,14 @@ fn the_active_set_alone_finds_the_defaults_optima() {
                 max_abs_diff(&fd, &fa) <= 1e-9 * rd.force_norm,
                 "{model:?} {w:?}: {fd:?} vs {fa:?}"
             );
-            assert_ne!(
-                ra.iterations, rd.iterations,
-                "{model:?} {w:?}: the active set ran, not the dual method"
-            );
+            if model == FrictionModel::ExactCone {
+                assert_ne!(
+                    ra.iterations, rd.iterations,
+                    "{model:?} {w:?}: the planes ran, not the dual method"
+                );
+            } else {
+                assert_eq!(ra.iterations, rd.iterations, "{model:?} {w:?}");
+            }
         }
     }
     let gradient_on_the_cone = Settings {

@@ -8,7 +8,7 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     let mut b = Bytes(data);
-    let n = 1 + usize::from(b.byte() % 8);
+    let n = 1 + usize::from(b.byte() % 16);
     let settings = b.settings();
     let contacts: Vec<_> = (0..n).map(|_| b.contact()).collect();
     let Ok(mut solver) = Solver::new(&contacts, &settings) else { return };

@@ -119,15 +119,17 @@ c_enum!(GfFrictionModel: OuterPyramid, InnerPyramid, ExactCone);
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum GfMethod {
-    /// Exact dual active-set method: finite termination at the optimum (default).
+    /// Exact method (default): the dual active-set method, finite termination at the optimum;
+    /// for pyramids with 8 or more contacts, all hard, and for the exact cone a dual Newton
+    /// method first, which hands over to it where it stalls.
     Exact = 0,
     /// The paper's projected gradient ascent on the dual.
     DualGradient = 1,
     /// The paper's dual iteration with an adaptive step (accelerated, with restarts), stopped on
     /// the model violation itself (`<= tolerance`) and the duality gap (`<= tolerance ||f||`).
     AdaptiveGradient = 2,
-    /// The dual active-set method alone (for the exact cone: cutting planes and polish, without
-    /// the dual Newton method), for comparison with the default.
+    /// The dual active-set method alone, without the dual Newton method (for the exact cone:
+    /// cutting planes and polish), for comparison with the default.
     ActiveSet = 3,
 }
 

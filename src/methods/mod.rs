@@ -20,7 +20,7 @@ use crate::settings::{FrictionModel, Method, Settings};
 use active_set::ActiveSet;
 use dual_gradient::DualGradient;
 use exact_cone::ExactCone;
-use pyramid_dual::ExactPyramids;
+use pyramid_dual::{DUAL_MIN_CONTACTS, ExactPyramids};
 
 /// Friction-model tolerance of the exact methods' acceptance test, relative to `||f||`. The
 /// methods themselves stop at `1e-13` (pyramids) and `1e-12` (the cone); this is the guarantee
@@ -31,8 +31,9 @@ pub const EXACT_ACCEPTANCE: f64 = 1e-9;
 /// solves for warm starts).
 #[derive(Clone, Debug)]
 pub(crate) enum Methods {
-    /// Pyramids, method exact: the dual active-set method. (Every variant's state is boxed: the
-    /// dispatcher stays one pointer, whichever methods a solver runs.)
+    /// Pyramids, method exact (fewer than [`DUAL_MIN_CONTACTS`] contacts, or soft or
+    /// frictionless ones), or method active set: the dual active-set method. (Every variant's
+    /// state is boxed: the dispatcher stays one pointer, whichever methods a solver runs.)
     ActiveSet(Box<ActiveSet>),
     /// The exact cone: its dual Newton method, then cutting planes with a Newton polish.
     ExactCone(Box<ExactCone>),
@@ -42,8 +43,8 @@ pub(crate) enum Methods {
     /// The exact cone by the active-set method alone: cutting planes with the Newton polish,
     /// without the dual Newton method first.
     CuttingPlanes(Box<ExactCone>),
-    /// Pyramids with every contact hard, method exact: the dual Newton method, then the active
-    /// set where it stalls.
+    /// Pyramids with every contact hard and at least [`DUAL_MIN_CONTACTS`] contacts, method
+    /// exact: the dual Newton method, then the active set where it stalls.
     PyramidDual(Box<ExactPyramids>),
 }
 
@@ -73,8 +74,11 @@ impl Methods {
             })),
             Method::Exact if cone => Methods::ExactCone(Box::new(ExactCone::new(layout))),
             Method::ActiveSet if cone => Methods::CuttingPlanes(Box::new(ExactCone::new(layout))),
-            // The dual method's projections are the hard contacts' pyramids.
-            Method::Exact if p.all_hard() => Methods::PyramidDual(Box::new(ExactPyramids::new(layout))),
+            // The dual method's projections are the hard contacts' pyramids; below
+            // `DUAL_MIN_CONTACTS` contacts the active set alone costs less.
+            Method::Exact if p.all_hard() && p.num_contacts() >= DUAL_MIN_CONTACTS => {
+                Methods::PyramidDual(Box::new(ExactPyramids::new(layout)))
+            }
             Method::Exact | Method::ActiveSet => Methods::ActiveSet(Box::new(ActiveSet::new(cols))),
         }
     }

@@ -1,6 +1,7 @@
-//! Method "exact" on the pyramids (every contact hard): the exact cone's dual Newton method
-//! ([`DualNewton`]) with each contact's force the projection of `v_i = B_i^T z` onto its pyramid
-//! cut by its normal-force limits ([`Friction::project_onto_pyramid`], `O(1)` whatever `m`).
+//! Method "exact" on the pyramids (every contact hard, at least [`DUAL_MIN_CONTACTS`] of them):
+//! the exact cone's dual Newton method ([`DualNewton`]) with each contact's force the projection
+//! of `v_i = B_i^T z` onto its pyramid cut by its normal-force limits
+//! ([`Friction::project_onto_pyramid`], `O(1)` whatever `m`).
 //!
 //! The dual `theta(z) = z . t - 1/2 ||f(z)||^2` is then piecewise quadratic in the (at most 6)
 //! equilibrium multipliers. Its generalised Hessian is `diag(sigma^2)` minus, per contact on its
@@ -24,6 +25,13 @@ use crate::friction::{Friction, FrictionSet, Kind, PyramidPiece};
 use crate::geometry::layout::Layout;
 use crate::linalg::{axpy6, dot3};
 use crate::problem::Problem;
+
+/// Contacts from which [`crate::Method::Exact`] on the pyramids runs this method first (every
+/// contact hard). With fewer, the active set's changes (each `O(n d)`, `d = 3n - 6`, and few of
+/// them) cost less than the dual method's Newton steps, whose count does not shrink with `n`;
+/// from here on the active set's cost grows about as `n^3` and the dual method's as `n`. A fixed
+/// rule of the model and the size, so that results do not depend on the machine.
+pub(crate) const DUAL_MIN_CONTACTS: usize = 8;
 
 /// The pyramids' sets: each hard contact's pyramid cut by its normal-force limits.
 #[derive(Clone, Copy, Debug)]
@@ -242,5 +250,44 @@ mod tests {
             }
         }
         assert_eq!(seen.len(), 7, "every piece was reached");
+    }
+}
+
+#[cfg(test)]
+mod paper_tests {
+    use super::*;
+    use crate::methods::cone_dual::tests::paper_problem;
+    use crate::report::Status;
+    use crate::settings::FrictionModel;
+
+    fn distance(a: &[f64], b: &[f64]) -> f64 {
+        a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt()
+    }
+
+    /// The paper's Examples 1 and 2 on both pyramids (three contacts, where the dispatcher keeps
+    /// the active set alone): the dual method converges by itself in 4 and 8 Newton steps
+    /// (against the active set's 7 and 9 changes), with a KKT residual at round-off, to the
+    /// active set's forces, and on the outer pyramid to the optima of `tests/paper.rs`.
+    #[test]
+    fn paper_examples_converge_to_the_active_sets_optima() {
+        let (ex1, ex2) = ([0.0, 0.0, -1.0, 0.0, 0.0, 0.0], [1.0, -2.0, 5.0, -4.0, 1.0, 2.0]);
+        for model in [FrictionModel::OuterPyramid, FrictionModel::InnerPyramid] {
+            for (w, steps, changes, optimum) in [(ex1, 4, 7, 2.4872326232), (ex2, 8, 9, 12.5732000947)] {
+                let mut p = paper_problem(model, &w, 0.0, f64::INFINITY);
+                let mut dual = PyramidDual::new(p.layout());
+                let done = dual.solve(&p, 100).expect("converges");
+                let size = done.scan.force_norm;
+                assert_eq!(done.steps, steps, "{model:?} {w:?}");
+                assert!(done.kkt <= 1e-12 * size, "{model:?} {w:?}: {done:?}");
+                let mut active = ActiveSet::new(9);
+                let mut f = vec![0.0; 9];
+                let alone = active.solve(&mut p, &mut f, 100);
+                assert_eq!((alone.status, alone.iterations), (Status::Optimal, changes));
+                assert!(distance(dual.forces(), &f) <= 1e-12 * size, "{model:?} {w:?}");
+                if model == FrictionModel::OuterPyramid {
+                    assert!((size - optimum).abs() < 1e-10, "{size}");
+                }
+            }
+        }
     }
 }
