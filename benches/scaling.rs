@@ -8,9 +8,9 @@
 //!   `..._solve_...`: the solve phase only.
 //! * `pyramid_dual/{case}/{method}`: the pyramids' default (the dual Newton method, `exact`)
 //!   against the active set alone (`active_set`, `Method::ActiveSet`) and Clarabel's solve phase
-//!   (`clarabel_solve`): `n20_m64`, `n100_m{8,16,32}`, `n5_m{4..1024}` (outer pyramid, cold
-//!   solves of random grasps), `ex1` and `ex2` cold, `ex3_warm` (Example 3's 100 wrenches warm
-//!   started, one iteration being the whole trajectory).
+//!   (`clarabel_solve`): `n20_m64`, `n100_m{8,16,32}`, `n5_m{4..1024}` (below the dual method's
+//!   8 contacts: the active set both times) and `n8_m{4..1024}` (outer pyramid, cold solves of
+//!   random grasps).
 
 mod common;
 
@@ -132,12 +132,12 @@ fn pyramid_dual(c: &mut Criterion) {
         cases.push((format!("n100_m{m}"), grasp, Model::Pyramid(m), true));
     }
     let many = [4, 8, 16, 32, 64, 128, 256, 512, 1024];
-    let five = random_grasp(5, SCALING_SEED + 5, &many);
-    for m in many {
-        cases.push((format!("n5_m{m}"), five.clone(), Model::Pyramid(m), false));
+    for n in [5, 8] {
+        let grasp = random_grasp(n, SCALING_SEED + n as u64, &many);
+        for m in many {
+            cases.push((format!("n{n}_m{m}"), grasp.clone(), Model::Pyramid(m), false));
+        }
     }
-    cases.push(("ex1".into(), Grasp::report("ex1", EX1), Model::Pyramid(12), false));
-    cases.push(("ex2".into(), Grasp::report("ex2", EX2), Model::Pyramid(12), false));
     for (case, grasp, model, clarabel) in &cases {
         for (method, settings) in both_methods(*model) {
             let mut s = grasp.solved(&settings);
@@ -157,18 +157,6 @@ fn pyramid_dual(c: &mut Criterion) {
                 })
             });
         }
-    }
-    let trajectory = ex3_trajectory();
-    for (method, settings) in both_methods(Model::Pyramid(12)) {
-        let mut s = Grasp::report("ex3", trajectory[0]).solved(&settings);
-        group.bench_function(BenchmarkId::new("ex3_warm", method), |b| {
-            b.iter(|| {
-                for w in &trajectory {
-                    s.set_wrench(black_box(w)).unwrap();
-                    black_box(s.solve());
-                }
-            })
-        });
     }
     group.finish();
 }

@@ -114,12 +114,13 @@ impl ExactCone {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::methods::cone_dual::tests::paper_cone;
     use crate::report::Status;
 
-    fn distance(a: &[f64], b: &[f64]) -> f64 {
+    /// The Euclidean distance between two force vectors.
+    pub(crate) fn distance(a: &[f64], b: &[f64]) -> f64 {
         a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt()
     }
 

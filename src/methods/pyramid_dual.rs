@@ -257,12 +257,9 @@ mod tests {
 mod paper_tests {
     use super::*;
     use crate::methods::cone_dual::tests::paper_problem;
+    use crate::methods::exact_cone::tests::distance;
     use crate::report::Status;
     use crate::settings::FrictionModel;
-
-    fn distance(a: &[f64], b: &[f64]) -> f64 {
-        a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt()
-    }
 
     /// The paper's Examples 1 and 2 on both pyramids (three contacts, where the dispatcher keeps
     /// the active set alone): the dual method converges by itself in 4 and 8 Newton steps
