@@ -174,7 +174,9 @@ enum GfMethod
 #endif // defined(__cplusplus) || __STDC_VERSION__ >= 202311L
  {
     /**
-     * Exact dual active-set method: finite termination at the optimum (default).
+     * Exact method (default): the dual active-set method, finite termination at the optimum;
+     * for pyramids with 8 or more contacts, all hard, and for the exact cone a dual Newton
+     * method first, which hands over to it where it stalls.
      */
     GF_METHOD_EXACT = 0,
     /**
@@ -187,8 +189,8 @@ enum GfMethod
      */
     GF_METHOD_ADAPTIVE_GRADIENT = 2,
     /**
-     * The dual active-set method alone (for the exact cone: cutting planes and polish, without
-     * the dual Newton method), for comparison with the default.
+     * The dual active-set method alone, without the dual Newton method (for the exact cone:
+     * cutting planes and polish), for comparison with the default.
      */
     GF_METHOD_ACTIVE_SET = 3,
 };
@@ -591,8 +593,10 @@ GfStatus gf_solver_report(const struct GfSolver *solver, struct GfReport *out_re
 GfStatus gf_solver_reset_warm_start(struct GfSolver *solver);
 
 /**
- * Reads the forces in local contact frames, `[fn, ft1, ft2]` per contact: `3 num_contacts`
- * values into `out_forces` (`len` = its capacity in values). Returns `GF_OK` only after a solve
+ * Reads the forces in local contact frames, each contact's components in its model's order
+ * (`[fn, ft1, ft2]` hard, `[fn, ft1, ft2, tau]` soft, `[fn]` frictionless): `num_forces` values
+ * (`gf_solver_num_forces`; `3 num_contacts` for hard contacts) into `out_forces` (`len` = its
+ * capacity in values). Returns `GF_OK` only after a solve
  * that returned `GF_OK`. After `GF_MAX_ITERATIONS` or `GF_DIVERGED` writes the last iterate and
  * returns that status. Otherwise (no solve, inputs changed since, other failure) writes nothing
  * and returns `GF_NOT_SOLVED`. Allocates nothing.
@@ -603,8 +607,9 @@ GfStatus gf_solver_reset_warm_start(struct GfSolver *solver);
 GfStatus gf_solver_forces(const struct GfSolver *solver, double *out_forces, size_t len);
 
 /**
- * Reads the forces in the object frame (3 values per contact: the force each contact applies to
- * the object). Same rules as `gf_solver_forces`.
+ * Reads the forces in the object frame (3 values per contact, whatever its model: the force
+ * each contact applies to the object; a soft finger's torsion is a moment, not part of it).
+ * Same rules as `gf_solver_forces`.
  *
  * # Safety
  * `solver` is NULL or a live handle; `out_forces` is NULL or writable for `len` doubles.
@@ -612,8 +617,8 @@ GfStatus gf_solver_forces(const struct GfSolver *solver, double *out_forces, siz
 GfStatus gf_solver_object_forces(const struct GfSolver *solver, double *out_forces, size_t len);
 
 /**
- * Reads the grasp matrix: `6 x 3 num_contacts` values, column-major, into `out` (`len` = its
- * capacity in values).
+ * Reads the grasp matrix: `6 x num_forces` values, column-major (a soft contact's torsion column
+ * is `[0; n]`), into `out` (`len` = its capacity in values).
  *
  * # Safety
  * `solver` is NULL or a live handle; `out` is NULL or writable for `len` doubles.
@@ -621,7 +626,7 @@ GfStatus gf_solver_object_forces(const struct GfSolver *solver, double *out_forc
 GfStatus gf_solver_grasp_matrix(const struct GfSolver *solver, double *out, size_t len);
 
 /**
- * Checks forces computed elsewhere (`3 num_contacts` local components in `forces`, `len` values)
+ * Checks forces computed elsewhere (`num_forces` local components in `forces`, `len` values)
  * against this solver's grasp, wrench and friction model; writes the figures to `out_evaluation`.
  *
  * # Safety

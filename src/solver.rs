@@ -260,7 +260,8 @@ impl Solver {
         &self.report
     }
 
-    /// The optimal local forces `[fn, ft1, ft2]` per contact, only after a successful solve.
+    /// The optimal local forces, each contact's components in its model's order (`[fn, ft1, ft2]`
+    /// hard, `[fn, ft1, ft2, tau]` soft, `[fn]` frictionless), only after a successful solve.
     pub fn forces(&self) -> Result<&[f64], Error> {
         match self.held {
             Status::Optimal => Ok(self.model_forces()),

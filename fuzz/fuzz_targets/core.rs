@@ -9,7 +9,7 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     let mut b = Bytes(data);
-    let n = 1 + usize::from(b.byte() % 8);
+    let n = 1 + usize::from(b.byte() % 16);
     let settings = b.settings();
     // The models before the contacts, so that short inputs reach them.
     let models: Vec<ContactModel> = if b.byte() < 64 {

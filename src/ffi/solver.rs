@@ -426,8 +426,10 @@ unsafe fn write_held(h: &GfSolver, out_forces: *mut f64, len: usize, object_fram
     }
 }
 
-/// Reads the forces in local contact frames, `[fn, ft1, ft2]` per contact: `3 num_contacts`
-/// values into `out_forces` (`len` = its capacity in values). Returns `GF_OK` only after a solve
+/// Reads the forces in local contact frames, each contact's components in its model's order
+/// (`[fn, ft1, ft2]` hard, `[fn, ft1, ft2, tau]` soft, `[fn]` frictionless): `num_forces` values
+/// (`gf_solver_num_forces`; `3 num_contacts` for hard contacts) into `out_forces` (`len` = its
+/// capacity in values). Returns `GF_OK` only after a solve
 /// that returned `GF_OK`. After `GF_MAX_ITERATIONS` or `GF_DIVERGED` writes the last iterate and
 /// returns that status. Otherwise (no solve, inputs changed since, other failure) writes nothing
 /// and returns `GF_NOT_SOLVED`. Allocates nothing.
@@ -443,8 +445,9 @@ pub unsafe extern "C" fn gf_solver_forces(solver: *const GfSolver, out_forces: *
     })
 }
 
-/// Reads the forces in the object frame (3 values per contact: the force each contact applies to
-/// the object). Same rules as `gf_solver_forces`.
+/// Reads the forces in the object frame (3 values per contact, whatever its model: the force
+/// each contact applies to the object; a soft finger's torsion is a moment, not part of it).
+/// Same rules as `gf_solver_forces`.
 ///
 /// # Safety
 /// `solver` is NULL or a live handle; `out_forces` is NULL or writable for `len` doubles.
@@ -461,8 +464,8 @@ pub unsafe extern "C" fn gf_solver_object_forces(
     })
 }
 
-/// Reads the grasp matrix: `6 x 3 num_contacts` values, column-major, into `out` (`len` = its
-/// capacity in values).
+/// Reads the grasp matrix: `6 x num_forces` values, column-major (a soft contact's torsion column
+/// is `[0; n]`), into `out` (`len` = its capacity in values).
 ///
 /// # Safety
 /// `solver` is NULL or a live handle; `out` is NULL or writable for `len` doubles.
@@ -479,7 +482,7 @@ pub unsafe extern "C" fn gf_solver_grasp_matrix(solver: *const GfSolver, out: *m
     })
 }
 
-/// Checks forces computed elsewhere (`3 num_contacts` local components in `forces`, `len` values)
+/// Checks forces computed elsewhere (`num_forces` local components in `forces`, `len` values)
 /// against this solver's grasp, wrench and friction model; writes the figures to `out_evaluation`.
 ///
 /// # Safety
