@@ -171,3 +171,9 @@ def test_paper_examples_script_agrees_with_the_report():
     run = subprocess.run([sys.executable, str(ROOT / "examples" / "paper_examples.py")], capture_output=True, text=True)
     assert run.returncode == 0, run.stdout + run.stderr
     assert "all numbers agree" in run.stdout
+
+
+def test_grasp_file_example_solves_the_shared_vectors_as_expected():
+    run = subprocess.run([sys.executable, str(ROOT / "examples" / "grasp_file.py")], capture_output=True, text=True)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "66 grasps, 92 cases: all as expected" in run.stdout
