@@ -58,6 +58,15 @@ def test_every_vector_gets_its_verdict_norm_and_forces(grasp):
             check(case, solver, grasp)
 
 
+def objective_norm(grasp, f):
+    """`||f||` as the library minimises it: a soft finger's torsion counted as the force
+    `mu tau / gamma` (docs/design.md §8)."""
+    weights = []
+    for mu, model in zip(grasp.friction, grasp.models or [gf.Model.hard()] * len(grasp.friction)):
+        weights += {"hard": [1.0] * 3, "frictionless": [1.0]}.get(model.kind) or [1.0] * 3 + [mu / model.torsion]
+    return float(np.linalg.norm(np.asarray(weights) * f))
+
+
 def check(case, solver, grasp):
     solver.set_wrench(case.wrench)
     report = solver.solve()
@@ -70,7 +79,7 @@ def check(case, solver, grasp):
         return
     f = solver.forces()
     residual = solver.grasp_matrix() @ f + case.wrench
-    assert np.linalg.norm(f) == pytest.approx(report.force_norm, abs=1e-12 * report.force_norm), name
+    assert objective_norm(grasp, f) == pytest.approx(report.force_norm, abs=1e-12 * report.force_norm), name
     assert np.linalg.norm(residual) <= 1e-9 * (np.linalg.norm(case.wrench) + report.force_norm), name
     assert solver.evaluate(f).model_violation <= 1e-9 * report.force_norm, name
     if case.force_norm is not None:
