@@ -102,6 +102,24 @@ pub unsafe extern "C" fn gf_solver_create(
     })
 }
 
+/// What every constructor checks first, in this order: the contact count, the options, the
+/// models (all hard when `models` is NULL).
+///
+/// # Safety
+/// `options` is NULL or readable; `models` is NULL or points to `num_contacts` readable
+/// `GfContactModel`s (read only when the count is in range).
+unsafe fn settings_and_models(
+    options: *const GfOptions,
+    models: *const GfContactModel,
+    num_contacts: usize,
+) -> Result<(Settings, Vec<ContactModel>), Error> {
+    check_contact_count(num_contacts)?;
+    // SAFETY: as the caller promises.
+    let settings = unsafe { settings_from(options) }?;
+    // SAFETY: as the caller promises, with the count bounded.
+    Ok((settings, unsafe { models_or_hard(models, num_contacts) }?))
+}
+
 /// The geometry constructors' body after their NULL checks: the count, the options, the models
 /// (all hard when `models` is NULL), then the contacts.
 ///
@@ -116,11 +134,8 @@ unsafe fn create_from_geometry(
     options: *const GfOptions,
     out_solver: *mut *mut GfSolver,
 ) -> GfStatus {
-    try_core!(None, check_contact_count(num_contacts));
     // SAFETY: as the caller promises.
-    let settings = try_core!(None, unsafe { settings_from(options) });
-    // SAFETY: as the caller promises, with the count bounded.
-    let models = try_core!(None, unsafe { models_or_hard(models, num_contacts) });
+    let (settings, models) = try_core!(None, unsafe { settings_and_models(options, models, num_contacts) });
     // SAFETY: as above.
     let cs = unsafe { slice::from_raw_parts(contacts, num_contacts) };
     let solver = try_core!(
@@ -147,11 +162,8 @@ unsafe fn create_from_matrix(
     options: *const GfOptions,
     out_solver: *mut *mut GfSolver,
 ) -> GfStatus {
-    try_core!(None, check_contact_count(num_contacts));
     // SAFETY: as the caller promises.
-    let settings = try_core!(None, unsafe { settings_from(options) });
-    // SAFETY: as the caller promises, with the count bounded.
-    let models = try_core!(None, unsafe { models_or_hard(models, num_contacts) });
+    let (settings, models) = try_core!(None, unsafe { settings_and_models(options, models, num_contacts) });
     let values = 6 * models.iter().map(ContactModel::components).sum::<usize>();
     // SAFETY: as the caller promises, lengths from the bounded count and valid models.
     let (g, mu) = unsafe {
