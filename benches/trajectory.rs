@@ -2,17 +2,19 @@
 //! control cycle. Warm: the solver keeps its active set / multipliers from the previous step (the
 //! trajectory is cyclic, so step 0 follows step 99). Cold: `reset_warm_start` before every step.
 //!
-//! Benchmark ids `trajectory_ex3/{exact,dual_report}_{warm,cold}`: one criterion iteration is one
-//! step (the next of the trajectory), so the estimate is the time per step. Outside criterion,
+//! Benchmark ids `trajectory_ex3/{exact,active_set,dual_report}_{warm,cold}` (`active_set`: the
+//! active-set method alone, `Method::ActiveSet`, beside the default): one criterion iteration is
+//! one step (the next of the trajectory), so the estimate is the time per step. Outside criterion,
 //! printed and written to `target/graspforce-bench/trajectory.json`: iterations per step (median,
 //! max) and the time of each of the 100 steps measured individually over many laps (median over
-//! laps per step; then the median and the max over the steps), warm and cold laps alternating.
+//! laps per step; then the median and the max over the steps), the laps of every method and mode
+//! alternating.
 
 mod common;
 
 use common::*;
 use criterion::Criterion;
-use graspforce::{Settings, SolveReport, Status};
+use graspforce::{Method, Settings, SolveReport, Status};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
@@ -38,25 +40,32 @@ fn lap_reports(s: &mut graspforce::Solver, traj: &[[f64; 6]], warm: bool) -> Vec
     traj.iter().map(|w| step(s, w, warm)).collect()
 }
 
-/// Median over `laps` laps of each step's time, in ns, for a warm and a cold solver (index 0
-/// and 1), their laps alternating (one warm-up lap of each first): this machine's speed drifts by
-/// tens of percent from second to second, and alternating laps expose both modes to the same
-/// drift, so their ratio is not decided by when each was measured.
-fn step_medians(solvers: &mut [graspforce::Solver; 2], traj: &[[f64; 6]], laps: usize) -> [Vec<f64>; 2] {
-    let mut t = [0, 1].map(|_| vec![Vec::with_capacity(laps); traj.len()]);
+/// Median over `laps` laps of each step's time, in ns, for each (solver, warm) case, their laps
+/// alternating (one warm-up lap of each first): this machine's speed drifts by tens of percent
+/// from second to second, and alternating laps expose every case to the same drift, so their
+/// ratios (warm against cold, one method against another) are not decided by when each was
+/// measured.
+fn step_medians(cases: &mut [(graspforce::Solver, bool)], traj: &[[f64; 6]], laps: usize) -> Vec<Vec<f64>> {
+    let mut t = vec![vec![Vec::with_capacity(laps); traj.len()]; cases.len()];
     for lap in 0..=laps {
-        for (mode, s) in solvers.iter_mut().enumerate() {
-            for (k, w) in traj.iter().enumerate() {
+        for ((s, warm), times) in cases.iter_mut().zip(t.iter_mut()) {
+            // The lap's predecessor, untimed: step 0 follows step 99 on a cyclic trajectory, and
+            // repeating it brings this case's code and data back into the caches, which the
+            // other cases' laps evicted (a control loop's solver stays hot).
+            black_box(step(s, black_box(&traj[traj.len() - 1]), *warm));
+            for (w, times) in traj.iter().zip(times.iter_mut()) {
                 let t0 = Instant::now();
-                black_box(step(s, black_box(w), mode == 0));
+                black_box(step(s, black_box(w), *warm));
                 let dt = t0.elapsed().as_nanos() as f64;
                 if lap > 0 {
-                    t[mode][k].push(dt);
+                    times.push(dt);
                 }
             }
         }
     }
-    t.map(|per_step| per_step.iter().map(|v| median(v)).collect())
+    t.iter()
+        .map(|per_step| per_step.iter().map(|v| median(v)).collect())
+        .collect()
 }
 
 fn main() {
@@ -64,70 +73,82 @@ fn main() {
     let traj = ex3_trajectory();
     let grasp = Grasp::report("ex3", traj[0]);
     let mut records = Vec::new();
-    let mut group = c.benchmark_group("trajectory_ex3");
-    for (method, settings) in [("exact", Settings::default()), ("dual_report", Settings::paper())] {
-        let modes = [("warm", true), ("cold", false)];
-        let mut solvers = modes.map(|_| grasp.solver(&settings));
-        let mut lap_time = 0.0;
-        let mut iterations = Vec::new();
-        for ((mode, warm), s) in modes.iter().zip(solvers.iter_mut()) {
-            let reports = lap_reports(s, &traj, *warm);
+    let active_set = Settings {
+        method: Method::ActiveSet,
+        ..Settings::default()
+    };
+    let methods = [
+        ("exact", Settings::default()),
+        ("active_set", active_set),
+        ("dual_report", Settings::paper()),
+    ];
+    let modes = [("warm", true), ("cold", false)];
+    let mut ids = Vec::new();
+    let mut cases = Vec::new();
+    let mut iterations = Vec::new();
+    let mut lap_time = 0.0;
+    for (method, settings) in methods {
+        for (mode, warm) in modes {
+            let mut s = grasp.solver(&settings);
+            let reports = lap_reports(&mut s, &traj, warm);
             assert!(
                 reports.iter().all(|r| r.status == Status::Optimal),
                 "{method}_{mode}: a step failed"
             );
             iterations.push(reports.iter().map(|r| r.iterations as f64).collect::<Vec<f64>>());
             let t0 = Instant::now();
-            lap_reports(s, &traj, *warm);
+            lap_reports(&mut s, &traj, warm);
             lap_time += t0.elapsed().as_secs_f64() / 2.0;
+            ids.push((method, mode));
+            cases.push((s, warm));
         }
-        let laps = if benchmarking() {
-            ((STEP_TIMING_BUDGET.as_secs_f64() / lap_time) as usize).clamp(20, 5000)
-        } else {
-            2
-        };
-        let per_step = step_medians(&mut solvers, &traj, laps);
-        for (((mode, warm), s), (iters, per_step)) in modes
+    }
+    // The budget is per case, as when each was timed on its own.
+    let laps = if benchmarking() {
+        ((STEP_TIMING_BUDGET.as_secs_f64() * cases.len() as f64 / lap_time) as usize).clamp(20, 5000)
+    } else {
+        2
+    };
+    let per_step = step_medians(&mut cases, &traj, laps);
+    let mut group = c.benchmark_group("trajectory_ex3");
+    for ((((method, mode), (s, warm)), iters), per_step) in
+        ids.iter().zip(cases.iter_mut()).zip(&iterations).zip(&per_step)
+    {
+        let id = format!("{method}_{mode}");
+        let max_iters = iters.iter().cloned().fold(0.0, f64::max);
+        let mean_iters = iters.iter().sum::<f64>() / iters.len() as f64;
+        let (worst_k, worst) = per_step
             .iter()
-            .zip(solvers.iter_mut())
-            .zip(iterations.iter().zip(&per_step))
-        {
-            let id = format!("{method}_{mode}");
-            let max_iters = iters.iter().cloned().fold(0.0, f64::max);
-            let mean_iters = iters.iter().sum::<f64>() / iters.len() as f64;
-            let (worst_k, worst) = per_step
-                .iter()
-                .cloned()
-                .enumerate()
-                .fold((0, 0.0), |m, (k, t)| if t > m.1 { (k, t) } else { m });
-            println!(
-                "ex3 {id}: iterations per step median {} max {max_iters} mean {mean_iters:.1}; \
-                 step time over {laps} laps (alternating with {}): median of steps {:.0} ns, worst step {worst_k} at {worst:.0} ns",
-                median(iters),
-                if *warm { "cold" } else { "warm" },
-                median(per_step),
-            );
-            records.push(
-                Record::new()
-                    .str("method", method)
-                    .str("mode", mode)
-                    .num("iterations_median", median(iters))
-                    .num("iterations_max", max_iters)
-                    .num("iterations_mean", mean_iters)
-                    .num("laps", laps as f64)
-                    .num("step_ns_median", median(per_step))
-                    .num("step_ns_worst", worst)
-                    .num("worst_step", worst_k as f64),
-            );
+            .cloned()
+            .enumerate()
+            .fold((0, 0.0), |m, (k, t)| if t > m.1 { (k, t) } else { m });
+        println!(
+            "ex3 {id}: iterations per step median {} max {max_iters} mean {mean_iters:.1}; \
+             step time over {laps} laps (alternating with the other cases): median of steps {:.0} ns, worst step {worst_k} at {worst:.0} ns",
+            median(iters),
+            median(per_step),
+        );
+        records.push(
+            Record::new()
+                .str("method", method)
+                .str("mode", mode)
+                .num("iterations_median", median(iters))
+                .num("iterations_max", max_iters)
+                .num("iterations_mean", mean_iters)
+                .num("laps", laps as f64)
+                .num("step_ns_median", median(per_step))
+                .num("step_ns_worst", worst)
+                .num("worst_step", worst_k as f64),
+        );
 
-            let mut k = 0;
-            group.bench_function(&id, |b| {
-                b.iter(|| {
-                    k = (k + 1) % traj.len();
-                    black_box(step(s, black_box(&traj[k]), *warm))
-                })
-            });
-        }
+        let warm = *warm;
+        let mut k = 0;
+        group.bench_function(&id, |b| {
+            b.iter(|| {
+                k = (k + 1) % traj.len();
+                black_box(step(s, black_box(&traj[k]), warm))
+            })
+        });
     }
     group.finish();
     write_records("trajectory", &records);

@@ -216,7 +216,7 @@ class Report:
 
     def trajectory(self):
         rows = []
-        for method in ("exact", "dual_report"):
+        for method in ("exact", "active_set", "dual_report"):
             for mode in ("warm", "cold"):
                 r = self.traj.get((method, mode), {})
                 rows.append(
@@ -261,8 +261,25 @@ class Report:
                 "warm <= cold",
                 ok,
             )
+            ok = w["step_ns_worst"] < c["step_ns_median"]
+            self.target(
+                "Ex. 3, exact: worst warm step vs median cold step",
+                f"{fmt_time(w['step_ns_worst'])} vs {fmt_time(c['step_ns_median'])}",
+                "warm worst < cold median",
+                ok,
+            )
         else:
             self.target("Ex. 3 warm vs cold", "not measured", ">= 3x; worst warm <= cold", None)
+        a = self.traj.get(("active_set", "warm"))
+        if w and a:
+            s = w["step_ns_median"] / a["step_ns_median"]
+            self.target(
+                "Ex. 3: default's warm step vs the active set's (method = 3)",
+                f"{s:.3g}x ({fmt_time(w['step_ns_median'])} vs {fmt_time(a['step_ns_median'])})",
+                "<= 1x",
+                s <= 1,
+                "below 8 contacts the default runs the active set itself (the fixed rule)",
+            )
         cw, cc = self.get("trajectory_ex3/exact_warm"), self.get("trajectory_ex3/exact_cold")
         extra = f"\n\nCriterion's per-step estimate, exact: cold / warm = {fmt_ratio(ratio(cc, cw))}."
         return text + extra

@@ -55,14 +55,31 @@ pub(crate) fn axpy6(alpha: f64, x: &[f64; 6], y: &mut [f64; 6]) {
     }
 }
 
-/// `m += coef x x^T` on the six equilibrium rows (the Newton systems' rank-one terms).
+/// `m += coef x x^T` on the lower triangle of the six equilibrium rows (the Newton systems'
+/// rank-one terms): the systems are symmetric and [`ldl`] reads the lower triangle only, so the
+/// upper one is left as it is.
 // Inlined: it runs per contact inside the Newton systems' assembly, where a call costs more than
 // its arithmetic.
 #[inline(always)]
-pub(crate) fn add_outer6(coef: f64, x: &[f64; 6], m: &mut [[f64; 6]; 6]) {
-    for (row, &xa) in m.iter_mut().zip(x) {
-        axpy6(coef * xa, x, row);
+pub(crate) fn add_outer6_lower(coef: f64, x: &[f64; 6], m: &mut [[f64; 6]; 6]) {
+    for (i, row) in m.iter_mut().enumerate() {
+        let scaled = coef * x[i];
+        for (entry, &xk) in row[..=i].iter_mut().zip(x) {
+            *entry += scaled * xk;
+        }
     }
+}
+
+/// `m` with its upper triangle copied from its lower one: the full symmetric matrix of a system
+/// assembled by [`add_outer6_lower`].
+#[cfg(test)]
+pub(crate) fn mirror_lower(mut m: [[f64; 6]; 6]) -> [[f64; 6]; 6] {
+    for i in 0..6 {
+        for k in 0..i {
+            m[k][i] = m[i][k];
+        }
+    }
+    m
 }
 
 /// A plane rotation `(c, s)` with `[c s; -s c] [a; b] = [r; 0]`.

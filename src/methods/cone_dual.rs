@@ -36,7 +36,7 @@ use super::kkt::Kkt;
 use super::outcome::Optimum;
 use crate::friction::{FrictionSet, Kind, Piece, project_onto_cone};
 use crate::geometry::layout::Layout;
-use crate::linalg::{add_outer6, axpy, axpy6, dot6, ldl, ldl_solve};
+use crate::linalg::{add_outer6_lower, axpy, axpy6, dot6, ldl, ldl_solve};
 use crate::problem::Problem;
 
 /// Newton steps at most: well above what converging solves take from `f_p` (a handful), so a
@@ -156,7 +156,7 @@ pub(crate) trait Projections {
     /// `-B_i f_i` added to `r`; returns `||f||^2`.
     fn project(p: &Problem, z: &[f64; 6], f: &mut [f64], pieces: &mut [Self::Piece], r: &mut [f64; 6]) -> f64;
 
-    /// Subtracts `B_i (I - J_i) B_i^T` from `m` for each contact on its set's boundary (`J_i`
+    /// Subtracts `B_i (I - J_i) B_i^T` from `m`'s lower triangle for each contact on its set's boundary (`J_i`
     /// the projection's Jacobian), and sets each contact's [`Projections::PLANES`] planes (in
     /// contact order): rows the piece holds it on, which a step may release.
     fn lose_curvature(p: &Problem, pieces: &[Self::Piece], planes: &mut [Option<Plane>], m: &mut [[f64; 6]; 6]);
@@ -400,7 +400,7 @@ impl<S: Projections> DualNewton<S> {
             axpy6(-after / divisor, &solved, dz);
         } else {
             let mut changed = *damped;
-            add_outer6(scale, &x, &mut changed);
+            add_outer6_lower(scale, &x, &mut changed);
             if !ldl(&mut changed) {
                 return None;
             }
@@ -424,7 +424,8 @@ impl<S: Projections> DualNewton<S> {
             .all(|(a, b)| S::same_piece(a, b))
     }
 
-    /// The negated generalised Hessian `sum_i B_i J_i B_i^T` at the current point.
+    /// The negated generalised Hessian `sum_i B_i J_i B_i^T` at the current point, its lower
+    /// triangle (all that [`ldl`] reads).
     fn hessian(&mut self, p: &Problem) -> [[f64; 6]; 6] {
         let (_, gram) = p.range_rows();
         let mut m = [[0.0; 6]; 6];
@@ -581,7 +582,7 @@ pub(crate) fn project_contact<const W: usize, P>(
     x.iter().map(|a| a * a).sum()
 }
 
-/// Subtracts `coef x x^T` from `m` for `x = B_i d`, the force-space direction `d` (padded to
+/// Subtracts `coef x x^T` from `m`'s lower triangle for `x = B_i d`, the force-space direction `d` (padded to
 /// four, zero beyond the contact's `W` components) seen through the contact's columns `g`;
 /// returns `x`.
 #[inline(always)]
@@ -595,7 +596,7 @@ pub(crate) fn drop_direction<const W: usize>(
     for k in 0..W {
         axpy6(d[k], &g[k], &mut x);
     }
-    add_outer6(-coef, &x, m);
+    add_outer6_lower(-coef, &x, m);
     x
 }
 
@@ -688,6 +689,7 @@ pub(crate) fn perpendiculars<const W: usize>(u: &[f64; 3]) -> [[f64; 3]; 2] {
 pub(crate) mod tests {
     use super::*;
     use crate::geometry::reduction::tests::report_g;
+    use crate::linalg::mirror_lower;
     use crate::settings::{FrictionModel, Settings};
 
     /// The paper's grasp on the exact cone with normal-force limits `[min, max]` and wrench `w`,
@@ -741,7 +743,7 @@ pub(crate) mod tests {
         for z0 in scaled.chain([start]).chain(optimum) {
             d.evaluate(p, z0, false);
             seen.push(d.pieces.clone());
-            let m = d.hessian(p);
+            let m = mirror_lower(d.hessian(p));
             let h = 1e-6;
             for k in 0..6 {
                 let mut zp = z0;
@@ -816,10 +818,10 @@ pub(crate) mod tests {
                         }
                         let size = point.r.iter().map(|x| x.abs()).fold(0.0, f64::max);
                         for j in 0..6 {
-                            let residual = point.r[j] - dot6(&damped[j], &dz) - plane.x[j] * after;
+                            let residual = point.r[j] - dot6(&mirror_lower(damped)[j], &dz) - plane.x[j] * after;
                             assert!(residual.abs() <= 1e-12 * size, "({j}) {residual} of {size}");
                         }
-                        gain_is_the_models_integral(&model, &point.r, &base, plane, &dz);
+                        gain_is_the_models_integral(&model, &point.r, &mirror_lower(base), plane, &dz);
                     }
                 }
             }

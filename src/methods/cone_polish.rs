@@ -21,7 +21,7 @@ use super::kkt::Kkt;
 use super::outcome::Optimum;
 use crate::friction::Kind;
 use crate::geometry::layout::Layout;
-use crate::linalg::{add_outer6, axpy6, dot6, ldl, ldl_forward, ldl_solve, norm};
+use crate::linalg::{add_outer6_lower, axpy6, dot6, ldl, ldl_forward, ldl_solve, norm};
 use crate::problem::{Constraint, Problem};
 
 /// At most this many Newton steps; from a good start it needs three or four.
@@ -260,7 +260,7 @@ impl ContactRows {
             for (xk, gk) in x.iter().zip(g) {
                 axpy6(*xk, gk, &mut gx);
             }
-            add_outer6(coef, &gx, a);
+            add_outer6_lower(coef, &gx, a);
         };
         if self.kappa > 0.0 {
             for q in &self.perp[..self.perps] {
