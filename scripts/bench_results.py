@@ -434,6 +434,7 @@ def plot(rep, path=SVG):
         sys.exit("bench_results.py: the plot needs matplotlib (scripts/bench installs it in a virtual environment)")
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
     # Reproducible SVG: fixed element ids and no date, so the same results give the same file.
     matplotlib.rcParams["svg.hashsalt"] = "graspforce-bench"
@@ -444,8 +445,9 @@ def plot(rep, path=SVG):
     ax.set_xlabel("contacts n")
     ax.set_ylabel("median time per cold solve (µs)")
     ax.set_xticks(CONTACTS, [str(n) for n in CONTACTS])
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.02, 1.0))
     fig.savefig(path, metadata={"Date": None}, bbox_inches="tight")
     plt.close(fig)
     print(f"wrote {path}")
