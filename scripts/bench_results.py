@@ -136,6 +136,13 @@ class Report:
         status = "—" if ok is None else ("met" if ok else "**missed**")
         self.targets.append((what, measured, required, status, note))
 
+    def step_ratio(self, what, num, den, required, ok, note=""):
+        """A target on the ratio of two trajectory cases' median steps; returns the ratio."""
+        s = num["step_ns_median"] / den["step_ns_median"]
+        measured = f"{s:.3g}x ({fmt_time(num['step_ns_median'])} vs {fmt_time(den['step_ns_median'])})"
+        self.target(what, measured, required, ok(s), note)
+        return s
+
     def speedup_target(self, what, gf_key, peer_key, factor):
         gf, peer = self.get(gf_key), self.get(peer_key)
         s = ratio(peer, gf)
@@ -246,38 +253,24 @@ class Report:
         )
         w, c = self.traj.get(("exact", "warm")), self.traj.get(("exact", "cold"))
         if w and c:
-            s = c["step_ns_median"] / w["step_ns_median"]
+            s = self.step_ratio("Ex. 3, exact: warm median step vs cold", c, w, ">= 3x", lambda s: s >= 3)
+            ok = w["step_ns_worst"] <= c["step_ns_worst"] and w["step_ns_worst"] < c["step_ns_median"]
             self.target(
-                "Ex. 3, exact: warm median step vs cold",
-                f"{s:.3g}x ({fmt_time(w['step_ns_median'])} vs {fmt_time(c['step_ns_median'])})",
-                ">= 3x",
-                s >= 3,
-                "" if s >= 3 else f"short by a factor {3 / s:.3g}",
-            )
-            ok = w["step_ns_worst"] <= c["step_ns_worst"]
-            self.target(
-                "Ex. 3, exact: worst warm step vs worst cold step",
-                f"{fmt_time(w['step_ns_worst'])} vs {fmt_time(c['step_ns_worst'])} (cold median {fmt_time(c['step_ns_median'])})",
-                "warm <= cold",
-                ok,
-            )
-            ok = w["step_ns_worst"] < c["step_ns_median"]
-            self.target(
-                "Ex. 3, exact: worst warm step vs median cold step",
-                f"{fmt_time(w['step_ns_worst'])} vs {fmt_time(c['step_ns_median'])}",
-                "warm worst < cold median",
+                "Ex. 3, exact: worst warm step vs worst and median cold steps",
+                f"{fmt_time(w['step_ns_worst'])} vs {fmt_time(c['step_ns_worst'])} and {fmt_time(c['step_ns_median'])}",
+                "warm worst <= cold worst, < cold median",
                 ok,
             )
         else:
             self.target("Ex. 3 warm vs cold", "not measured", ">= 3x; worst warm <= cold", None)
         a = self.traj.get(("active_set", "warm"))
         if w and a:
-            s = w["step_ns_median"] / a["step_ns_median"]
-            self.target(
+            self.step_ratio(
                 "Ex. 3: default's warm step vs the active set's (method = 3)",
-                f"{s:.3g}x ({fmt_time(w['step_ns_median'])} vs {fmt_time(a['step_ns_median'])})",
+                w,
+                a,
                 "<= 1x",
-                s <= 1,
+                lambda s: s <= 1,
                 "below 8 contacts the default runs the active set itself (the fixed rule)",
             )
         cw, cc = self.get("trajectory_ex3/exact_warm"), self.get("trajectory_ex3/exact_cold")
