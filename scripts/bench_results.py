@@ -3,7 +3,7 @@
 
 Reads criterion's median point estimates (target/criterion/**/new/{benchmark,estimates}.json)
 and the side files of the bench programs (target/graspforce-bench/*.json: iteration counts,
-Example 3 per-step timings, the peers' accuracy). The tables need the Python standard library
+Example 3 per-step timings, the peers' accuracy, DAQP's figures from scripts/bench_daqp.py). The tables need the Python standard library
 only; the plot needs matplotlib (scripts/bench runs this script in a virtual environment that
 has it).
 
@@ -29,6 +29,8 @@ SVG = os.path.join(ROOT, "benches", "scaling.svg")
 CONTACTS = [3, 5, 10, 20]
 FACES = [4, 8, 16, 32, 64]
 MODELS = [f"m{m}" for m in FACES] + ["cone"]
+# benches/scaling.rs's pyramid_dual group: cold solves against m at n = 5 and n = 8.
+MANY_FACES = [4, 8, 16, 32, 64, 128, 256, 512, 1024]
 
 
 # ----------------------------------------------------------------------------------------------
@@ -127,14 +129,17 @@ class Report:
         self.traj = {(r["method"], r["mode"]): r for r in side("trajectory")}
         self.scaling_gf = {(r["model"], int(r["n"])): r for r in side("scaling_graspforce")}
         self.scaling_acc = {(r["model"], int(r["n"]), r["peer"]): r for r in side("scaling_accuracy")}
+        self.daqp_runs = {r["case"]: r for r in side("daqp")}
         self.targets = []
+        # The targets of issue 15 ("Pyramids at the cost of the cone"), in their own table.
+        self.targets15 = []
 
     def get(self, key):
         return self.t.get(key)
 
-    def target(self, what, measured, required, ok, note=""):
+    def target(self, what, measured, required, ok, note="", into=None):
         status = "—" if ok is None else ("met" if ok else "**missed**")
-        self.targets.append((what, measured, required, status, note))
+        (self.targets if into is None else into).append((what, measured, required, status, note))
 
     def speedup_target(self, what, gf_key, peer_key, factor):
         gf, peer = self.get(gf_key), self.get(peer_key)
@@ -322,10 +327,98 @@ class Report:
             rows,
         )
 
+    def estimate_time(self, full_id):
+        """When criterion wrote `full_id`'s estimate (None if it has none)."""
+        path = os.path.join(CRITERION, full_id, "new", "estimates.json")
+        return os.path.getmtime(path) if os.path.exists(path) else None
+
+    def daqp(self):
+        """DAQP on the reduced problems of Examples 1 and 2 (scripts/bench_daqp.py's side file)
+        beside graspforce's criterion medians, and graspforce's Python package in DAQP's process."""
+        rows, speedups = [], []
+        for case in ("ex1", "ex2"):
+            r = self.daqp_runs.get(case, {})
+            gf = self.get(f"report_{case}/gf_exact")
+            solve = r.get("daqp_solve_ns")
+            speedups.append((ratio(solve, gf), gf, solve))
+            changes = self.report_gf.get((case, "gf_exact"), {}).get("iterations")
+            rows.append(
+                (
+                    f"Example {case[-1]}",
+                    f"{fmt_time(solve)} ({fmt_num(r.get('daqp_iterations'), '.0f')})",
+                    fmt_time(r.get("daqp_setup_ns")),
+                    f"{fmt_time(gf)} ({fmt_num(changes, '.0f')})",
+                    fmt_ratio(ratio(solve, gf)),
+                    fmt_time(r.get("daqp_call_ns")),
+                    fmt_time(r.get("gf_python_ns")),
+                    fmt_ratio(ratio(r.get("daqp_call_ns"), r.get("gf_python_ns"))),
+                    f"{fmt_num(r.get('norm_diff_optimum'), '+.1e')} / {fmt_num(r.get('forces_max_diff'), '.1e')}",
+                )
+            )
+        measured = all(s is not None for s, _, _ in speedups)
+        worst = min(s for s, _, _ in speedups) if measured else None
+        self.target(
+            "Ex. 1/2, exact vs DAQP (solve phase)",
+            " / ".join(f"{fmt_ratio(s)}x ({fmt_time(g)} vs {fmt_time(d)})" for s, g, d in speedups) if measured else "not measured",
+            ">= 2x",
+            None if worst is None else worst >= 2,
+            "" if worst is None or worst >= 2 else f"short by a factor {2 / worst:.3g}",
+            into=self.targets15,
+        )
+        text = table(
+            [
+                "case",
+                "DAQP solve phase (iterations)",
+                "DAQP setup",
+                "graspforce exact, criterion (changes)",
+                "speed-up",
+                "`daqp.solve` call",
+                "graspforce through Python",
+                "speed-up, same process",
+                "DAQP's `‖f‖` − optimum / forces − graspforce's",
+            ],
+            rows,
+        )
+        run = self.daqp_runs.get("ex1")
+        if not run:
+            return text
+        criterion = self.estimate_time("report_ex1/gf_exact")
+        when = "no criterion estimate" if criterion is None else time.strftime("%Y-%m-%d %H:%M", time.localtime(criterion))
+        return text + (
+            f"\n\nDAQP {run['daqp_version']}, graspforce {run['graspforce_version']}; {run['calls']} calls of each per "
+            f"case, in alternating rounds, at load average {run['load_average']:.2f} "
+            f"({time.strftime('%Y-%m-%d %H:%M', time.localtime(run['timed_at']))}; graspforce's criterion estimate: {when})."
+        )
+
+    def m_independence(self):
+        """The pyramid_dual group against m: each time with its ratio to m = 8, same method and n."""
+        rows = []
+        for m in MANY_FACES:
+            cells = [str(m)]
+            for n in (5, 8):
+                for method in ("exact", "active_set"):
+                    t = self.get(f"pyramid_dual/n{n}_m{m}/{method}")
+                    cells.append(f"{fmt_time(t)} ({fmt_ratio(ratio(t, self.get(f'pyramid_dual/n{n}_m8/{method}')))}x)")
+            rows.append(cells)
+        t256, t8 = self.get("pyramid_dual/n5_m256/exact"), self.get("pyramid_dual/n5_m8/exact")
+        r = ratio(t256, t8)
+        self.target(
+            "m-independence: n = 5, m = 256 vs m = 8 (default)",
+            "not measured" if r is None else f"{fmt_ratio(r)}x ({fmt_time(t256)} vs {fmt_time(t8)})",
+            "<= 1.3x",
+            None if r is None else r <= 1.3,
+            "" if r is None or r <= 1.3 else f"over by a factor {r / 1.3:.3g}",
+            into=self.targets15,
+        )
+        return table(
+            ["m", "n = 5, default (exact)", "n = 5, active set", "n = 8, default (exact)", "n = 8, active set"], rows
+        )
+
     def write(self):
         if not self.t:
             sys.exit(f"no criterion estimates under {CRITERION}: run scripts/bench first")
         examples, capi, traj, scaling = self.examples(), self.capi(), self.trajectory(), self.scaling()
+        daqp, many = self.daqp(), self.m_independence()
         newest = max(
             os.path.getmtime(p) for p in glob.glob(os.path.join(CRITERION, "**", "new", "estimates.json"), recursive=True)
         )
@@ -349,12 +442,26 @@ class Report:
             "",
             table(["target", "measured", "required", "status", "note"], self.targets),
             "",
+            "## Targets (issue 15, \"Pyramids at the cost of the cone\")",
+            "",
+            table(["target", "measured", "required", "status", "note"], self.targets15),
+            "",
             "## Report Examples 1 and 2",
             "",
             examples,
             "## C ABI overhead (Example 1 and 2, exact, cold)",
             "",
             capi,
+            "",
+            "## DAQP on the report's Examples 1 and 2 (the reduced problem, cold)",
+            "",
+            "`scripts/bench_daqp.py`: DAQP (PyPI `daqp`, `daqp.solve`, a new workspace each call) on the reduced "
+            "problem `min ‖h‖²` s.t. `R h + b <= 0` (outer pyramid, m = 12) built with numpy, untimed. DAQP's solve "
+            "phase is its own `solve_time` (info of each call); the `daqp.solve` call and graspforce through its "
+            "Python package (`reset_warm_start` + `set_wrench` + `solve`) are timed with `time.perf_counter_ns` in the "
+            "same process. Medians; counts in parentheses: DAQP's iterations, graspforce's active-set changes.",
+            "",
+            daqp,
             "",
             "## Example 3 trajectory (100 steps, exact method = outer pyramid m=12)",
             "",
@@ -367,6 +474,14 @@ class Report:
             "",
             scaling,
             "![time vs n](scaling.svg)",
+            "",
+            "## m-independence: cold solves against m (pyramid_dual group)",
+            "",
+            "Seeded random grasps of n = 5 and n = 8 contacts (one grasp per n), outer pyramid, m = 4 to 1024 faces; "
+            "in parentheses the ratio to m = 8 for the same n and method. Below 8 contacts the default runs the "
+            "active set itself (docs/design.md §6), so the two n = 5 columns time the same method.",
+            "",
+            many,
             "",
             "## Peers' accuracy on the scaling problems",
             "",
