@@ -36,23 +36,14 @@ import time
 import daqp
 import graspforce as gf
 import numpy as np
+from graspforce.figures import PAPER_FRICTION, PAPER_GRASP_MATRIX
 
 from bench_results import SIDE, load_medians
 
-S3 = math.sqrt(3.0)
-# The report's grasp matrix with its exact entries (docs/design.md §2), row by row: 6 x 3n, the
-# columns of contact i at 3i .. 3i+2 as (normal, t1, t2).
-GRASP = np.array(
-    [
-        [-S3 / 2, 0.5, 0, 1, 0, 0, -S3 / 2, 0.5, 0],
-        [-0.5, -S3 / 2, 0, 0, 1, 0, 0.5, S3 / 2, 0],
-        [0, 0, 1, 0, 0, 1, 0, 0, 1],
-        [0, 0, 1.5 * S3, 0, 0, 0, 0, 0, -1.5 * S3],
-        [0, 0, -0.5, 0, 0, 1, 0, 0, -0.5],
-        [2, -S3, 0, 0, -1, 0, -2, S3, 0],
-    ]
-)
-MU = 0.3
+# The report's grasp matrix with its exact entries (docs/design.md §2), as graspforce's package
+# defines it: 6 x 3n, the columns of contact i at 3i .. 3i+2 as (normal, t1, t2).
+GRASP = PAPER_GRASP_MATRIX
+MU = PAPER_FRICTION
 FACES = 12
 # case, wrench, the exact optimum ||f|| of the outer pyramid with m = 12 (docs/design.md §2)
 EXAMPLES = [
