@@ -95,6 +95,7 @@ class Reduced:
         return h, flag, info
 
     def forces(self, h):
+        """The contact forces `f_p + N h` of a solution `h`."""
         return self.fp + self.basis @ h
 
 
