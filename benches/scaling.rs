@@ -3,7 +3,8 @@
 //! on the same problems.
 //!
 //! Benchmark ids, parameter `n`:
-//! * `scaling/gf_m{m}/{n}`: outer pyramid, exact method; `scaling/gf_cone/{n}`: exact cone.
+//! * `scaling/gf_m{m}/{n}`: outer pyramid, exact method; `scaling/gf_cone/{n}`: exact cone;
+//!   `scaling/gf_active_set_m{m}/{n}`: outer pyramid, the active set alone (`Method::ActiveSet`).
 //! * `scaling_peers/{peer}_m{m}/{n}`, `scaling_peers/clarabel_socp_cone/{n}`: setup + solve;
 //!   `..._solve_...`: the solve phase only.
 //! * `pyramid_dual/{case}/{method}`: the pyramids' default (the dual Newton method, `exact`)
@@ -36,13 +37,21 @@ fn main() {
 
     let mut records = Vec::new();
     let mut group = c.benchmark_group("scaling");
-    for model in models() {
+    // The default on every model; the active set alone (`Method::ActiveSet`) on the pyramids.
+    let cases = models()
+        .map(|model| ("exact", model, model.settings()))
+        .chain(FACES.into_iter().map(|m| {
+            let [_, (method, alone)] = both_methods(Model::Pyramid(m));
+            (method, Model::Pyramid(m), alone)
+        }));
+    for (method, model, settings) in cases {
+        let prefix = if method == "exact" { "gf" } else { "gf_active_set" };
         for grasp in &grasps {
             let n = grasp.num_contacts();
-            let mut s = grasp.solved(&model.settings());
+            let mut s = grasp.solved(&settings);
             let r = *s.report();
             println!(
-                "{} {}: ||f|| = {:.10}, {} iterations, {} active",
+                "{} {} {method}: ||f|| = {:.10}, {} iterations, {} active",
                 grasp.name,
                 model.label(),
                 r.force_norm,
@@ -52,15 +61,18 @@ fn main() {
             records.push(
                 Record::new()
                     .str("model", &model.label())
+                    .str("method", method)
                     .num("n", n as f64)
                     .num("force_norm", r.force_norm)
                     .num("iterations", r.iterations as f64)
                     .num("active_constraints", r.active_constraints as f64),
             );
             let w = grasp.wrench;
-            group.bench_with_input(BenchmarkId::new(format!("gf_{}", model.label()), n), &w, |b, w| {
-                b.iter(|| black_box(cold_solve(&mut s, black_box(w))))
-            });
+            group.bench_with_input(
+                BenchmarkId::new(format!("{prefix}_{}", model.label()), n),
+                &w,
+                |b, w| b.iter(|| black_box(cold_solve(&mut s, black_box(w)))),
+            );
         }
     }
     group.finish();

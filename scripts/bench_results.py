@@ -127,7 +127,7 @@ class Report:
         self.report_gf = {(r["case"], r["solver"]): r for r in side("report_graspforce")}
         self.report_acc = {(r["case"], r["peer"]): r for r in side("report_accuracy")}
         self.traj = {(r["method"], r["mode"]): r for r in side("trajectory")}
-        self.scaling_gf = {(r["model"], int(r["n"])): r for r in side("scaling_graspforce")}
+        self.scaling_gf = {(r["model"], int(r["n"]), r.get("method", "exact")): r for r in side("scaling_graspforce")}
         self.scaling_acc = {(r["model"], int(r["n"]), r["peer"]): r for r in side("scaling_accuracy")}
         self.daqp_runs = {r["case"]: r for r in side("daqp")}
         self.targets = []
@@ -284,16 +284,17 @@ class Report:
 
     def scaling(self):
         out = []
-        rows = []
-        for n in CONTACTS:
-            cells = []
-            for m in MODELS:
-                r = self.scaling_gf.get((m, n), {})
-                cells.append(f"{fmt_time(self.get(f'scaling/gf_{m}/{n}'))} ({fmt_num(r.get('iterations'), '.0f')})")
-            rows.append([str(n)] + cells)
-        out.append("graspforce, cold solves, median (iterations in parentheses):\n")
-        out.append(table(["n"] + MODELS, rows))
-        out.append("")
+        for method, prefix, models in (("exact", "gf", MODELS), ("active_set", "gf_active_set", MODELS[:-1])):
+            rows = []
+            for n in CONTACTS:
+                cells = []
+                for m in models:
+                    r = self.scaling_gf.get((m, n, method), {})
+                    cells.append(f"{fmt_time(self.get(f'scaling/{prefix}_{m}/{n}'))} ({fmt_num(r.get('iterations'), '.0f')})")
+                rows.append([str(n)] + cells)
+            out.append(f"graspforce, method {method}, cold solves, median (iterations in parentheses):\n")
+            out.append(table(["n"] + models, rows))
+            out.append("")
         peers = [("clarabel_qp", MODELS[:-1]), ("osqp_qp", MODELS[:-1]), ("clarabel_socp", ["cone"])]
         for peer, models in peers:
             rows = []
@@ -513,6 +514,7 @@ SERIES = [
     ("graspforce exact m=4", "scaling/gf_m4", "#1f77b4", False),
     ("graspforce exact m=64", "scaling/gf_m64", "#0b3d91", False),
     ("graspforce exact cone", "scaling/gf_cone", "#17becf", False),
+    ("graspforce active set m=64", "scaling/gf_active_set_m64", "#9467bd", False),
     ("Clarabel QP m=64", "scaling_peers/clarabel_qp_m64", "#d62728", False),
     ("Clarabel QP m=64, solve phase", "scaling_peers/clarabel_qp_solve_m64", "#d62728", True),
     ("Clarabel SOCP", "scaling_peers/clarabel_socp_cone", "#ff7f0e", False),
