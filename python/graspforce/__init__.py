@@ -27,6 +27,7 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import dataclasses
+import math
 import threading
 from typing import Any, Iterator, Optional, Sequence, Tuple
 
@@ -179,11 +180,23 @@ def _array(value: ArrayLike, shape: Tuple[int, ...], name: str, finite: bool = T
         raise ValueError(f"{name}: expected shape {shape}, got {raw.shape}")
     # Always a copy: the solver keeps it for pickling, and the caller may change their array later.
     array = np.array(raw, dtype=np.float64, order=order)
-    if finite and not np.isfinite(array).all():
-        raise ValueError(f"{name}: expected finite values, got {array[~np.isfinite(array)][0]}")
-    if np.isnan(array).any():
+    if finite:
+        if not _all_finite(array):
+            raise ValueError(f"{name}: expected finite values, got {array[~np.isfinite(array)][0]}")
+    elif np.isnan(array).any():
         raise ValueError(f"{name}: NaN is not a value")
     return array
+
+
+# Up to this many values, a Python loop over the values tests finiteness faster than numpy's
+# ufunc and reduction, whose fixed call cost dominates a wrench's six values.
+_SMALL = 64
+
+
+def _all_finite(array: np.ndarray) -> bool:
+    if array.size <= _SMALL:
+        return all(map(math.isfinite, array.ravel(order="K").tolist()))
+    return bool(np.isfinite(array).all())
 
 
 def _asarray(value: ArrayLike, name: str) -> np.ndarray:
@@ -202,7 +215,14 @@ def _per_contact(value: ArrayLike, n: int, name: str, finite: bool = True) -> np
 
 
 def _doubles(array: np.ndarray) -> Any:
-    return array.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
+    """A `double *` to the data of `array` (float64, C or Fortran contiguous), no copy. A ctypes
+    array over the same buffer passes for the pointer at a third of the cost of
+    `array.ctypes.data_as`, and holds the buffer for the call; read-only arrays, which it cannot
+    take, go through `data_as`."""
+    if not array.flags.writeable:
+        return array.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
+    flat = array.reshape(-1, order="A")
+    return (ctypes.c_double * flat.size).from_buffer(flat)
 
 
 def _contacts(
