@@ -211,6 +211,13 @@ impl Problem {
         &columns[self.layout.range(i)]
     }
 
+    /// Whether every contact's set is a cone: no normal-force limits (no minimum, not even a
+    /// frictionless contact's `fn >= 0` made positive, and no maximum), so that projections onto
+    /// the sets are positively homogeneous.
+    pub(crate) fn conic(&self) -> bool {
+        self.sets.iter().all(|lim| lim.fmin == 0.0 && !lim.has_max())
+    }
+
     /// Every contact's friction set (coefficient, limits), in contact order.
     pub(crate) fn friction_sets(&self) -> &[FrictionSet] {
         &self.sets

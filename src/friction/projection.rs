@@ -32,6 +32,16 @@ pub(crate) enum Piece {
 }
 
 impl Piece {
+    /// The piece of `alpha v` (`alpha > 0`) on a cone (no normal-force limits, so no `Limit` or
+    /// `Rim`): the same piece with its multipliers times `alpha`.
+    pub(crate) fn scale(&mut self, alpha: f64) {
+        match self {
+            Piece::Inside => {}
+            Piece::Limit { lambda, .. } | Piece::Surface { lambda, .. } | Piece::Rim { lambda, .. } => *lambda *= alpha,
+            Piece::Apex { v } => v.iter_mut().for_each(|x| *x *= alpha),
+        }
+    }
+
     /// The active rows with their multipliers, `v - f = sum lambda a`, and their count (none
     /// inside the set and at the apex, whose multipliers are `v` itself).
     pub(crate) fn rows(&self) -> ([(Kind, f64); 2], usize) {

@@ -52,6 +52,21 @@ pub(crate) enum PyramidPiece {
 }
 
 impl PyramidPiece {
+    /// The piece of `alpha v` (`alpha > 0`) on a pyramid without normal-force limits: the same
+    /// piece with its multipliers times `alpha`.
+    pub(crate) fn scale(&mut self, alpha: f64) {
+        match self {
+            PyramidPiece::Inside => {}
+            PyramidPiece::Face { lambda, .. }
+            | PyramidPiece::Limit { lambda, .. }
+            | PyramidPiece::LimitFace { lambda, .. } => *lambda *= alpha,
+            PyramidPiece::Edge { lambda, .. } | PyramidPiece::LimitEdge { lambda, .. } => {
+                lambda.iter_mut().for_each(|x| *x *= alpha)
+            }
+            PyramidPiece::Apex { lambda, .. } => lambda.iter_mut().for_each(|x| *x *= alpha),
+        }
+    }
+
     /// The active rows with their multipliers, `v - f = sum lambda a` (at most five: the apex's
     /// share of the faces' sum goes to face `k` and the one or two faces opposite it), and their
     /// count; `m` is the pyramid's number of faces.

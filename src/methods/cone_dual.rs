@@ -167,6 +167,11 @@ pub(crate) trait Projections {
 
     /// Whether two pieces are the same piece of a contact's set.
     fn same_piece(a: &Self::Piece, b: &Self::Piece) -> bool;
+
+    /// The piece of `alpha v` for `alpha > 0`, given that of `v`, on a set without normal-force
+    /// limits (a cone, onto which the projection is positively homogeneous): its multipliers
+    /// scale with `alpha`.
+    fn scale(piece: &mut Self::Piece, alpha: f64);
 }
 
 /// The dual Newton method on the exact cone.
@@ -248,13 +253,11 @@ impl<S: Projections> DualNewton<S> {
             axpy6(fc, col, &mut self.target);
         }
         self.inv_gram = gram.map(|g| if g > 0.0 { 1.0 / g } else { 0.0 });
-        let z = match self.warm.take() {
+        let mut point = match self.warm.take() {
             // A change of scale means the wrench changed by orders of magnitude: nothing to keep.
-            Some((z, scale)) if scale == p.scale() => z,
-            // `B^T z = f_p`: f_p lies in the range of `B^T`, whose rows are orthogonal.
-            _ => std::array::from_fn(|j| self.target[j] * self.inv_gram[j]),
+            Some((z, scale)) if scale == p.scale() => self.evaluate(p, z, false),
+            _ => self.cold_start(p),
         };
-        let mut point = self.evaluate(p, z, false);
         self.lm = LM_START;
         let mut steps = 0;
         // The least relative residual up to each of the last `WINDOW` points, oldest first.
@@ -281,6 +284,49 @@ impl<S: Projections> DualNewton<S> {
         }
         self.warm = Some((point.z, p.scale()));
         Ok(self.converged(p, steps))
+    }
+
+    /// The cold start: `z0` with `B^T z0 = f_p` (`f_p` lies in the range of `B^T`, whose rows
+    /// are orthogonal), moved to the best point `alpha z0` of its ray. Projecting `f_p` shrinks
+    /// the forces that leave the sets, and the ray gives them back the scale the wrench needs
+    /// (for a symmetric pinch the best multiple is the optimum itself). Without normal-force
+    /// limits the sets are cones, `f(alpha z0) = alpha f(z0)`, so the dual along the ray,
+    /// `alpha z0 . t - alpha^2 ||f(z0)||^2 / 2`, peaks at `alpha = z0 . t / ||f(z0)||^2`, where
+    /// the forces, pieces and gradient follow from `z0`'s without projecting again; with limits
+    /// that multiple is only a guess, projected and kept if its dual value is higher.
+    fn cold_start(&mut self, p: &Problem) -> Point {
+        let z0: [f64; 6] = std::array::from_fn(|j| self.target[j] * self.inv_gram[j]);
+        let start = self.evaluate(p, z0, false);
+        let alpha = dot6(&z0, &self.target) / (start.size * start.size);
+        if !(alpha.is_finite() && alpha > 0.0 && alpha != 1.0) {
+            return start;
+        }
+        if p.conic() {
+            return self.scale_point(&start, alpha);
+        }
+        let scaled = self.evaluate(p, z0.map(|x| alpha * x), true);
+        if scaled.theta <= start.theta {
+            return start;
+        }
+        std::mem::swap(&mut self.f, &mut self.trial_f);
+        std::mem::swap(&mut self.pieces, &mut self.trial_pieces);
+        scaled
+    }
+
+    /// The current point `point` moved to `alpha z` on sets that are cones: forces and
+    /// multipliers times `alpha`, gradient `t - alpha (t - r)`.
+    fn scale_point(&mut self, point: &Point, alpha: f64) -> Point {
+        self.f.iter_mut().for_each(|x| *x *= alpha);
+        self.pieces.iter_mut().for_each(|piece| S::scale(piece, alpha));
+        let r: [f64; 6] = std::array::from_fn(|j| self.target[j] - alpha * (self.target[j] - point.r[j]));
+        let size = alpha * point.size;
+        Point {
+            z: point.z.map(|x| alpha * x),
+            theta: alpha * dot6(&point.z, &self.target) - 0.5 * size * size,
+            r,
+            residual: self.residual(&r),
+            size,
+        }
     }
 
     /// One damped Newton step (Levenberg–Marquardt): `(M + damping diag(sigma^2)) dz = r` with
@@ -457,11 +503,13 @@ impl<S: Projections> DualNewton<S> {
         let squares = S::project(p, &z, f, pieces, &mut point.r);
         point.theta = dot6(&z, &self.target) - 0.5 * squares;
         point.size = squares.sqrt();
-        point.residual = (0..6)
-            .map(|j| point.r[j] * point.r[j] * self.inv_gram[j])
-            .sum::<f64>()
-            .sqrt();
+        point.residual = self.residual(&point.r);
         point
+    }
+
+    /// The gradient's size in units of force, `||r / sigma||`.
+    fn residual(&self, r: &[f64; 6]) -> f64 {
+        (0..6).map(|j| r[j] * r[j] * self.inv_gram[j]).sum::<f64>().sqrt()
     }
 
     /// The KKT residual of the final forces, measured, not assumed ([`super::kkt`]), with each
@@ -548,6 +596,10 @@ impl Projections for RoundCones {
 
     fn same_piece(a: &Piece, b: &Piece) -> bool {
         std::mem::discriminant(a) == std::mem::discriminant(b)
+    }
+
+    fn scale(piece: &mut Piece, alpha: f64) {
+        piece.scale(alpha);
     }
 }
 

@@ -93,6 +93,10 @@ impl Projections for Pyramids {
             _ => false,
         }
     }
+
+    fn scale(piece: &mut PyramidPiece, alpha: f64) {
+        piece.scale(alpha);
+    }
 }
 
 /// Subtracts `B_i P B_i^T` from `m`, `P` the projector onto the span of the active rows'
@@ -263,14 +267,15 @@ mod paper_tests {
     use crate::settings::FrictionModel;
 
     /// The paper's Examples 1 and 2 on both pyramids (three contacts, where the dispatcher keeps
-    /// the active set alone): the dual method converges by itself in 4 and 8 Newton steps
-    /// (against the active set's 7 and 9 changes), with a KKT residual at round-off, to the
-    /// active set's forces, and on the outer pyramid to the optima of `tests/paper.rs`.
+    /// the active set alone): the dual method converges by itself in 4 Newton steps on Example 1
+    /// and 6 (outer) or 9 (inner) on Example 2 (against the active set's 7 and 9 changes), with
+    /// a KKT residual at round-off, to the active set's forces, and on the outer pyramid to the
+    /// optima of `tests/paper.rs`.
     #[test]
     fn paper_examples_converge_to_the_active_sets_optima() {
         let (ex1, ex2) = ([0.0, 0.0, -1.0, 0.0, 0.0, 0.0], [1.0, -2.0, 5.0, -4.0, 1.0, 2.0]);
-        for model in [FrictionModel::OuterPyramid, FrictionModel::InnerPyramid] {
-            for (w, steps, changes, optimum) in [(ex1, 4, 7, 2.4872326232), (ex2, 8, 9, 12.5732000947)] {
+        for (model, ex2_steps) in [(FrictionModel::OuterPyramid, 6), (FrictionModel::InnerPyramid, 9)] {
+            for (w, steps, changes, optimum) in [(ex1, 4, 7, 2.4872326232), (ex2, ex2_steps, 9, 12.5732000947)] {
                 let mut p = paper_problem(model, &w, 0.0, f64::INFINITY);
                 let mut dual = PyramidDual::new(p.layout());
                 let done = dual.solve(&p, 100).expect("converges");
