@@ -403,6 +403,12 @@ impl Problem {
         &self.g_model
     }
 
+    /// The grasp matrix in the solver's coordinates: a soft contact's torsion column is
+    /// `gamma / mu` times `[0; n]`, the column of the scaled torsion `tau'`.
+    pub(crate) fn scaled_grasp_matrix(&self) -> &[f64] {
+        &self.g
+    }
+
     pub(crate) fn rank(&self) -> usize {
         self.red.rank()
     }

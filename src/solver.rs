@@ -438,31 +438,28 @@ pub(crate) fn check_wrenches(wrenches: &[[f64; 6]]) -> Result<(), Error> {
     }
 }
 
-/// Grasp analysis (docs/design.md §7): with the solver's contacts, friction model and (for
-/// [`Solver::max_wrench`]) normal-force limits. None of them changes the warm start, the held
+/// Grasp analysis (docs/design.md §7): with the solver's contacts and their models (every one:
+/// hard, soft finger, frictionless), friction model and (for [`Solver::max_wrench`])
+/// normal-force limits; [`Solver::min_friction`]'s factor multiplies a soft finger's torsion
+/// length with its friction coefficient. None of them changes the warm start, the held
 /// solution or the wrench. The first call allocates the analyses' workspace (sized for the
 /// solver's contacts and model, so that solvers never analysed do not carry it); later calls
 /// allocate nothing.
 impl Solver {
-    /// The workspace, made at the first call; `InvalidArgument` for grasps with other than hard
-    /// contacts, whose sets the analyses do not describe yet.
-    fn analysis(&mut self) -> Result<(&mut Analysis, &Problem), Error> {
-        if !self.problem.all_hard() {
-            return invalid(
-                "grasp analysis takes hard contacts only in this version (soft or frictionless contacts given)",
-            );
-        }
-        let (n, model, faces) = (self.num_contacts(), self.settings.friction_model, self.problem.faces());
+    /// The workspace, made at the first call for the contacts' models (every model, with every
+    /// friction model).
+    fn analysis(&mut self) -> (&mut Analysis, &Problem) {
+        let (problem, model) = (&self.problem, self.settings.friction_model);
         let analysis = self
             .analysis
-            .get_or_insert_with(|| Box::new(Analysis::new(n, model, faces)));
-        Ok((analysis, &self.problem))
+            .get_or_insert_with(|| Box::new(Analysis::new(problem, model)));
+        (analysis, &self.problem)
     }
 
     /// Whether the grasp resists every external wrench with forces in the friction sets
     /// (normal-force limits ignored); when it does not, a unit wrench no such forces hold.
     pub fn force_closure(&mut self) -> Result<ForceClosure, Error> {
-        let (a, p) = self.analysis()?;
+        let (a, p) = self.analysis();
         a.force_closure(p)
     }
 
@@ -470,14 +467,14 @@ impl Solver {
     /// friction model and the normal-force limits (`+inf` when unbounded);
     /// [`Error::Infeasible`] when no `s >= 0` can (minima above zero can exclude `s = 0`).
     pub fn max_wrench(&mut self, direction: &[f64; 6]) -> Result<f64, Error> {
-        let (a, p) = self.analysis()?;
+        let (a, p) = self.analysis();
         a.max_wrench(p, direction)
     }
 
     /// The smallest `k >= 0` (an infimum) such that the grasp is force closure with every
     /// friction coefficient multiplied by `k`; `+inf` when no friction makes it so.
     pub fn min_friction(&mut self) -> Result<f64, Error> {
-        let (a, p) = self.analysis()?;
+        let (a, p) = self.analysis();
         a.min_friction(p)
     }
 
@@ -488,7 +485,7 @@ impl Solver {
     /// round-off of unit-size wrenches); the exact cone: an interval about `1e-3 upper` wide
     /// (docs/design.md §7). The first call allocates the polytope's buffers.
     pub fn epsilon_quality(&mut self, norm: QualityNorm, torque_scale: f64) -> Result<(f64, f64), Error> {
-        let (a, p) = self.analysis()?;
+        let (a, p) = self.analysis();
         a.epsilon_quality(p, norm, torque_scale)
     }
 }

@@ -10,7 +10,7 @@
 //! every contact 1; the friction search weighs each by its last normal force.
 
 use super::lp::{Lp, LpEnd};
-use super::{Analysis, ForceClosure, Grasp, Work, equilibrium_duals, numerical};
+use super::{Analysis, ForceClosure, Grasp, Local, Work, equilibrium_duals, numerical};
 use crate::error::Error;
 use crate::problem::Problem;
 
@@ -24,6 +24,9 @@ const CERTIFICATE_TOLERANCE: f64 = 1e-9;
 /// billionth of its friction, which no input is precise enough to tell from none (and the
 /// search would approach an infimum 0 without reaching it).
 const FRICTION_FLOOR: f64 = 1e-9;
+/// The relative distance of tau below its bound `1 / sum_i c_i` within which the squeeze
+/// program is optimal without generating more columns (round-off of the bound itself).
+const BOUND_GAP: f64 = 1e-14;
 /// Dinkelbach steps of [`Analysis::min_friction`] before it gives up.
 const FRICTION_STEPS: usize = 100;
 
@@ -32,7 +35,8 @@ const FRICTION_STEPS: usize = 100;
 enum Generators {
     /// The friction set with its coefficient multiplied by the factor.
     Scaled(f64),
-    /// Tangential forces free (the limit of infinite friction): the normal and `±` each tangent.
+    /// Tangential forces (and a soft finger's torsion) free, the limit of infinite friction: the
+    /// normal and `±` each other component.
     Unlimited,
 }
 
@@ -57,43 +61,49 @@ impl Work {
         let mut b = [0.0; 7];
         b[6] = 1.0;
         lp.start(&b);
-        let mut push = |lp: &mut Lp, column: &mut [f64], i: usize, e: &[f64]| {
+        let mut push = |lp: &mut Lp, column: &mut [f64], i: usize, e: &Local| {
             grasp.wrench(i, e, column);
             column[6] = e[0];
             if let Some(j) = lp.push(&column[..7], 0.0) {
-                origin[j] = (i, [e[0], e[1], e[2]]);
+                origin[j] = (i, *e);
             }
         };
         for i in 0..n {
             match generators {
                 Generators::Scaled(k) => grasp.set(i).scaled(k).for_each_edge(|e| push(lp, column, i, e)),
                 Generators::Unlimited => {
-                    for e in [
-                        [1.0, 0.0, 0.0],
-                        [0.0, 1.0, 0.0],
-                        [0.0, -1.0, 0.0],
-                        [0.0, 0.0, 1.0],
-                        [0.0, 0.0, -1.0],
-                    ] {
-                        push(lp, column, i, &e);
+                    push(lp, column, i, &[1.0, 0.0, 0.0, 0.0]);
+                    for k in 1..grasp.set(i).width() {
+                        for sign in [1.0, -1.0] {
+                            let mut e = [0.0; 4];
+                            e[k] = sign;
+                            push(lp, column, i, &e);
+                        }
                     }
                 }
             }
         }
         let mut w0 = [0.0; 6];
         for i in 0..n {
-            grasp.wrench(i, &[weights[i], 0.0, 0.0], column);
+            grasp.wrench(i, &[weights[i]], column);
             for k in 0..6 {
                 w0[k] += column[k];
             }
         }
         column[..6].copy_from_slice(&w0);
         column[6] = weights[..n].iter().sum();
+        // tau <= 1 / sum c_i (normal forces are not negative), its value when w0 = 0.
+        let bound = 1.0 / column[6];
         let tau = lp.push(&column[..7], 1.0).expect("room for tau");
-        origin[tau] = (usize::MAX, [0.0; 3]);
+        origin[tau] = (usize::MAX, [0.0; 4]);
         let end = lp.solve(&mut |lp: &mut Lp| {
-            // Free tangential forces: every generator is there from the start.
+            // Free tangential forces: every generator is there from the start. At its bound,
+            // tau is optimal whatever the generators: with w0 = 0 (normals that balance) the
+            // duals of the equilibrium rows are free and a smooth set's generation would not end.
             let Generators::Scaled(k) = generators else { return };
+            if lp.value(tau) >= (1.0 - BOUND_GAP) * bound {
+                return;
+            }
             let y = equilibrium_duals(lp);
             for i in 0..n {
                 // The column that prices lowest minimises G_i^T D y . e.
@@ -123,13 +133,13 @@ impl Work {
         let n = grasp.num_contacts();
         let tau = self.lp.value(s.tau);
         for i in 0..n {
-            self.forces[i] = [tau * self.weights[i], 0.0, 0.0];
+            self.forces[i] = [tau * self.weights[i], 0.0, 0.0, 0.0];
         }
         for j in 0..self.lp.num_columns() {
             let (i, e) = self.origin[j];
             if i != usize::MAX {
                 let x = self.lp.value(j);
-                for r in 0..3 {
+                for r in 0..4 {
                     self.forces[i][r] += x * e[r];
                 }
             }
@@ -150,7 +160,7 @@ impl Work {
 impl Analysis {
     /// Whether the grasp is force closure, with a certificate when not.
     pub(crate) fn force_closure(&mut self, problem: &Problem) -> Result<ForceClosure, Error> {
-        let grasp = Grasp::new(problem, &self.edges, self.model);
+        let grasp = Grasp::new(problem, &self.tables);
         self.work.weights.fill(1.0);
         if let Some(u) = problem.left_null_vector() {
             return Ok(ForceClosure {
@@ -185,7 +195,7 @@ impl Analysis {
     /// The infimum of the factors `k` on every friction coefficient that make the grasp force
     /// closure (`+inf` when none does).
     pub(crate) fn min_friction(&mut self, problem: &Problem) -> Result<f64, Error> {
-        let grasp = Grasp::new(problem, &self.edges, self.model);
+        let grasp = Grasp::new(problem, &self.tables);
         if problem.left_null_vector().is_some() {
             return Ok(f64::INFINITY);
         }

@@ -9,7 +9,7 @@
 //! `n . x <= h_W(n)`). A polyhedral `W` ends exactly, when the support point is already on the
 //! nearest facet (`h_W(n) = d`); a smooth one when the bounds meet to the requested tolerance.
 
-use super::Grasp;
+use super::{Grasp, Local};
 use crate::error::{Error, invalid};
 use crate::linalg::dot;
 
@@ -93,10 +93,10 @@ impl Contacts<'_> {
 
 impl WrenchSpace for Contacts<'_> {
     fn support(&self, u: &[f64; D]) -> (f64, [f64; D]) {
-        let mut best: Option<(f64, usize, [f64; 3])> = None;
+        let mut best: Option<(f64, usize, Local)> = None;
         let mut sum = (0.0, [0.0; D]);
         for i in 0..self.grasp.num_contacts() {
-            let mut g = [0.0; 3];
+            let mut g = [0.0; 4];
             for (gc, c) in g.iter_mut().zip(self.grasp.layout.range(i)) {
                 *gc = (0..D).map(|k| self.grasp.g[6 * c + k] * self.row_scale(k) * u[k]).sum();
             }

@@ -6,7 +6,7 @@
 //! with a row per finite limit. Unbounded: `+inf`; infeasible: no `s >= 0`.
 
 use super::lp::{Lp, LpEnd};
-use super::{Analysis, Grasp, equilibrium_duals, numerical};
+use super::{Analysis, Grasp, Local, equilibrium_duals, numerical};
 use crate::domain::check_magnitude;
 use crate::error::{Error, invalid};
 use crate::linalg::max;
@@ -19,7 +19,7 @@ impl Analysis {
         if direction.iter().all(|&x| x == 0.0) {
             return invalid("direction is zero");
         }
-        let grasp = Grasp::new(problem, &self.edges, self.model);
+        let grasp = Grasp::new(problem, &self.tables);
         let super::Work { lp, column, .. } = &mut self.work;
         let n = grasp.num_contacts();
         // Limit rows, after the six equilibrium rows: contact i's minimum row, then its maximum
@@ -43,7 +43,7 @@ impl Analysis {
             }
         }
         lp.start(&b[..m]);
-        let fill = |column: &mut [f64], i: usize, e: &[f64]| {
+        let fill = |column: &mut [f64], i: usize, e: &Local| {
             grasp.wrench(i, e, column);
             column[6..m].fill(0.0);
             for r in rows[i] {

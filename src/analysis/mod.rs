@@ -2,9 +2,11 @@
 //! the friction a grasp needs, and the Ferrari-Canny epsilon quality, with the solver's friction
 //! model, contacts and limits (docs/design.md §7).
 //!
-//! Each analysis is a small linear program over the contacts' generators (pyramid edges), in a
-//! workspace sized once per solver; the exact cone enters through column generation (its best
-//! edge for the current duals is closed-form) and its support function.
+//! Each analysis is a small linear program over the contacts' generators (pyramid edges and
+//! vertices), in a workspace sized once per solver; the smooth sets (the exact cone, the soft
+//! fingers' elliptic set) enter through column generation (their best edge for the current duals
+//! is closed-form) and their support function. Every contact model enters with every friction
+//! model: hard, soft finger and frictionless contacts (`sets.rs`).
 
 mod closure;
 mod epsilon;
@@ -19,8 +21,7 @@ use crate::settings::FrictionModel;
 pub use epsilon::QualityNorm;
 use epsilon::{Contacts, Epa, WrenchSpace, check_torque_scale};
 use lp::{Lp, LpEnd};
-use sets::{ContactSet, EdgeTable};
-use std::f64::consts::PI;
+use sets::{ContactSet, Local, SetTables};
 
 /// The verdict of [`Solver::force_closure`](crate::Solver::force_closure) (fields may be added).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -36,6 +37,10 @@ pub struct ForceClosure {
 
 /// Edges of the pyramid inscribed in the exact cone for its epsilon's lower bound.
 const CONE_EPSILON_EDGES: usize = 64;
+/// Azimuths of the inner soft pyramid inscribed in a soft finger's elliptic set for the same
+/// bound (`2 q m` vertices each: fewer than the hard pyramid's, so that the polytope of several
+/// soft fingers stays within its buffers).
+const SOFT_EPSILON_AZIMUTHS: usize = 32;
 
 /// Room the column generation has per contact, beyond the starting edges.
 const GENERATED_EDGES: usize = 128;
@@ -43,13 +48,14 @@ const GENERATED_EDGES: usize = 128;
 /// The analyses' buffers, sized for one solver's contacts and friction model.
 #[derive(Clone, Debug)]
 pub(crate) struct Analysis {
-    edges: EdgeTable,
+    tables: SetTables,
     model: FrictionModel,
     work: Work,
     /// The epsilon quality's polytope, allocated by its first call.
     epa: Option<Box<Epa>>,
-    /// For the exact cone's epsilon: the inscribed pyramid whose exact epsilon is its lower bound.
-    cone_edges: EdgeTable,
+    /// For the exact cone's epsilon: the inscribed pyramids whose exact epsilon is its lower
+    /// bound (no faces for the pyramid models).
+    inscribed: SetTables,
 }
 
 /// The linear program and the buffers around it.
@@ -58,42 +64,46 @@ struct Work {
     lp: Lp,
     /// Which contact each column's generator belongs to (`usize::MAX` for other columns), and
     /// the generator's local force, for rebuilding forces from a solution.
-    origin: Vec<(usize, [f64; 3])>,
+    origin: Vec<(usize, Local)>,
     /// One column being built.
     column: Vec<f64>,
     /// Each contact's force in the squeeze program's last solution.
-    forces: Vec<[f64; 3]>,
+    forces: Vec<Local>,
     /// The squeeze program's weights `c_i` of the contacts' normal forces (see `closure.rs`).
     weights: Vec<f64>,
 }
 
 impl Analysis {
-    /// Buffers for `n` contacts of the given model (`faces` pyramid faces; ignored for the cone).
-    pub(crate) fn new(n: usize, model: FrictionModel, faces: usize) -> Self {
-        // Generators a program may add per contact on average, beyond the starting ones (the
-        // pyramids' need no more than their faces).
-        let per_contact = 8 + match model {
-            FrictionModel::ExactCone => GENERATED_EDGES,
-            _ => faces.min(GENERATED_EDGES),
-        };
+    /// Buffers for the problem's contacts with the given model (the problem's pyramid faces;
+    /// ignored for the cone).
+    pub(crate) fn new(problem: &Problem, model: FrictionModel) -> Self {
+        let n = problem.num_contacts();
+        let tables = SetTables::new(model, problem.faces(), problem.faces());
+        // Generators a program may add per contact on average, beyond the starting ones (a
+        // pyramid's need no more than its generators).
+        let most = (0..n)
+            .map(|i| tables.set(problem.friction_set(i)).generators())
+            .fold(0, usize::max);
+        let per_contact = 8 + most.min(GENERATED_EDGES);
         let rows = 7 + 2 * n;
         let columns = n * (per_contact + 2) + 2;
+        let cone = model == FrictionModel::ExactCone;
         Analysis {
-            edges: EdgeTable::new(if model == FrictionModel::ExactCone { 0 } else { faces }),
+            tables,
             model,
             work: Work {
                 lp: Lp::new(rows, columns),
-                origin: vec![(usize::MAX, [0.0; 3]); columns],
+                origin: vec![(usize::MAX, [0.0; 4]); columns],
                 column: vec![0.0; rows],
                 weights: vec![1.0; n],
-                forces: vec![[0.0; 3]; n],
+                forces: vec![[0.0; 4]; n],
             },
             epa: None,
-            cone_edges: EdgeTable::new(if model == FrictionModel::ExactCone {
-                CONE_EPSILON_EDGES
+            inscribed: if cone {
+                SetTables::new(FrictionModel::InnerPyramid, CONE_EPSILON_EDGES, SOFT_EPSILON_AZIMUTHS)
             } else {
-                0
-            }),
+                SetTables::new(FrictionModel::InnerPyramid, 0, 0)
+            },
         }
     }
 }
@@ -111,7 +121,7 @@ impl Analysis {
             return Ok((0.0, 0.0));
         }
         let epa = self.epa.get_or_insert_with(|| Box::new(Epa::new()));
-        let grasp = Grasp::new(problem, &self.edges, self.model);
+        let grasp = Grasp::new(problem, &self.tables);
         let space = |grasp| Contacts {
             grasp,
             torque_scale,
@@ -123,7 +133,7 @@ impl Analysis {
         }
         // The exact cone: the inscribed pyramid's epsilon from below (its space lies inside the
         // cone's), the cone's support along that pyramid's nearest facet normal from above.
-        let inscribed = Grasp::new(problem, &self.cone_edges, FrictionModel::InnerPyramid);
+        let inscribed = Grasp::new(problem, &self.inscribed);
         let (lower, _, normal) = epa.epsilon(&space(&inscribed))?;
         let (upper, _) = space(&grasp).support(&normal);
         Ok((lower.min(upper), upper))
@@ -132,19 +142,18 @@ impl Analysis {
 
 /// The grasp as the analyses read it: the grasp matrix with its rows scaled to unit largest
 /// entry (feasibility and verdicts do not change; certificates are scaled back), and each
-/// contact's friction set.
+/// contact's set. A soft finger's torsion column is the problem's, in the scaled torsion.
 struct Grasp<'a> {
     g: &'a [f64],
     layout: &'a Layout,
     row_scale: [f64; 6],
     problem: &'a Problem,
-    edges: &'a EdgeTable,
-    model: FrictionModel,
+    tables: &'a SetTables,
 }
 
 impl<'a> Grasp<'a> {
-    fn new(problem: &'a Problem, edges: &'a EdgeTable, model: FrictionModel) -> Self {
-        let g = problem.grasp_matrix();
+    fn new(problem: &'a Problem, tables: &'a SetTables) -> Self {
+        let g = problem.scaled_grasp_matrix();
         let mut largest = [0.0f64; 6];
         for col in g.as_chunks::<6>().0 {
             for k in 0..6 {
@@ -156,8 +165,7 @@ impl<'a> Grasp<'a> {
             layout: problem.layout(),
             row_scale: largest.map(|x| if x > 0.0 { 1.0 / x } else { 1.0 }),
             problem,
-            edges,
-            model,
+            tables,
         }
     }
 
@@ -165,20 +173,9 @@ impl<'a> Grasp<'a> {
         self.layout.num_contacts()
     }
 
-    /// Contact `i`'s friction set with its own coefficient.
+    /// Contact `i`'s set with its own coefficient.
     fn set(&self, i: usize) -> ContactSet<'a> {
-        let mu = self.problem.friction_set(i).mu;
-        match self.model {
-            FrictionModel::ExactCone => ContactSet::HardCone { mu },
-            FrictionModel::OuterPyramid => ContactSet::HardPyramid {
-                mu_face: mu,
-                edges: self.edges,
-            },
-            FrictionModel::InnerPyramid => ContactSet::HardPyramid {
-                mu_face: mu * (PI / self.edges.len() as f64).cos(),
-                edges: self.edges,
-            },
-        }
+        self.tables.set(self.problem.friction_set(i))
     }
 
     /// Contact `i`'s normal-force limits, as given.
@@ -202,8 +199,8 @@ impl<'a> Grasp<'a> {
     }
 
     /// `G_i^T D y` for contact `i` and scaled-row duals `y` (the local dual direction).
-    fn local_dual(&self, i: usize, y: &[f64; 6]) -> [f64; 3] {
-        let mut g = [0.0; 3];
+    fn local_dual(&self, i: usize, y: &[f64; 6]) -> Local {
+        let mut g = [0.0; 4];
         for (gc, c) in g.iter_mut().zip(self.layout.range(i)) {
             *gc = (0..6).map(|k| self.g[6 * c + k] * self.row_scale[k] * y[k]).sum();
         }
