@@ -412,7 +412,12 @@ fn analyse(s: &mut Solver, n: usize) -> usize {
         s.set_normal_force_limits(&lo[..n], &hi[..n]).unwrap();
         done += usize::from(s.force_closure().is_ok());
         done += usize::from(s.min_friction().is_ok());
-        done += usize::from(s.epsilon_quality(graspforce::QualityNorm::L1, 0.5).is_ok());
+        // A value, or the polytope's buffers full (an error that allocates nothing: a soft
+        // finger's pyramid of 64 azimuths has 2048 vertices).
+        done += usize::from(matches!(
+            s.epsilon_quality(graspforce::QualityNorm::L1, 0.5),
+            Ok(_) | Err(graspforce::Error::MaxIterations)
+        ));
         for d in [EX1, EX2, [0.0, 0.0, 0.0, 1.0, 0.0, 0.0]] {
             // Infeasible (an error that allocates nothing) or a value: both count.
             done += usize::from(matches!(
@@ -444,9 +449,23 @@ fn analyses_allocate_only_their_workspace_on_the_first_call() {
     let mut rng = SplitMix::new(0x616c_6c6f);
     let object = Object::random(&mut rng);
     let twenty = random_contacts(&mut rng, &object, 20, (0.2, 1.0));
+    // All hard, and mixed: soft fingers, frictionless and hard contacts in turn.
+    let mixed = |n: usize| -> Vec<graspforce::ContactModel> {
+        (0..n)
+            .map(|i| match i % 3 {
+                0 => graspforce::ContactModel::Soft { torsion: 0.05 },
+                1 => graspforce::ContactModel::Frictionless,
+                _ => graspforce::ContactModel::Hard,
+            })
+            .collect()
+    };
+    let grasps = [report_contacts().to_vec(), twenty.clone()];
     for settings in analysis_models() {
-        for contacts in [report_contacts().to_vec(), twenty.clone()] {
-            let mut s = Solver::new(&contacts, &settings).unwrap();
+        for (contacts, models) in grasps
+            .iter()
+            .flat_map(|c| [(c, vec![graspforce::ContactModel::Hard; c.len()]), (c, mixed(c.len()))])
+        {
+            let mut s = Solver::with_models(contacts, &models, &settings).unwrap();
             let n = contacts.len();
             let (first, _) = heap_operations(|| s.force_closure());
             assert!(first >= 1, "the first call allocates the workspace");
@@ -455,10 +474,10 @@ fn analyses_allocate_only_their_workspace_on_the_first_call() {
             let (later, done) = heap_operations(|| analyse(&mut s, n));
             assert_eq!(
                 later, 0,
-                "{:?} {n} contacts: {later} heap operations",
+                "{:?} {n} contacts {models:?}: {later} heap operations",
                 settings.friction_model
             );
-            assert_eq!(done, 12);
+            assert_eq!(done, 12, "{:?} {models:?}", settings.friction_model);
             // Through the C ABI, on a handle of its own.
             let c: Vec<graspforce::ffi::GfContact> = contacts
                 .iter()
@@ -477,8 +496,20 @@ fn analyses_allocate_only_their_workspace_on_the_first_call() {
             // SAFETY: live handle, buffers of the lengths passed.
             unsafe {
                 let mut h = std::ptr::null_mut();
+                let kinds: Vec<graspforce::ffi::GfContactModel> = models
+                    .iter()
+                    .map(|m| match *m {
+                        graspforce::ContactModel::Soft { torsion } => {
+                            graspforce::ffi::GfContactModel { kind: 1, torsion }
+                        }
+                        graspforce::ContactModel::Frictionless => {
+                            graspforce::ffi::GfContactModel { kind: 2, torsion: 0.0 }
+                        }
+                        _ => graspforce::ffi::GfContactModel { kind: 0, torsion: 0.0 },
+                    })
+                    .collect();
                 assert_eq!(
-                    graspforce::ffi::gf_solver_create(c.as_ptr(), n, &options, &mut h),
+                    graspforce::ffi::gf_solver_create_with_models(c.as_ptr(), kinds.as_ptr(), n, &options, &mut h),
                     graspforce::ffi::GfStatus::GfOk
                 );
                 let (mut closed, mut w, mut k) = (0u32, [0.0; 6], 0.0);

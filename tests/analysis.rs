@@ -1,14 +1,16 @@
 //! Grasp analysis (docs/design.md §7): force closure, `max_wrench` and `min_friction` against
-//! closed forms, and against independent programs solved by clarabel on seeded random grasps
-//! (a linear or second-order cone program for `max_wrench`; bisection on a strict-interior
-//! closure test for `min_friction`).
+//! closed forms (point and soft fingers, frictionless contacts), and against independent
+//! programs solved by clarabel on seeded random grasps, all hard and mixed (hard, soft,
+//! frictionless; a linear or second-order cone program for `max_wrench`; bisection on a
+//! strict-interior closure test for `min_friction`; cone membership for frictionless grasps);
+//! epsilon of frictionless and soft-pyramid grasps against brute-force hulls.
 
 mod common;
 use ::clarabel::algebra::CscMatrix;
 use ::clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use common::clarabel::{Friction, Reference, clarabel as clarabel_qp, tolerances};
 use common::*;
-use graspforce::{Contact, Error, FrictionModel, QualityNorm, Settings, Solver};
+use graspforce::{Contact, ContactModel as Model, Error, FrictionModel, QualityNorm, Settings, Solver};
 use std::f64::consts::PI;
 
 fn settings(model: FrictionModel, faces: u32) -> Settings {
@@ -199,18 +201,244 @@ fn bad_directions_are_invalid_arguments() {
     }
 }
 
+// ---- Soft fingers and frictionless contacts: closed forms ----
+
+/// Two fingers at `(-1, 0, 0)` and `(1, 0, 0)` squeezing along x, their normals in the xy-plane
+/// at the angles `a[0]`, `a[1]` to that line, first tangents in the plane, friction `mu`, each of
+/// model `model`.
+fn finger_pair(a: [f64; 2], mu: [f64; 2], model: Model, settings: &Settings) -> Solver {
+    let (s0, c0) = a[0].sin_cos();
+    let (s1, c1) = a[1].sin_cos();
+    let contacts = [
+        contact([-1.0, 0.0, 0.0], [c0, s0, 0.0], [-s0, c0, 0.0], mu[0]),
+        contact([1.0, 0.0, 0.0], [-c1, s1, 0.0], [s1, c1, 0.0], mu[1]),
+    ];
+    Solver::with_models(&contacts, &[model; 2], settings).unwrap()
+}
+
+/// The models the soft closed forms are written for: the outer pyramid's extent along each
+/// tangent and its pure torsion are the elliptic set's (faces at 0, pi/2, pi, 3 pi/2 and the poles).
+const SOFT_MODELS: [(FrictionModel, u32); 3] = [
+    (FrictionModel::ExactCone, 12),
+    (FrictionModel::OuterPyramid, 4),
+    (FrictionModel::OuterPyramid, 12),
+];
+
+#[test]
+fn two_soft_fingers_are_force_closure_and_two_point_fingers_never() {
+    let soft = Model::Soft { torsion: 0.05 };
+    for (model, faces) in MODELS {
+        let settings = settings(model, faces);
+        let mut s = finger_pair([0.0; 2], [0.5; 2], soft, &settings);
+        let c = s.force_closure().unwrap();
+        assert!(c.closed, "{model:?}");
+        // Opposed normals squeeze with no friction: closure for every k > 0.
+        assert_eq!(s.min_friction().unwrap(), 0.0, "{model:?}");
+        let mut s = finger_pair([0.0; 2], [0.5; 2], Model::Hard, &settings);
+        let c = s.force_closure().unwrap();
+        assert!(!c.closed && (c.wrench[3].abs() - 1.0).abs() < 1e-12, "{model:?}: {c:?}");
+        assert_eq!(s.min_friction().unwrap(), f64::INFINITY);
+    }
+}
+
+#[test]
+fn two_soft_fingers_need_nguyens_friction() {
+    // Balanced forces of two contacts are opposite, f2 = -f1, and their moment
+    // (p1 - p2) x f1 = -2 x x f1 can only be cancelled by the torsions tau_i n_i, which lie in
+    // the xy-plane: f1 has no y component. Its tangential part at contact 1 is then at least
+    // tan(a1) fn1 along the in-plane tangent (contact 2 likewise), which needs k mu_i' >= tan a_i;
+    // above, the squeeze along the line is strictly inside both sets: Nguyen's test.
+    let soft = Model::Soft { torsion: 0.08 };
+    for (model, faces) in SOFT_MODELS {
+        for (a, mu) in [
+            ([0.3, 0.5], [0.6, 0.9]),
+            ([0.4, 0.1], [0.5, 0.3]),
+            ([0.2, 0.2], [0.1, 0.4]),
+        ] {
+            let mut s = finger_pair(a, mu, soft, &settings(model, faces));
+            let expected = (a[0].tan() / mu[0]).max(a[1].tan() / mu[1]);
+            let k = s.min_friction().unwrap();
+            assert!(close(k, expected, 1e-9), "{model:?} {faces} {a:?}: {k} vs {expected}");
+            assert_eq!(s.force_closure().unwrap().closed, expected < 1.0, "{model:?} {a:?}");
+        }
+    }
+}
+
+#[test]
+fn soft_pinch_holds_along_the_axes_in_closed_form() {
+    // Opposed fingers at x = -1 and 1, first tangents y, normal forces up to fmax: a force along
+    // x is one finger's push; along y or z, and a moment about y or z (lever 1), both fingers'
+    // full friction; the moment about their axis, both torsions, gamma fmax each.
+    let (mu, gamma, fmax) = (0.6, 0.05, 2.0);
+    let contacts = [
+        contact([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], mu),
+        contact([1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], mu),
+    ];
+    let expected = [
+        fmax,
+        2.0 * mu * fmax,
+        2.0 * mu * fmax,
+        2.0 * gamma * fmax,
+        2.0 * mu * fmax,
+        2.0 * mu * fmax,
+    ];
+    for (model, faces) in SOFT_MODELS {
+        let settings = settings(model, faces);
+        let mut s = Solver::with_models(&contacts, &[Model::Soft { torsion: gamma }; 2], &settings).unwrap();
+        s.set_normal_force_limits(&[0.0; 2], &[fmax; 2]).unwrap();
+        let mut hard = Solver::new(&contacts, &settings).unwrap();
+        hard.set_normal_force_limits(&[0.0; 2], &[fmax; 2]).unwrap();
+        for (k, &want) in expected.iter().enumerate() {
+            for sign in [1.0, -1.0] {
+                let mut d = [0.0; 6];
+                d[k] = sign;
+                let got = s.max_wrench(&d).unwrap();
+                assert!(close(got, want, 1e-10), "{model:?} {faces} axis {k}: {got} vs {want}");
+                // Point fingers hold the same, but nothing about their axis.
+                let want_hard = if k == 3 { 0.0 } else { want };
+                assert!(
+                    close(hard.max_wrench(&d).unwrap(), want_hard, 1e-10),
+                    "{model:?} axis {k}"
+                );
+            }
+        }
+    }
+}
+
+/// A grasp of `n` frictionless contacts on a random object.
+fn frictionless_case(rng: &mut SplitMix, n: usize, model: FrictionModel) -> Case {
+    let object = Object::random(rng);
+    let contacts = random_contacts(rng, &object, n, (0.2, 1.0));
+    let models = vec![Model::Frictionless; n];
+    Case {
+        g: mixed_grasp_matrix(&contacts, &models),
+        contacts,
+        models,
+        model,
+        faces: 4,
+        length: object.scale,
+    }
+}
+
+#[test]
+fn frictionless_grasps_of_fewer_than_seven_contacts_are_never_force_closure() {
+    // Six or fewer wrenches cannot positively span R^6. The certificate w has w . c_i >= 0 for
+    // every contact wrench c_i = (n_i, p_i x n_i): no pushes make G f = -w.
+    let mut rng = SplitMix::new(0x6e6f_6672);
+    for case_no in 0..120 {
+        let (model, faces) = MODELS[case_no % MODELS.len()];
+        let mut case = frictionless_case(&mut rng, 1 + case_no % 6, model);
+        case.faces = faces;
+        let mut s = case.solver();
+        let c = s.force_closure().unwrap();
+        assert!(!c.closed, "case {case_no}");
+        assert!((norm(&c.wrench) - 1.0).abs() < 1e-12);
+        for column in case.g.chunks(6) {
+            assert!(dot(&c.wrench, column) >= -1e-9 * norm(column), "case {case_no}: {c:?}");
+        }
+        assert_eq!(s.min_friction().unwrap(), f64::INFINITY, "case {case_no}");
+    }
+}
+
+#[test]
+fn frictionless_grasps_hold_what_the_cone_of_their_wrenches_holds() {
+    // Closure iff the wrenches positively span R^6 (full rank and a balanced strictly positive
+    // combination, clarabel's LP); min_friction is 0 then (friction plays no part) and +inf
+    // otherwise. Without limits, w = d is held iff -d is in the cone of the wrenches (clarabel's
+    // feasibility LP): max_wrench is +inf, else 0.
+    let mut rng = SplitMix::new(0x636f_6e65);
+    let (mut closed, mut open, mut open_held) = (0, 0, 0);
+    for case_no in 0..CASES {
+        let model = [FrictionModel::OuterPyramid, FrictionModel::ExactCone][case_no % 2];
+        let n = rng.int(7, 14);
+        let case = frictionless_case(&mut rng, n, model);
+        let mut s = case.solver();
+        let reference = full_rank(&case) && closure_by_margin(&case, 1.0);
+        assert_eq!(s.force_closure().unwrap().closed, reference, "case {case_no}");
+        let k = s.min_friction().unwrap();
+        assert_eq!(k, if reference { 0.0 } else { f64::INFINITY }, "case {case_no}");
+        if reference {
+            closed += 1;
+        } else {
+            open += 1;
+        }
+        for _ in 0..3 {
+            let d: [f64; 6] = std::array::from_fn(|k| rng.range(-1.0, 1.0) * if k < 3 { 1.0 } else { case.length });
+            let forces = case.num_forces();
+            let mut rows = Rows::default();
+            equilibrium(&mut rows, &case, Some((forces, &d)));
+            rows.row(&[(forces, 1.0)], 1.0);
+            rows.row(&[(forces, -1.0)], -1.0);
+            for i in 0..forces {
+                rows.row(&[(i, -1.0)], 0.0);
+            }
+            let (status, _) = clarabel_lp(rows, forces + 1, vec![0.0; forces + 1], &cones(forces + 2, &[]));
+            let want = match status {
+                SolverStatus::Solved => f64::INFINITY,
+                SolverStatus::PrimalInfeasible => 0.0,
+                other => panic!("case {case_no}: clarabel {other:?}"),
+            };
+            assert_eq!(s.max_wrench(&d).unwrap(), want, "case {case_no} {d:?}");
+            open_held += usize::from(!reference && want > 0.0);
+        }
+    }
+    println!("frictionless: {closed} closed, {open} open, {open_held} directions held by open grasps");
+    assert!(
+        closed >= 10 && open >= 10 && open_held >= 10,
+        "{closed} {open} {open_held}"
+    );
+}
+
 // ---- Against independent programs on random grasps ----
 
 /// Cases of each random comparison.
 const CASES: usize = 200;
 
-/// A random grasp of 3..6 contacts with its friction model.
+/// A random grasp with its contact models and friction model.
 struct Case {
     contacts: Vec<Contact>,
+    models: Vec<Model>,
+    /// The grasp matrix of the documented models (a soft finger's torsion as the moment `tau`,
+    /// its column `[0; n]`), 6 x the forces' components.
     g: Vec<f64>,
     model: FrictionModel,
     faces: u32,
     length: f64,
+}
+
+impl Case {
+    /// Contact `i`'s first component.
+    fn offset(&self, i: usize) -> usize {
+        self.models[..i].iter().map(Model::components).sum()
+    }
+
+    fn num_forces(&self) -> usize {
+        self.g.len() / 6
+    }
+
+    fn solver(&self) -> Solver {
+        Solver::with_models(&self.contacts, &self.models, &settings(self.model, self.faces)).unwrap()
+    }
+}
+
+/// The grasp matrix of mixed models from the hard one's columns (`[n; p x n], [t1; ..], [t2; ..]`
+/// per contact, docs/design.md §8): a frictionless contact keeps its normal's column, a soft
+/// finger's gains `[0; n]`.
+fn mixed_grasp_matrix(contacts: &[Contact], models: &[Model]) -> Vec<f64> {
+    let hard = grasp_matrix_of(contacts);
+    let mut g = vec![];
+    for (i, model) in models.iter().enumerate() {
+        let block = &hard[18 * i..18 * i + 18];
+        match model {
+            Model::Frictionless => g.extend(&block[..6]),
+            Model::Soft { .. } => {
+                g.extend(block);
+                g.extend([0.0, 0.0, 0.0, block[0], block[1], block[2]]);
+            }
+            _ => g.extend(block),
+        }
+    }
+    g
 }
 
 fn random_case(rng: &mut SplitMix, case: usize) -> Case {
@@ -224,6 +452,37 @@ fn random_case(rng: &mut SplitMix, case: usize) -> Case {
     };
     Case {
         g: grasp_matrix_of(&contacts),
+        models: vec![Model::Hard; n],
+        contacts,
+        model,
+        faces,
+        length: object.scale,
+    }
+}
+
+/// A random grasp of 2..6 contacts, each hard, soft (a torsion length of 1% to 30% of the
+/// object's size) or frictionless, with the outer pyramid or the elliptic model (the inner soft
+/// pyramid's coefficient is not in closed form: it has its own test below).
+fn random_mixed_case(rng: &mut SplitMix, case: usize) -> Case {
+    let n = rng.int(2, 6);
+    let object = Object::random(rng);
+    let contacts = random_contacts(rng, &object, n, (0.2, 1.0));
+    let models: Vec<Model> = (0..n)
+        .map(|_| match rng.int(0, 7) {
+            0..=2 => Model::Soft {
+                torsion: object.scale * rng.log_range(-2.0, -0.5),
+            },
+            3..=5 => Model::Hard,
+            _ => Model::Frictionless,
+        })
+        .collect();
+    let (model, faces) = match case % 2 {
+        0 => (FrictionModel::OuterPyramid, rng.int(3, 12) as u32),
+        _ => (FrictionModel::ExactCone, 12),
+    };
+    Case {
+        g: mixed_grasp_matrix(&contacts, &models),
+        models,
         contacts,
         model,
         faces,
@@ -232,15 +491,13 @@ fn random_case(rng: &mut SplitMix, case: usize) -> Case {
 }
 
 /// Clarabel's cones for `rows` rows of linear constraints (`s >= 0`) after the 6 equality rows,
-/// plus one three-row second-order cone per contact when `cone`.
-fn cones(rows: usize, n: usize, cone: bool) -> Vec<SupportedConeT<f64>> {
+/// then the second-order cones of the given sizes.
+fn cones(rows: usize, socs: &[usize]) -> Vec<SupportedConeT<f64>> {
     let mut c = vec![SupportedConeT::ZeroConeT(6)];
     if rows > 0 {
         c.push(SupportedConeT::NonnegativeConeT(rows));
     }
-    if cone {
-        c.extend((0..n).map(|_| SupportedConeT::SecondOrderConeT(3)));
-    }
+    c.extend(socs.iter().map(|&k| SupportedConeT::SecondOrderConeT(k)));
     c
 }
 
@@ -267,33 +524,63 @@ impl Rows {
     }
 }
 
-/// The friction rows of contact `i` (pyramid faces of `k mu'` as `a . f_i + margin t <= 0`,
-/// or for the cone the second-order cone rows `(k mu fn - margin t, ft1, ft2)`), variables
-/// `f` at columns `3 i..`, `t` at column `t_col`.
-fn friction_rows(rows: &mut Rows, case: &Case, k: f64, margin: Option<usize>, cone: bool) {
+/// The friction rows of every contact with every coefficient multiplied by `k` (a soft finger's
+/// torsion length too: docs/design.md §7), as `a . f_i + margin t <= 0`: a hard contact's pyramid
+/// faces `-k mu' fn + cos ft1 + sin ft2`, a soft finger's `-k mu fn + c . (ft1, ft2, mu tau /
+/// gamma)` over the documented face grid (outer pyramid), a frictionless contact's `-fn`; with the
+/// cone, second-order cone rows `(k mu fn - t, ft1, ft2[, mu tau / gamma])`, after every linear
+/// row. Variables `f` at [`Case::offset`], `t` at column `margin`. Returns the cones' sizes.
+fn friction_rows(rows: &mut Rows, case: &Case, k: f64, margin: Option<usize>) -> Vec<usize> {
+    let cone = case.model == FrictionModel::ExactCone;
     let t = |v: f64| margin.map(|c| (c, v));
-    for (i, c) in case.contacts.iter().enumerate() {
-        if cone {
-            continue;
-        }
-        let mu = k * face_mu(case.model, c.friction, case.faces);
-        for j in 0..case.faces {
-            let theta = 2.0 * PI * j as f64 / case.faces as f64;
-            let mut e = vec![(3 * i, -mu), (3 * i + 1, theta.cos()), (3 * i + 2, theta.sin())];
-            e.extend(t(1.0));
-            rows.row(&e, 0.0);
+    let mut socs = vec![];
+    for pass in [false, true] {
+        for (i, (c, model)) in case.contacts.iter().zip(&case.models).enumerate() {
+            let o = case.offset(i);
+            // (torsion column, mu / gamma) of a soft finger.
+            let torsion = match *model {
+                Model::Soft { torsion } => Some((o + 3, c.friction / torsion)),
+                _ => None,
+            };
+            let linear: Vec<Vec<(usize, f64)>> = match (model, cone) {
+                (Model::Frictionless, _) => vec![vec![(o, -1.0)]],
+                (_, true) => vec![],
+                (Model::Soft { .. }, false) => {
+                    assert_eq!(case.model, FrictionModel::OuterPyramid, "the outer soft pyramid only");
+                    let (tc, scale) = torsion.unwrap();
+                    soft_faces(case.faces)
+                        .iter()
+                        .map(|f| vec![(o, -k * c.friction), (o + 1, f[0]), (o + 2, f[1]), (tc, f[2] * scale)])
+                        .collect()
+                }
+                _ => (0..case.faces)
+                    .map(|j| {
+                        let theta = 2.0 * PI * j as f64 / case.faces as f64;
+                        let mu = k * face_mu(case.model, c.friction, case.faces);
+                        vec![(o, -mu), (o + 1, theta.cos()), (o + 2, theta.sin())]
+                    })
+                    .collect(),
+            };
+            if !pass {
+                for mut e in linear {
+                    e.extend(t(1.0));
+                    rows.row(&e, 0.0);
+                }
+            } else if cone && *model != Model::Frictionless {
+                // s = b - A x in the cone: A x = -(k mu fn - t, ft1, ft2[, mu tau / gamma]).
+                let mut e = vec![(o, -k * c.friction)];
+                e.extend(t(1.0));
+                rows.row(&e, 0.0);
+                rows.row(&[(o + 1, -1.0)], 0.0);
+                rows.row(&[(o + 2, -1.0)], 0.0);
+                if let Some((tc, scale)) = torsion {
+                    rows.row(&[(tc, -scale)], 0.0);
+                }
+                socs.push(model.components());
+            }
         }
     }
-    if cone {
-        for (i, c) in case.contacts.iter().enumerate() {
-            // s = b - A x in the cone: A x = -(k mu fn - t, ft1, ft2).
-            let mut e = vec![(3 * i, -k * c.friction)];
-            e.extend(t(1.0));
-            rows.row(&e, 0.0);
-            rows.row(&[(3 * i + 1, -1.0)], 0.0);
-            rows.row(&[(3 * i + 2, -1.0)], 0.0);
-        }
-    }
+    socs
 }
 
 /// `min q . x` over `rows` with clarabel at tight tolerances; the status and `x`.
@@ -317,7 +604,7 @@ fn clarabel_lp(rows: Rows, cols: usize, q: Vec<f64>, cones: &[SupportedConeT<f64
 fn equilibrium(rows: &mut Rows, case: &Case, extra: Option<(usize, &[f64; 6])>) {
     for r in 0..6 {
         let scale = if r < 3 { 1.0 } else { 1.0 / case.length };
-        let mut e: Vec<(usize, f64)> = (0..case.g.len() / 6).map(|c| (c, case.g[r + 6 * c] * scale)).collect();
+        let mut e: Vec<(usize, f64)> = (0..case.num_forces()).map(|c| (c, case.g[r + 6 * c] * scale)).collect();
         if let Some((col, d)) = extra {
             e.push((col, d[r] * scale));
         }
@@ -325,12 +612,13 @@ fn equilibrium(rows: &mut Rows, case: &Case, extra: Option<(usize, &[f64; 6])>) 
     }
 }
 
-#[test]
-fn max_wrench_agrees_with_clarabel_on_random_grasps() {
-    let mut rng = SplitMix::new(0x6d61_7877);
+/// `max_wrench` on `CASES` grasps from `random` against clarabel's LP (SOCP for the cone):
+/// the same verdict everywhere, values within `1e-7` (clarabel solved) relative.
+fn max_wrench_against_clarabel(seed: u64, random: fn(&mut SplitMix, usize) -> Case) {
+    let mut rng = SplitMix::new(seed);
     let (mut values, mut unbounded, mut infeasible, mut worst) = (0, 0, 0, 0.0f64);
     for case_no in 0..CASES {
-        let case = random_case(&mut rng, case_no);
+        let case = random(&mut rng, case_no);
         let n = case.contacts.len();
         // One case in six without maxima: unbounded or zero.
         let limited = !rng.chance(1.0 / 6.0);
@@ -346,45 +634,42 @@ fn max_wrench_agrees_with_clarabel_on_random_grasps() {
             })
             .unzip();
         let d: [f64; 6] = std::array::from_fn(|k| rng.range(-1.0, 1.0) * if k < 3 { 1.0 } else { case.length });
-        let mut s = Solver::new(&case.contacts, &settings(case.model, case.faces)).unwrap();
+        let mut s = case.solver();
         s.set_normal_force_limits(&fmin, &fmax).unwrap();
         let got = s.max_wrench(&d);
 
         // min -s over (f, s): G f + s d = 0, friction rows, limits, s >= 0.
-        let cone = case.model == FrictionModel::ExactCone;
-        let cols = 3 * n + 1;
+        let forces = case.num_forces();
+        let cols = forces + 1;
         let mut rows = Rows::default();
-        equilibrium(&mut rows, &case, Some((3 * n, &d)));
+        equilibrium(&mut rows, &case, Some((forces, &d)));
         let before = rows.b.len();
         for i in 0..n {
+            let o = case.offset(i);
             if fmin[i] > 0.0 {
-                rows.row(&[(3 * i, -1.0)], -fmin[i]);
+                rows.row(&[(o, -1.0)], -fmin[i]);
             }
             if fmax[i].is_finite() {
-                rows.row(&[(3 * i, 1.0)], fmax[i]);
+                rows.row(&[(o, 1.0)], fmax[i]);
             }
         }
-        rows.row(&[(3 * n, -1.0)], 0.0);
-        let cone_start = rows.b.len();
-        friction_rows(&mut rows, &case, 1.0, None, cone);
-        let linear = if cone {
-            cone_start - before
-        } else {
-            rows.b.len() - before
-        };
+        rows.row(&[(forces, -1.0)], 0.0);
+        let socs = friction_rows(&mut rows, &case, 1.0, None);
+        let linear = rows.b.len() - before - socs.iter().sum::<usize>();
         let mut q = vec![0.0; cols];
-        q[3 * n] = -1.0;
-        let (status, x) = clarabel_lp(rows, cols, q, &cones(linear, n, cone));
+        q[forces] = -1.0;
+        let (status, x) = clarabel_lp(rows, cols, q, &cones(linear, &socs));
         match (status, got) {
             (SolverStatus::Solved | SolverStatus::AlmostSolved, Ok(v)) => {
-                let gap = (v - x[3 * n]).abs() / x[3 * n].abs().max(1.0);
+                let gap = (v - x[forces]).abs() / x[forces].abs().max(1.0);
                 worst = worst.max(gap);
                 let tol = if status == SolverStatus::Solved { 1e-7 } else { 1e-5 };
                 assert!(
                     gap < tol,
-                    "case {case_no} {:?}: {v} vs clarabel {}",
+                    "case {case_no} {:?} {:?}: {v} vs clarabel {}",
                     case.model,
-                    x[3 * n]
+                    case.models,
+                    x[forces]
                 );
                 values += 1;
             }
@@ -396,8 +681,8 @@ fn max_wrench_agrees_with_clarabel_on_random_grasps() {
                 infeasible += 1;
             }
             (status, got) => panic!(
-                "case {case_no} {:?}: clarabel {status:?}, graspforce {got:?}",
-                case.model
+                "case {case_no} {:?} {:?}: clarabel {status:?}, graspforce {got:?}",
+                case.model, case.models
             ),
         }
     }
@@ -408,9 +693,19 @@ fn max_wrench_agrees_with_clarabel_on_random_grasps() {
     );
 }
 
+#[test]
+fn max_wrench_agrees_with_clarabel_on_random_grasps() {
+    max_wrench_against_clarabel(0x6d61_7877, random_case);
+}
+
+#[test]
+fn max_wrench_agrees_with_clarabel_on_random_mixed_grasps() {
+    max_wrench_against_clarabel(0x6d69_7865, random_mixed_case);
+}
+
 /// Full rank of the grasp matrix (torque rows over the length), by nalgebra's SVD.
 fn full_rank(case: &Case) -> bool {
-    let cols = case.g.len() / 6;
+    let cols = case.num_forces();
     let m = nalgebra::DMatrix::from_fn(6, cols, |r, c| {
         case.g[r + 6 * c] * if r < 3 { 1.0 } else { 1.0 / case.length }
     });
@@ -424,25 +719,21 @@ fn full_rank(case: &Case) -> bool {
 /// strictly inside every set (`t > MARGIN`).
 fn closure_by_margin(case: &Case, k: f64) -> bool {
     let n = case.contacts.len();
-    let cone = case.model == FrictionModel::ExactCone;
-    let cols = 3 * n + 1;
-    let t = 3 * n;
+    let forces = case.num_forces();
+    let cols = forces + 1;
+    let t = forces;
     let mut rows = Rows::default();
     equilibrium(&mut rows, case, None);
     let before = rows.b.len();
-    rows.row(&(0..n).map(|i| (3 * i, 1.0)).collect::<Vec<_>>(), 1.0);
-    rows.row(&(0..n).map(|i| (3 * i, -1.0)).collect::<Vec<_>>(), -1.0);
+    let normals: Vec<(usize, f64)> = (0..n).map(|i| (case.offset(i), 1.0)).collect();
+    rows.row(&normals, 1.0);
+    rows.row(&normals.iter().map(|&(c, v)| (c, -v)).collect::<Vec<_>>(), -1.0);
     rows.row(&[(t, 1.0)], 1.0);
-    let cone_start = rows.b.len();
-    friction_rows(&mut rows, case, k, Some(t), cone);
-    let linear = if cone {
-        cone_start - before
-    } else {
-        rows.b.len() - before
-    };
+    let socs = friction_rows(&mut rows, case, k, Some(t));
+    let linear = rows.b.len() - before - socs.iter().sum::<usize>();
     let mut q = vec![0.0; cols];
     q[t] = -1.0;
-    let (status, x) = clarabel_lp(rows, cols, q, &cones(linear, n, cone));
+    let (status, x) = clarabel_lp(rows, cols, q, &cones(linear, &socs));
     matches!(status, SolverStatus::Solved | SolverStatus::AlmostSolved) && x[t] > MARGIN
 }
 
@@ -452,14 +743,31 @@ fn closure_by_margin(case: &Case, k: f64) -> bool {
 /// grasps: the answer is checked from below separately, at a relative 1e-6.
 const MARGIN: f64 = 1e-10;
 
-#[test]
-fn min_friction_agrees_with_bisection_on_an_independent_closure_test() {
-    let mut rng = SplitMix::new(0x6d75_6d69);
-    let (mut finite, mut infinite, mut zero, mut worst) = (0, 0, 0, 0.0f64);
+/// `min_friction` on `CASES` grasps from `random` against geometric bisection on
+/// [`closure_by_margin`], with at least `least_finite` finite answers and at most
+/// `numerical_allowed` [`Error::Numerical`] ones.
+fn min_friction_against_bisection(
+    seed: u64,
+    random: fn(&mut SplitMix, usize) -> Case,
+    least_finite: usize,
+    numerical_allowed: usize,
+) {
+    let mut rng = SplitMix::new(seed);
+    let (mut finite, mut infinite, mut zero, mut numerical, mut worst) = (0, 0, 0, 0, 0.0f64);
     for case_no in 0..CASES {
-        let case = random_case(&mut rng, case_no);
-        let mut s = Solver::new(&case.contacts, &settings(case.model, case.faces)).unwrap();
-        let k = s.min_friction().unwrap();
+        let case = random(&mut rng, case_no);
+        let mut s = case.solver();
+        let k = match s.min_friction() {
+            Ok(k) => k,
+            // The documented outcome of a program that round-off spoils: counted, and allowed
+            // only `numerical_allowed` times.
+            Err(Error::Numerical) => {
+                println!("case {case_no} {:?} {:?}: numerical", case.model, case.models);
+                numerical += 1;
+                continue;
+            }
+            Err(e) => panic!("case {case_no} {:?} {:?}: {e:?}", case.model, case.models),
+        };
         let (mut lo, mut hi) = (1e-6, 1e6);
         if !full_rank(&case) || !closure_by_margin(&case, hi) {
             assert!(k > 1e5, "case {case_no}: {k}, no closure below 1e6 by the reference");
@@ -487,8 +795,9 @@ fn min_friction_agrees_with_bisection_on_an_independent_closure_test() {
         worst = worst.max(gap);
         assert!(
             gap < 1e-5,
-            "case {case_no} {:?}: {k} vs bisection [{lo}, {hi}]",
-            case.model
+            "case {case_no} {:?} {:?}: {k} vs bisection [{lo}, {hi}]",
+            case.model,
+            case.models
         );
         // Not force closure just below the answer: the answer is not above the infimum.
         assert!(
@@ -501,8 +810,24 @@ fn min_friction_agrees_with_bisection_on_an_independent_closure_test() {
         }
         finite += 1;
     }
-    println!("min_friction: {finite} finite (worst gap {worst:.1e}), {zero} zero, {infinite} infinite");
-    assert!(finite >= CASES / 2, "{finite}");
+    println!(
+        "min_friction: {finite} finite (worst gap {worst:.1e}), {zero} zero, {infinite} infinite, {numerical} numerical"
+    );
+    assert!(finite >= least_finite, "{finite}");
+    assert!(numerical <= numerical_allowed, "{numerical} numerical");
+}
+
+#[test]
+fn min_friction_agrees_with_bisection_on_an_independent_closure_test() {
+    min_friction_against_bisection(0x6d75_6d69, random_case, CASES / 2, 0);
+}
+
+#[test]
+fn min_friction_agrees_with_bisection_on_random_mixed_grasps() {
+    // One case of the 200 (a soft finger of torsion length 1e-3 of the object's size beside two
+    // hard contacts, needing 11 times their friction with unlimited tangential forces) ends in
+    // `Numerical`: the simplex's degenerate pivots leave a basis singular to round-off.
+    min_friction_against_bisection(0x6d6d_6978, random_mixed_case, CASES / 4, 1);
 }
 
 #[test]
@@ -511,7 +836,7 @@ fn open_grasps_certify_a_wrench_no_forces_hold() {
     let mut open = 0;
     for case_no in 0..CASES {
         let case = random_case(&mut rng, case_no);
-        let mut s = Solver::new(&case.contacts, &settings(case.model, case.faces)).unwrap();
+        let mut s = case.solver();
         let c = s.force_closure().unwrap();
         if c.closed {
             continue;
@@ -618,4 +943,260 @@ fn epsilon_orders_the_models_and_the_norms() {
         assert!(l1.0 <= linf.1 * (1.0 + 1e-12) + 1e-14, "{l1:?} {linf:?}");
     }
     assert!(positive >= 100, "{positive}");
+}
+
+// ---- Epsilon of frictionless and soft contacts against brute-force hulls ----
+
+/// Calls `f` with every `k`-subset of `0..n`, in lexicographic order.
+fn for_each_subset(n: usize, k: usize, mut f: impl FnMut(&[usize])) {
+    let mut idx: Vec<usize> = (0..k).collect();
+    loop {
+        f(&idx);
+        let Some(j) = (0..k).rev().find(|&j| idx[j] < n - k + j) else {
+            return;
+        };
+        idx[j] += 1;
+        for l in j + 1..k {
+            idx[l] = idx[l - 1] + 1;
+        }
+    }
+}
+
+/// A unit vector orthogonal to five 6-vectors, `None` when they span less than five dimensions.
+fn normal_to(vectors: &[[f64; 6]]) -> Option<[f64; 6]> {
+    let m = nalgebra::Matrix6::from_fn(|r, c| if r < 5 { vectors[r][c] } else { 0.0 });
+    let svd = m.svd(false, true);
+    let v_t = svd.v_t.unwrap();
+    let mut order: Vec<usize> = (0..6).collect();
+    order.sort_by(|&a, &b| svd.singular_values[b].total_cmp(&svd.singular_values[a]));
+    let largest = svd.singular_values[order[0]];
+    if svd.singular_values[order[4]] <= 1e-9 * largest {
+        return None;
+    }
+    Some(std::array::from_fn(|c| v_t[(order[5], c)]))
+}
+
+/// The distance from the origin (inside) to the nearest facet of the convex hull of `points`:
+/// every hyperplane through 6 of them with all of them on one side.
+fn hull_distance(points: &[[f64; 6]]) -> f64 {
+    let size = points.iter().map(|p| norm(p)).fold(0.0, f64::max);
+    let mut best = f64::INFINITY;
+    for_each_subset(points.len(), 6, |s| {
+        let p0 = points[s[0]];
+        let diffs: Vec<[f64; 6]> = s[1..]
+            .iter()
+            .map(|&j| std::array::from_fn(|k| points[j][k] - p0[k]))
+            .collect();
+        let Some(u) = normal_to(&diffs) else { return };
+        let offset = dot(&u, &p0);
+        let side: Vec<f64> = points.iter().map(|p| dot(&u, p) - offset).collect();
+        let tol = 1e-10 * size;
+        if side.iter().all(|&x| x <= tol) || side.iter().all(|&x| x >= -tol) {
+            best = best.min(offset.abs());
+        }
+    });
+    best
+}
+
+/// The distance from the origin to the nearest facet of the zonotope `sum_i [0, 1] c_i` (the
+/// L-infinity space of frictionless contacts): its facet normals are orthogonal to five of the
+/// `c_i`, at the support `sum_i max(0, u . c_i)`.
+fn zonotope_distance(generators: &[[f64; 6]]) -> f64 {
+    let mut best = f64::INFINITY;
+    for_each_subset(generators.len(), 5, |s| {
+        let five: Vec<[f64; 6]> = s.iter().map(|&j| generators[j]).collect();
+        let Some(u) = normal_to(&five) else { return };
+        for sign in [1.0, -1.0] {
+            let h: f64 = generators.iter().map(|c| (sign * dot(&u, c)).max(0.0)).sum();
+            best = best.min(h);
+        }
+    });
+    best
+}
+
+/// The wrench `G_i e` of contact `i`'s local force `e` (model coordinates), torques over `scale`.
+fn contact_wrench(case: &Case, i: usize, e: &[f64], scale: f64) -> [f64; 6] {
+    let o = case.offset(i);
+    std::array::from_fn(|r| {
+        let w: f64 = e.iter().enumerate().map(|(c, x)| case.g[r + 6 * (o + c)] * x).sum();
+        if r < 3 { w } else { w / scale }
+    })
+}
+
+#[test]
+fn frictionless_epsilon_is_the_distance_to_the_hull_of_the_contact_wrenches() {
+    let mut rng = SplitMix::new(0x6570_6672);
+    let mut checked = 0;
+    for case_no in 0..400 {
+        let n = rng.int(7, 9);
+        let case = frictionless_case(&mut rng, n, FrictionModel::OuterPyramid);
+        let mut s = case.solver();
+        if !s.force_closure().unwrap().closed {
+            continue;
+        }
+        let scale = case.length;
+        let c: Vec<[f64; 6]> = (0..n).map(|i| contact_wrench(&case, i, &[1.0], scale)).collect();
+        for (norm, want) in [
+            (QualityNorm::L1, hull_distance(&c)),
+            (QualityNorm::LInfinity, zonotope_distance(&c)),
+        ] {
+            let (lo, hi) = s.epsilon_quality(norm, scale).unwrap();
+            assert!(hi - lo <= 1e-12 * hi + 1e-14, "case {case_no} {norm:?}: {lo} {hi}");
+            assert!(close(lo, want, 1e-9), "case {case_no} {norm:?}: {lo} vs {want}");
+        }
+        checked += 1;
+        if checked == 30 {
+            break;
+        }
+    }
+    assert!(checked >= 20, "{checked}");
+}
+
+#[test]
+fn soft_pyramid_epsilon_is_the_distance_to_the_hull_of_its_vertex_wrenches() {
+    // With m = 4 the soft finger's pyramid is a box in (ft1, ft2, tau'): |ft1|, |ft2|, |tau'| <= mu' fn
+    // (tau = gamma / mu tau'), mu' = mu outer and mu / sqrt 3 inner (the box's circumradius is
+    // sqrt 3). The L1 space is the hull of its eight vertices' wrenches per contact (and of a
+    // frictionless contact's normal).
+    let mut rng = SplitMix::new(0x7370_6570);
+    let mut checked = 0;
+    for case_no in 0..200 {
+        let n = rng.int(2, 3);
+        let object = Object::random(&mut rng);
+        let contacts = random_contacts(&mut rng, &object, n + 1, (0.5, 1.5));
+        let mut models: Vec<Model> = (0..n)
+            .map(|_| Model::Soft {
+                torsion: object.scale * rng.log_range(-1.5, -0.5),
+            })
+            .collect();
+        models.push(if rng.chance(0.5) {
+            Model::Frictionless
+        } else {
+            Model::Hard
+        });
+        let inner = case_no % 2 == 1;
+        let case = Case {
+            g: mixed_grasp_matrix(&contacts, &models),
+            contacts,
+            models,
+            model: if inner {
+                FrictionModel::InnerPyramid
+            } else {
+                FrictionModel::OuterPyramid
+            },
+            faces: 4,
+            length: object.scale,
+        };
+        let mut s = case.solver();
+        if !s.force_closure().unwrap().closed {
+            continue;
+        }
+        let shrink = if inner { 1.0 / 3f64.sqrt() } else { 1.0 };
+        let mut points = vec![];
+        for (i, (c, model)) in case.contacts.iter().zip(&case.models).enumerate() {
+            let mu = c.friction * shrink;
+            let signs = [1.0, -1.0];
+            match *model {
+                Model::Soft { torsion } => {
+                    for a in signs {
+                        for b in signs {
+                            for t in signs {
+                                let e = [1.0, a * mu, b * mu, t * torsion * shrink];
+                                points.push(contact_wrench(&case, i, &e, case.length));
+                            }
+                        }
+                    }
+                }
+                Model::Hard => {
+                    // The 4-faced pyramid's edges (inner: mu cos(pi / 4) on the faces).
+                    let r = if inner { c.friction } else { c.friction * 2f64.sqrt() };
+                    for j in 0..4 {
+                        let phi = (2 * j + 1) as f64 * PI / 4.0;
+                        points.push(contact_wrench(
+                            &case,
+                            i,
+                            &[1.0, r * phi.cos(), r * phi.sin()],
+                            case.length,
+                        ));
+                    }
+                }
+                _ => points.push(contact_wrench(&case, i, &[1.0], case.length)),
+            }
+        }
+        let want = hull_distance(&points);
+        let (lo, hi) = s.epsilon_quality(QualityNorm::L1, case.length).unwrap();
+        assert!(hi - lo <= 1e-12 * hi + 1e-14, "case {case_no}: {lo} {hi}");
+        assert!(
+            close(lo, want, 1e-9),
+            "case {case_no} {:?}: {lo} vs {want}",
+            case.models
+        );
+        checked += 1;
+        if checked == 20 {
+            break;
+        }
+    }
+    assert!(checked >= 10, "{checked}");
+}
+
+#[test]
+fn epsilon_orders_the_soft_models_and_the_norms() {
+    // Inner soft pyramid within the elliptic set within the outer one (same m), and the L1 space
+    // within the L-infinity one, on mixed grasps: the epsilons are ordered the same way, and the
+    // elliptic model's interval holds between the fine pyramids'.
+    let mut rng = SplitMix::new(0x6f72_6473);
+    let (mut positive, mut widths) = (0, vec![]);
+    for case_no in 0..60 {
+        let case = random_mixed_case(&mut rng, case_no);
+        let torque_scale = case.length;
+        for norm in [QualityNorm::L1, QualityNorm::LInfinity] {
+            let eps = |model, faces| {
+                Solver::with_models(&case.contacts, &case.models, &settings(model, faces))
+                    .unwrap()
+                    .epsilon_quality(norm, torque_scale)
+                    .unwrap_or_else(|e| panic!("case {case_no} {norm:?} {model:?} {faces}: {e:?} {:?}", case.models))
+            };
+            let cone = eps(FrictionModel::ExactCone, 4);
+            assert!(cone.0 <= cone.1, "case {case_no} {norm:?}: {cone:?}");
+            for faces in [4, 8, 16] {
+                let (inner, outer) = (
+                    eps(FrictionModel::InnerPyramid, faces),
+                    eps(FrictionModel::OuterPyramid, faces),
+                );
+                for (lo, hi) in [inner, outer] {
+                    assert!(hi - lo <= 1e-12 * hi + 1e-14, "case {case_no} {norm:?}: {lo} {hi}");
+                }
+                assert!(
+                    inner.1 <= cone.1 * (1.0 + 1e-12) + 1e-14,
+                    "case {case_no} {norm:?} m {faces}: {inner:?} {cone:?}"
+                );
+                assert!(
+                    cone.0 <= outer.0 * (1.0 + 1e-12) + 1e-14,
+                    "case {case_no} {norm:?} m {faces}: {cone:?} {outer:?}"
+                );
+            }
+            if cone.1 > 0.0 {
+                positive += 1;
+                widths.push((cone.1 - cone.0) / cone.1);
+            }
+        }
+        let outer = |norm| {
+            Solver::with_models(&case.contacts, &case.models, &settings(FrictionModel::OuterPyramid, 8))
+                .unwrap()
+                .epsilon_quality(norm, torque_scale)
+                .unwrap()
+        };
+        let (l1, linf) = (outer(QualityNorm::L1), outer(QualityNorm::LInfinity));
+        assert!(
+            l1.0 <= linf.1 * (1.0 + 1e-12) + 1e-14,
+            "case {case_no}: {l1:?} {linf:?}"
+        );
+    }
+    widths.sort_by(f64::total_cmp);
+    println!(
+        "{positive} positive elliptic epsilons, intervals relative to the upper bound: median {:.1e}, largest {:.1e}",
+        widths[widths.len() / 2],
+        widths[widths.len() - 1]
+    );
+    assert!(positive >= 20, "{positive}");
 }

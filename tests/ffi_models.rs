@@ -262,3 +262,57 @@ fn raw_matrix_with_models_checks_in_order() {
     assert_eq!(unsafe { gf_solver_num_forces(h, &mut nf) }, GfStatus::GfNullPointer);
     assert_eq!(nf, 0);
 }
+
+/// The grasp analyses of a mixed grasp (two opposed soft fingers and a frictionless palm
+/// contact) through the C ABI: the Rust API's answers, bit for bit, for every friction model.
+#[test]
+fn analyses_of_a_mixed_grasp_through_the_c_abi_equal_the_rust_api() {
+    let rust_contacts = [
+        contact([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], 0.6),
+        contact([1.0, 0.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], 0.6),
+        contact([0.0, 0.0, -0.5], [0.0, 0.0, 1.0], [0.0; 3], 0.6),
+    ];
+    let rust_models = [
+        ContactModel::Soft { torsion: 0.05 },
+        ContactModel::Soft { torsion: 0.05 },
+        ContactModel::Frictionless,
+    ];
+    let contacts: Vec<GfContact> = rust_contacts.iter().map(GfContact::from).collect();
+    let models = [model(1, 0.05), model(1, 0.05), model(2, 0.0)];
+    for (friction_model, faces) in [
+        (graspforce::FrictionModel::OuterPyramid, 8),
+        (graspforce::FrictionModel::InnerPyramid, 4),
+        (graspforce::FrictionModel::ExactCone, 8),
+    ] {
+        let options = GfOptions {
+            friction_model: friction_model as u32,
+            pyramid_faces: faces,
+            ..gf_options_default()
+        };
+        let settings = Settings {
+            friction_model,
+            pyramid_faces: faces,
+            ..Settings::default()
+        };
+        let mut rust = Solver::with_models(&rust_contacts, &rust_models, &settings).unwrap();
+        let (s, h) = create(contacts.as_ptr(), models.as_ptr(), 3, &options);
+        assert_eq!(s, OK, "{}", thread_message());
+        let direction = [0.0, 0.0, 0.0, 1.0, 0.0, 0.0];
+        let (mut closed, mut w, mut k, mut m, mut lo, mut hi) = (9u32, [0.0; 6], 0.0, 0.0, 0.0, 0.0);
+        // SAFETY: live handle, outputs writable, `w` holds 6 values.
+        unsafe {
+            assert_eq!(gf_solver_force_closure(h, &mut closed, w.as_mut_ptr(), 6), OK);
+            assert_eq!(gf_solver_min_friction(h, &mut k), OK);
+            assert_eq!(gf_solver_max_wrench(h, direction.as_ptr(), &mut m), OK);
+            assert_eq!(gf_solver_epsilon_quality(h, 0, 0.5, &mut lo, &mut hi), OK);
+            gf_solver_destroy(h);
+        }
+        let c = rust.force_closure().unwrap();
+        assert_eq!((closed == 1, w), (c.closed, c.wrench), "{friction_model:?}");
+        assert!(c.closed, "two soft fingers and a palm hold any wrench");
+        assert_eq!(k.to_bits(), rust.min_friction().unwrap().to_bits());
+        assert_eq!(m.to_bits(), rust.max_wrench(&direction).unwrap().to_bits());
+        let (l, u) = rust.epsilon_quality(graspforce::QualityNorm::L1, 0.5).unwrap();
+        assert_eq!((lo.to_bits(), hi.to_bits()), (l.to_bits(), u.to_bits()));
+    }
+}
