@@ -1023,6 +1023,13 @@ fn contact_wrench(case: &Case, i: usize, e: &[f64], scale: f64) -> [f64; 6] {
     })
 }
 
+/// A polyhedral model's epsilon: exact (its bounds equal to round-off), `want` to 1e-9.
+fn assert_epsilon(s: &mut Solver, norm: QualityNorm, torque_scale: f64, want: f64, label: &str) {
+    let (lo, hi) = s.epsilon_quality(norm, torque_scale).unwrap();
+    assert!(hi - lo <= 1e-12 * hi + 1e-14, "{label}: {lo} {hi}");
+    assert!(close(lo, want, 1e-9), "{label}: {lo} vs {want}");
+}
+
 #[test]
 fn frictionless_epsilon_is_the_distance_to_the_hull_of_the_contact_wrenches() {
     let mut rng = SplitMix::new(0x6570_6672);
@@ -1040,9 +1047,7 @@ fn frictionless_epsilon_is_the_distance_to_the_hull_of_the_contact_wrenches() {
             (QualityNorm::L1, hull_distance(&c)),
             (QualityNorm::LInfinity, zonotope_distance(&c)),
         ] {
-            let (lo, hi) = s.epsilon_quality(norm, scale).unwrap();
-            assert!(hi - lo <= 1e-12 * hi + 1e-14, "case {case_no} {norm:?}: {lo} {hi}");
-            assert!(close(lo, want, 1e-9), "case {case_no} {norm:?}: {lo} vs {want}");
+            assert_epsilon(&mut s, norm, scale, want, &format!("case {case_no} {norm:?}"));
         }
         checked += 1;
         if checked == 30 {
@@ -1124,13 +1129,8 @@ fn soft_pyramid_epsilon_is_the_distance_to_the_hull_of_its_vertex_wrenches() {
             }
         }
         let want = hull_distance(&points);
-        let (lo, hi) = s.epsilon_quality(QualityNorm::L1, case.length).unwrap();
-        assert!(hi - lo <= 1e-12 * hi + 1e-14, "case {case_no}: {lo} {hi}");
-        assert!(
-            close(lo, want, 1e-9),
-            "case {case_no} {:?}: {lo} vs {want}",
-            case.models
-        );
+        let label = format!("case {case_no} {:?}", case.models);
+        assert_epsilon(&mut s, QualityNorm::L1, case.length, want, &label);
         checked += 1;
         if checked == 20 {
             break;
