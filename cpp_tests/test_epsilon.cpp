@@ -1,8 +1,9 @@
 // The Ferrari-Canny epsilon of the pyramid models against an independent convex hull (Debian's
 // qhull, reentrant libqhull_r) of the primitive wrenches, on seeded random grasps: the L1 space is
 // the hull of the union of every contact's edge wrenches, the L-infinity space the hull of all
-// (m + 1)^n sums of one edge wrench (or none) per contact. epsilon = the smallest distance from
-// the origin to a hull facet.
+// (m + 1)^n sums of one edge wrench (or none) per contact; for soft fingers' pyramids (L1) the
+// hull of their vertex wrenches, the vertices found here by brute force over the face grid.
+// epsilon = the smallest distance from the origin to a hull facet.
 #include "graspforce.h"
 
 extern "C" {
@@ -181,6 +182,89 @@ TEST(Epsilon, ExactConeIntervalMeetsTheFinePyramidBounds) {
     EXPECT_LE(b[0], outer * (1 + 1e-9)) << "case " << k;
   }
   EXPECT_GE(positive, 10);
+}
+
+/** Vertices of the soft finger's polytope {x : c . x <= 1} over the documented face grid (m
+ *  azimuths 2 pi k / m on the latitudes -pi/2 + l pi / (2q), q = ceil(m / 4), strictly between
+ *  the poles, and the two poles), by brute force over every triple of faces. */
+std::vector<Vec3> soft_vertices(uint32_t m) {
+  const uint32_t q = (m + 3) / 4;
+  std::vector<Vec3> faces{Vec3(0, 0, -1), Vec3(0, 0, 1)};
+  for (uint32_t l = 1; l < 2 * q; ++l) {
+    const double lat = -kPi / 2 + l * kPi / (2.0 * q);
+    for (uint32_t k = 0; k < m; ++k) {
+      const double az = 2 * kPi * k / m;
+      faces.emplace_back(std::cos(lat) * std::cos(az), std::cos(lat) * std::sin(az), std::sin(lat));
+    }
+  }
+  std::vector<Vec3> out;
+  for (std::size_t a = 0; a < faces.size(); ++a) {
+    for (std::size_t b = a + 1; b < faces.size(); ++b) {
+      for (std::size_t c = b + 1; c < faces.size(); ++c) {
+        Eigen::Matrix3d rows;
+        rows << faces[a].transpose(), faces[b].transpose(), faces[c].transpose();
+        if (std::abs(rows.determinant()) < 1e-9) continue;
+        const Vec3 v = rows.partialPivLu().solve(Vec3::Ones());
+        bool inside = true;
+        for (const Vec3& f : faces) inside = inside && f.dot(v) <= 1 + 1e-9;
+        if (inside) out.push_back(v);
+      }
+    }
+  }
+  return out;
+}
+
+TEST(Epsilon, L1SoftPyramidsMatchTheHullOfTheVertexWrenches) {
+  // Soft fingers (torsion gamma, the moment tau about the normal): the L1 space is the hull of
+  // each contact's vertex wrenches [f; p x f + tau n] / (1, torque_scale), f = n + ft1 t1 + ft2 t2,
+  // (ft1, ft2, mu tau / gamma) = mu' v over the polytope's vertices v; mu' = mu (outer) or mu / R
+  // (inner, R the largest vertex radius).
+  std::mt19937_64 rng(0x65707334);
+  std::uniform_real_distribution<double> torsion(0.05, 0.3);
+  int positive = 0;
+  for (int k = 0; k < 200; ++k) {
+    const uint32_t faces = 3 + rng() % 6;
+    const uint32_t model = k % 2 ? GF_FRICTION_MODEL_INNER_PYRAMID : GF_FRICTION_MODEL_OUTER_PYRAMID;
+    const Grasp g = random_grasp(rng, 2 + rng() % 2, model, faces);
+    const std::vector<Vec3> vertices = soft_vertices(faces);
+    double radius = 0;
+    for (const Vec3& v : vertices) radius = std::max(radius, v.norm());
+    std::vector<GfContactModel> models;
+    std::vector<double> pts;
+    for (const GfContact& c : g.contacts) {
+      const double gamma = torsion(rng);
+      models.push_back({GF_CONTACT_SOFT, gamma});
+      const Vec3 p(c.position), n(c.normal), t1(c.tangent);
+      const Vec3 t2 = n.cross(t1);
+      const double mu_face = model == GF_FRICTION_MODEL_INNER_PYRAMID ? c.friction / radius : c.friction;
+      for (const Vec3& v : vertices) {
+        const Vec3 f = n + mu_face * (v.x() * t1 + v.y() * t2);
+        const double tau = gamma / c.friction * mu_face * v.z();
+        Wrench w;
+        w << f, (p.cross(f) + tau * n) / g.torque_scale;
+        pts.insert(pts.end(), w.data(), w.data() + 6);
+      }
+    }
+    const double hull = hull_epsilon(pts);
+    GfOptions o = gf_options_default();
+    o.friction_model = g.model;
+    o.pyramid_faces = g.faces;
+    GfSolver* s = nullptr;
+    ASSERT_EQ(gf_solver_create_with_models(g.contacts.data(), models.data(), g.contacts.size(), &o, &s), GF_OK);
+    std::array<double, 2> b{NAN, NAN};
+    EXPECT_EQ(gf_solver_epsilon_quality(s, GF_QUALITY_L1, g.torque_scale, &b[0], &b[1]), GF_OK)
+        << gf_solver_last_error(s);
+    gf_solver_destroy(s);
+    EXPECT_LE(b[1] - b[0], 1e-12 * b[1] + 1e-14) << "case " << k;
+    if (!(hull > 1e-12)) {
+      EXPECT_LE(b[1], 1e-12) << "case " << k << " hull " << hull;
+      continue;
+    }
+    ++positive;
+    EXPECT_NEAR(b[0], hull, 1e-9 * hull + 1e-14) << "case " << k << " m " << faces;
+  }
+  // Two or three soft fingers on an ellipsoid: about half the grasps are force closure.
+  EXPECT_GE(positive, 80);
 }
 
 }  // namespace
