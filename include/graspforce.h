@@ -913,7 +913,9 @@ GfStatus gf_solver_max_wrench(struct GfSolver *solver, const double *direction, 
 /**
  * The smallest `k >= 0` (an infimum, which a grasp squeezed by its normal forces alone does
  * not attain at 0) such that the grasp is force closure with every contact's friction
- * coefficient multiplied by `k`, into `*out_scale`; `INFINITY` when no friction makes it so.
+ * coefficient multiplied by `k` (a soft finger's torsion length `gamma` with its `mu`; a
+ * frictionless contact has none to scale), into `*out_scale`; `INFINITY` when no friction
+ * makes it so.
  *
  * # Safety
  * `solver` is NULL or a live handle; `out_scale` is NULL or writable.

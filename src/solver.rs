@@ -472,7 +472,8 @@ impl Solver {
     }
 
     /// The smallest `k >= 0` (an infimum) such that the grasp is force closure with every
-    /// friction coefficient multiplied by `k`; `+inf` when no friction makes it so.
+    /// friction coefficient multiplied by `k` (a soft finger's torsion length `gamma` with its
+    /// `mu`); `+inf` when no friction makes it so.
     pub fn min_friction(&mut self) -> Result<f64, Error> {
         let (a, p) = self.analysis();
         a.min_friction(p)
