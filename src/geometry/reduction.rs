@@ -1,7 +1,7 @@
 //! The paper's reduction `f = f_p + N h`: particular solution `f_p = -G^+ w` and an orthonormal
 //! null-space basis `N` of the grasp matrix, from a rank-revealing SVD.
 
-use crate::linalg::{axpy, dot6, jacobi_svd, norm, orthogonal_complement};
+use crate::linalg::{axpy, axpy6, dot6, jacobi_svd, norm, orthogonal_complement};
 
 /// Singular values at or below this fraction of the largest one count as zero. Decided on the
 /// grasp matrix with its torque rows divided by the grasp's length scale, so that the rank does
@@ -140,14 +140,19 @@ impl Reduction {
     }
 
     /// `||N^T g||`, the part of `g` outside the range of `G^T`, without `N`: `g` less its
-    /// components along the range basis `u_j = (D G)^T v_j / sigma_j`, in place (`g` is left
-    /// holding that part).
+    /// components along the orthogonal range basis `u_j = (D G)^T v_j / sigma_j`, in place (`g`
+    /// is left holding that part). Through the range rows, one pass over the components to
+    /// gather the six coefficients and one to subtract them.
     pub(crate) fn null_part_norm(&self, g: &mut [f64]) -> f64 {
-        let cols = self.cols;
-        for j in (0..6).filter(|&j| self.in_range[j]) {
-            let usig = &self.usig[cols * j..cols * (j + 1)];
-            let coef = crate::linalg::dot(usig, g) / self.range_gram[j];
-            axpy(-coef, usig, g);
+        let mut y = [0.0; 6];
+        for (col, &x) in self.range_columns.iter().zip(g.iter()) {
+            axpy6(x, col, &mut y);
+        }
+        for (yj, &gram) in y.iter_mut().zip(&self.range_gram) {
+            *yj = if gram > 0.0 { *yj / gram } else { 0.0 };
+        }
+        for (col, x) in self.range_columns.iter().zip(g.iter_mut()) {
+            *x -= dot6(col, &y);
         }
         norm(g)
     }
