@@ -70,6 +70,33 @@ pub(crate) fn add_outer6_lower(coef: f64, x: &[f64; 6], m: &mut [[f64; 6]; 6]) {
     }
 }
 
+/// The lower triangle, packed by rows, of `sum_k c_k c_k^T` over the columns `c_k`.
+pub(crate) fn packed_gram(columns: &[[f64; 6]]) -> [f64; 21] {
+    let mut t = [0.0; 21];
+    for c in columns {
+        let mut at = 0;
+        for i in 0..6 {
+            for k in 0..=i {
+                t[at] += c[i] * c[k];
+                at += 1;
+            }
+        }
+    }
+    t
+}
+
+/// `m -= coef T` on `m`'s lower triangle, `T` packed as by [`packed_gram`].
+#[inline(always)]
+pub(crate) fn sub_packed_lower(coef: f64, t: &[f64; 21], m: &mut [[f64; 6]; 6]) {
+    let mut at = 0;
+    for (i, row) in m.iter_mut().enumerate() {
+        for entry in &mut row[..=i] {
+            *entry -= coef * t[at];
+            at += 1;
+        }
+    }
+}
+
 /// `m` with its upper triangle copied from its lower one: the full symmetric matrix of a system
 /// assembled by [`add_outer6_lower`].
 #[cfg(test)]

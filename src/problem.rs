@@ -6,7 +6,7 @@ use crate::friction::{Friction, FrictionSet, Kind, Row, Shape};
 use crate::geometry::contact::{Contact, ContactModel, Frame, check_friction, grasp_block, validate_contact};
 use crate::geometry::layout::Layout;
 use crate::geometry::reduction::Reduction;
-use crate::linalg::{axpy, column, dot, max, norm};
+use crate::linalg::{axpy, column, dot, max, norm, packed_gram};
 use crate::report::Evaluation;
 use crate::settings::{Settings, check_normal_limits};
 
@@ -95,6 +95,11 @@ pub(crate) struct Problem {
     /// `gamma / mu` of each soft contact (1 for the others): the torsion is `tau = k tau'`, and
     /// its grasp-matrix column is `k` times the model's.
     torsion_scale: Vec<f64>,
+    /// Per contact when any is soft (else empty): for a soft finger, the lower triangle (packed
+    /// by rows) of `T_i = sum_k b_k b_k^T` over its tangential and torsion range columns, the
+    /// curvature a soft finger on its cone's surface loses in part (see the exact cone's dual
+    /// Newton method); fixed by the geometry.
+    tangential_grams: Vec<[f64; 21]>,
     /// The grasp matrix in the solver's coordinates (soft contacts' torsion scaled to `tau'`),
     /// and as the contact models define it (the same when no contact is soft).
     g: Vec<f64>,
@@ -136,12 +141,14 @@ impl Problem {
                 lim
             })
             .collect();
+        let has_torsion = models.iter().any(|m| matches!(m, ContactModel::Soft { .. }));
         let mut p = Problem {
             all_hard: layout.all_hard(),
-            has_torsion: models.iter().any(|m| matches!(m, ContactModel::Soft { .. })),
+            has_torsion,
             layout,
             models: models.to_vec(),
             torsion_scale: vec![1.0; models.len()],
+            tangential_grams: vec![[0.0; 21]; if has_torsion { models.len() } else { 0 }],
             g: vec![0.0; 6 * cols],
             g_model: vec![0.0; 6 * cols],
             g_norm: 0.0,
@@ -376,6 +383,18 @@ impl Problem {
         self.red.compute(&self.g);
         self.outside = self.red.outside(&self.w);
         self.fp_stale = true;
+        let (columns, _) = self.red.range_rows();
+        for (i, t) in self.tangential_grams.iter_mut().enumerate() {
+            let range = self.layout.range(i);
+            if range.len() == 4 {
+                *t = packed_gram(&columns[range.start + 1..range.end]);
+            }
+        }
+    }
+
+    /// [`Problem::tangential_grams`]'s `T_i` of soft contact `i`.
+    pub(crate) fn tangential_gram(&self, i: usize) -> &[f64; 21] {
+        &self.tangential_grams[i]
     }
 
     pub(crate) fn set_wrench(&mut self, w: &[f64; 6]) -> Result<(), Error> {

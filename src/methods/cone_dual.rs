@@ -36,7 +36,7 @@ use super::kkt::Kkt;
 use super::outcome::Optimum;
 use crate::friction::{FrictionSet, Kind, Piece, project_onto_cone};
 use crate::geometry::layout::Layout;
-use crate::linalg::{add_outer6_lower, axpy, axpy6, dot6, ldl, ldl_solve};
+use crate::linalg::{add_outer6_lower, axpy, axpy6, dot6, ldl, ldl_solve, sub_packed_lower};
 use crate::problem::Problem;
 
 /// Newton steps at most: well above what converging solves take from `f_p` (a handful), so a
@@ -567,16 +567,16 @@ impl Projections for RoundCones {
         if p.all_hard() {
             let (columns, _) = p.range_rows();
             for (((lim, piece), plane), g) in contacts.zip(Layout::hard_contacts(columns)) {
-                *plane = lose_cone_curvature(piece, lim, g, m);
+                *plane = lose_cone_curvature(piece, lim, g, None, m);
             }
             return;
         }
         for (i, ((lim, piece), plane)) in contacts.enumerate() {
             let g = p.contact_columns(i);
             *plane = match g.len() {
-                3 => lose_cone_curvature::<3>(piece, lim, fixed(g), m),
-                4 => lose_cone_curvature::<4>(piece, lim, fixed(g), m),
-                _ => lose_cone_curvature::<1>(piece, lim, fixed(g), m),
+                3 => lose_cone_curvature::<3>(piece, lim, fixed(g), None, m),
+                4 => lose_cone_curvature::<4>(piece, lim, fixed(g), Some(p.tangential_gram(i)), m),
+                _ => lose_cone_curvature::<1>(piece, lim, fixed(g), None, m),
             };
         }
     }
@@ -664,54 +664,73 @@ fn fixed_mut<const W: usize, T>(values: &mut [T]) -> &mut [T; W] {
 
 /// Subtracts `B_i (I - J_i) B_i^T` from `m`: what contact `i` (of `W` components, columns `g`)
 /// on its set's boundary takes from the interior's `B_i B_i^T` (the sum of those over all
-/// contacts being `diag(sigma^2)`). Returns the plane of a piece held on one row.
+/// contacts being `diag(sigma^2)`). `tangential` is a soft finger's `T_i` (see
+/// [`Problem::tangential_gram`]), `None` for other contacts. Returns the plane of a piece held
+/// on one row.
 #[inline(always)]
 fn lose_cone_curvature<const W: usize>(
     piece: &Piece,
     lim: &FrictionSet,
     g: &[[f64; 6]; W],
+    tangential: Option<&[f64; 21]>,
     m: &mut [[f64; 6]; 6],
 ) -> Option<Plane> {
-    let mut drop = |coef: f64, d: [f64; 4]| drop_direction(g, coef, d, m);
-    // The tangential directions orthogonal to `u`, around the cone (one for a hard contact, two
-    // for a soft finger), which the projection onto the surface shrinks by `ratio`.
-    let around = |u: &[f64; 3]| perpendiculars::<W>(u).map(|q| [0.0, q[0], q[1], q[2]]);
-    let turns = W.saturating_sub(2);
     match *piece {
         Piece::Inside => None,
         // `fn` fixed, `ft` free.
         Piece::Limit { kind, lambda } => {
             let sign = if kind == Kind::MinNormal { -1.0 } else { 1.0 };
-            let x = drop(1.0, [sign, 0.0, 0.0, 0.0]);
+            let x = drop_direction(g, 1.0, [sign, 0.0, 0.0, 0.0], m);
             Some(Plane { x, scale: 1.0, lambda })
         }
         // The surface's normal `(-mu, u) / sqrt(1 + mu^2)` is lost, and the tangential directions
         // around the cone move by `ratio` only.
         Piece::Surface { u, ratio, lambda } => {
             let scale = lim.inv_row_norm * lim.inv_row_norm;
-            let x = drop(scale, [-lim.mu, u[0], u[1], u[2]]);
-            for q in &around(&u)[..turns] {
-                drop(1.0 - ratio, *q);
-            }
+            let x = drop_direction(g, scale, [-lim.mu, u[0], u[1], u[2]], m);
+            shrink_around(g, &u, 1.0 - ratio, tangential, m);
             Some(Plane { x, scale, lambda })
         }
         // Only the motion around the rim is left, scaled by `ratio`.
         Piece::Rim { u, ratio, .. } => {
-            drop(1.0, [1.0, 0.0, 0.0, 0.0]);
-            drop(1.0, [0.0, u[0], u[1], u[2]]);
-            for q in &around(&u)[..turns] {
-                drop(1.0 - ratio, *q);
-            }
+            drop_direction(g, 1.0, [1.0, 0.0, 0.0, 0.0], m);
+            drop_direction(g, 1.0, [0.0, u[0], u[1], u[2]], m);
+            shrink_around(g, &u, 1.0 - ratio, tangential, m);
             None
         }
         Piece::Apex { .. } => {
             for k in 0..W {
                 let mut d = [0.0; 4];
                 d[k] = 1.0;
-                drop(1.0, d);
+                drop_direction(g, 1.0, d, m);
             }
             None
         }
+    }
+}
+
+/// Subtracts `loss B_i Q B_i^T` from `m`, `Q` the projector onto the tangential directions
+/// orthogonal to the unit tangential direction `u` (those around the cone, which the projection
+/// onto its surface shrinks). A hard contact has one, `(-u2, u1)`; for a soft finger `Q` is the
+/// tangential identity less `u u^T`, so `B_i Q B_i^T = T_i - x x^T` with `x = B_i (0, u)`: one
+/// rank-one term and the fixed `T_i` instead of two directions built around `u`.
+#[inline(always)]
+fn shrink_around<const W: usize>(
+    g: &[[f64; 6]; W],
+    u: &[f64; 3],
+    loss: f64,
+    tangential: Option<&[f64; 21]>,
+    m: &mut [[f64; 6]; 6],
+) {
+    match tangential {
+        Some(t) => {
+            sub_packed_lower(loss, t, m);
+            drop_direction(g, -loss, [0.0, u[0], u[1], u[2]], m);
+        }
+        None if W == 3 => {
+            drop_direction(g, loss, [0.0, -u[1], u[0], 0.0], m);
+        }
+        None => {}
     }
 }
 
@@ -774,6 +793,50 @@ pub(crate) mod tests {
             let p = report_problem(min, max);
             assert_hessian_is_the_derivative(&mut ConeDual::new(p.layout()), &p, &[1.0, 3.0, 10.0, -2.0]);
         }
+    }
+
+    /// The same with the paper's first and third contacts soft fingers (the torsion column
+    /// `[0; n]` added to their columns): their surface and rim pieces lose curvature through
+    /// `T_i`, and some points put them there.
+    #[test]
+    fn soft_fingers_hessian_is_the_derivative_of_the_gradient() {
+        let models = [
+            crate::ContactModel::Soft { torsion: 0.05 },
+            crate::ContactModel::Hard,
+            crate::ContactModel::Soft { torsion: 0.2 },
+        ];
+        let hard = report_g();
+        let mut g = vec![];
+        for (i, model) in models.iter().enumerate() {
+            let block = &hard[18 * i..18 * (i + 1)];
+            g.extend_from_slice(block);
+            if matches!(model, crate::ContactModel::Soft { .. }) {
+                g.extend_from_slice(&[0.0, 0.0, 0.0, block[0], block[1], block[2]]);
+            }
+        }
+        let settings = Settings {
+            friction_model: FrictionModel::ExactCone,
+            ..Settings::default()
+        };
+        let mut soft_pieces = [0, 0];
+        for (min, max) in [(0.0, f64::INFINITY), (0.4, 0.9), (0.0, 0.5)] {
+            let mut p = Problem::new(&models, &settings);
+            p.set_grasp_matrix(&g, &[0.3; 3]).unwrap();
+            p.set_normal_limits(&[min; 3], &[max; 3]).unwrap();
+            p.set_wrench(&[0.1, 0.2, -1.0, 0.05, -0.02, 0.03]).unwrap();
+            p.update_particular();
+            let seen = assert_hessian_is_the_derivative(&mut ConeDual::new(p.layout()), &p, &[1.0, 3.0, 10.0, -2.0]);
+            for pieces in &seen {
+                for piece in [&pieces[0], &pieces[2]] {
+                    match piece {
+                        Piece::Surface { .. } => soft_pieces[0] += 1,
+                        Piece::Rim { .. } => soft_pieces[1] += 1,
+                        _ => {}
+                    }
+                }
+            }
+        }
+        assert!(soft_pieces[0] > 0 && soft_pieces[1] > 0, "{soft_pieces:?}");
     }
 
     /// At `z = scale (t + 0.1 j)` for each scale, at the start (`B^T z = f_p`) and at the optimum,
