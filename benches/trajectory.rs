@@ -49,10 +49,13 @@ fn step_medians(cases: &mut [(graspforce::Solver, bool)], traj: &[[f64; 6]], lap
     let mut t = vec![vec![Vec::with_capacity(laps); traj.len()]; cases.len()];
     for lap in 0..=laps {
         for ((s, warm), times) in cases.iter_mut().zip(t.iter_mut()) {
-            // The lap's predecessor, untimed: step 0 follows step 99 on a cyclic trajectory, and
-            // repeating it brings this case's code and data back into the caches, which the
-            // other cases' laps evicted (a control loop's solver stays hot).
-            black_box(step(s, black_box(&traj[traj.len() - 1]), *warm));
+            // An untimed lap first (the trajectory is cyclic, so the solver's state is the
+            // same after it): it brings this case's code, data and branch history back, which
+            // the other cases' laps evicted (a control loop's solver stays hot). One step was
+            // not enough: the first warm steps after a switch still ran up to 1.5x slower.
+            for w in traj {
+                black_box(step(s, black_box(w), *warm));
+            }
             for (w, times) in traj.iter().zip(times.iter_mut()) {
                 let t0 = Instant::now();
                 black_box(step(s, black_box(w), *warm));
