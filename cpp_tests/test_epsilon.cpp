@@ -164,8 +164,8 @@ TEST(Epsilon, LinfPyramidsMatchTheHullOfAllSums) {
 
 TEST(Epsilon, ExactConeIntervalMeetsTheFinePyramidBounds) {
   // The inscribed and circumscribed 48-faced pyramids bracket the cone (their spaces inside and
-  // around the cone's): the cone's interval must meet [inner, outer], which shrinks to the
-  // cone's epsilon as the pyramids get finer.
+  // around the cone's): the cone's interval, 1e-6 of its upper bound wide, must meet
+  // [inner, outer], which shrinks to the cone's epsilon as the pyramids get finer.
   std::mt19937_64 rng(0x65707333);
   int positive = 0;
   for (int k = 0; k < 20; ++k) {
@@ -177,6 +177,8 @@ TEST(Epsilon, ExactConeIntervalMeetsTheFinePyramidBounds) {
     const std::array<double, 2> b = library_epsilon(g, GF_QUALITY_L1);
     if (!(inner > 1e-12)) continue;
     ++positive;
+    // The cone's interval is certified to 1e-6 of its upper bound.
+    EXPECT_LE(b[1] - b[0], 1e-6 * b[1]) << "case " << k;
     EXPECT_LE(inner, b[1] * (1 + 1e-9)) << "case " << k;
     EXPECT_LE(b[0], outer * (1 + 1e-9)) << "case " << k;
   }

@@ -485,8 +485,9 @@ impl Solver {
     /// origin-centred ball in the grasp wrench space, the normal forces bounded by `norm`, torques
     /// divided by `torque_scale` (a length, > 0); normal-force limits ignored; `(0, 0)` when the
     /// grasp is not force closure. Pyramids: exact (`upper - lower <= 1e-12 upper`, or the
-    /// round-off of unit-size wrenches); the exact cone: an interval about `1e-3 upper` wide
-    /// (docs/design.md §7). The first call allocates the polytope's buffers.
+    /// round-off of unit-size wrenches); the exact cone: an interval that contains the value,
+    /// `upper - lower <= 1e-6 upper` unless the polytope fills its buffers first (then the
+    /// interval it reached; docs/design.md §7). The first call allocates the polytope's buffers.
     pub fn epsilon_quality(&mut self, norm: QualityNorm, torque_scale: f64) -> Result<(f64, f64), Error> {
         let (a, p) = self.analysis()?;
         a.epsilon_quality(p, norm, torque_scale)

@@ -619,3 +619,38 @@ fn epsilon_orders_the_models_and_the_norms() {
     }
     assert!(positive >= 100, "{positive}");
 }
+
+#[test]
+fn exact_cone_epsilon_is_1e_6_wide_and_inside_the_fine_pyramids_bounds() {
+    // The inscribed and circumscribed pyramids of FACES faces bracket the cone (their spaces
+    // inside and around the cone's), so the cone's epsilon lies in [inner, outer], a bracket
+    // about (pi / FACES)^2 / 2 of the value wide; the cone's interval contains it.
+    const FACES: u32 = 512;
+    let mut rng = SplitMix::new(0x636f_6e65);
+    let (mut positive, mut met) = (0, 0);
+    for _ in 0..30 {
+        let n = rng.int(3, 5);
+        let object = Object::random(&mut rng);
+        let contacts = random_contacts(&mut rng, &object, n, (0.6, 1.5));
+        for norm in [QualityNorm::L1, QualityNorm::LInfinity] {
+            let eps = |model, faces| {
+                let mut s = Solver::new(&contacts, &settings(model, faces)).unwrap();
+                s.epsilon_quality(norm, object.scale).unwrap()
+            };
+            let (lower, upper) = eps(FrictionModel::ExactCone, 8);
+            if upper == 0.0 {
+                continue;
+            }
+            positive += 1;
+            assert!(0.0 < lower && lower <= upper, "{norm:?}: {lower} {upper}");
+            met += usize::from(upper - lower <= 1e-6 * upper);
+            let inner = eps(FrictionModel::InnerPyramid, FACES).1;
+            let outer = eps(FrictionModel::OuterPyramid, FACES).0;
+            assert!(inner <= upper * (1.0 + 1e-12), "{norm:?}: inner {inner} > {upper}");
+            assert!(lower <= outer * (1.0 + 1e-12), "{norm:?}: {lower} > outer {outer}");
+        }
+    }
+    println!("{met} of {positive} cone intervals within 1e-6 of their upper bound");
+    assert!(positive >= 30, "{positive}");
+    assert_eq!(met, positive);
+}

@@ -7,11 +7,22 @@
 //! the support point of `W` along `n`. Every step bounds epsilon: `d <= epsilon` (the ball of
 //! radius `min d` lies in `P`) and `epsilon <= h_W(n)` (the ball lies in the half-space
 //! `n . x <= h_W(n)`). A polyhedral `W` ends exactly, when the support point is already on the
-//! nearest facet (`h_W(n) = d`); a smooth one when the bounds meet to the requested tolerance.
+//! nearest facet (`h_W(n) = d`); a smooth one (the exact cone) when the bounds meet to the
+//! requested tolerance, its support points on `W`'s boundary refining only the facets near the
+//! minimiser.
+//!
+//! The facets know their neighbours across each ridge, so a step walks from the nearest facet
+//! over the facets the new point sees (a connected set) to their horizon, and links the new
+//! facets to each other by walking over the seen facets around their ridges; a queue ordered by
+//! distance (stale entries skipped) gives the nearest facet, and removed facets' slots are
+//! reused. A step is checked whole (room in the buffers, proper new facets that close up)
+//! before anything changes, so a polytope that cannot grow further still bounds epsilon.
 
 use super::Grasp;
 use crate::error::{Error, invalid};
 use crate::linalg::dot;
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
 
 /// The norm bounding the contacts' normal forces in the grasp wrench space.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -25,40 +36,165 @@ pub enum QualityNorm {
 
 /// Dimension of the wrench space.
 const D: usize = 6;
-/// Support points the polytope may hold, and facets.
+/// Support points the polytope may hold, and live facets.
 const MAX_VERTICES: usize = 4096;
 const MAX_FACETS: usize = 1 << 15;
-/// The bounds' relative gap at which the polytope has ended: the support point lies on the
-/// nearest facet up to round-off.
-const POLYHEDRAL_GAP: f64 = 1e-13;
+/// New facets one step may make (the horizon's ridges).
+const MAX_HORIZON: usize = 4096;
+/// Seen facets a walk around a horizon ridge's face may cross before the step is refused.
+const WALK: usize = 256;
+/// Room of the nearest-facet queue: the live facets and the removed ones not yet popped.
+const QUEUE: usize = 2 * MAX_FACETS;
+/// The bounds' relative gap at which a polyhedral space has ended: the support point lies on
+/// the nearest facet up to round-off.
+pub(crate) const POLYHEDRAL_GAP: f64 = 1e-13;
 /// Round-off of a facet's distance relative to the size of its points.
 const ROUND_OFF: f64 = 1e-15;
+/// A facet is seen from a point beyond its plane by more than this, relative to the point's size.
+const VISIBLE: f64 = 1e-13;
+/// A plane through a facet's points may miss them by this, relative to their largest norm.
+const PLANE_ROUND_OFF: f64 = 4e-15;
 
-/// A facet of the polytope: its vertices, unit outward normal and signed distance from the origin.
+/// A facet of the polytope: its vertices, the facets across its ridges, its unit outward normal
+/// and signed distance from the origin.
 #[derive(Clone, Copy, Debug)]
 struct Facet {
     vertices: [u32; D],
+    /// `neighbours[k]`: the facet sharing the ridge without `vertices[k]`.
+    neighbours: [u32; D],
     normal: [f64; D],
     distance: f64,
+    /// Bumped when the slot is freed, so that the queue's entries for it are recognised as stale.
+    generation: u32,
+    live: bool,
+    /// The step that last looked at it: `2 r` seen and not visible, `2 r + 1` visible.
+    mark: u32,
+    /// For a visible facet of the current step: the horizon entry made on its ridge without
+    /// `vertices[k]`, when that ridge is on the horizon.
+    horizon: [u32; D],
 }
 
-/// The polytope's buffers, allocated by the first epsilon call of a solver.
+/// A facet in the nearest-facet queue (a max-heap: the greatest entry is the nearest facet).
+#[derive(Clone, Copy, Debug)]
+struct Entry {
+    distance: f64,
+    slot: u32,
+    generation: u32,
+}
+
+impl Ord for Entry {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other
+            .distance
+            .total_cmp(&self.distance)
+            .then_with(|| other.slot.cmp(&self.slot))
+            .then_with(|| other.generation.cmp(&self.generation))
+    }
+}
+
+impl PartialOrd for Entry {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl PartialEq for Entry {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+
+impl Eq for Entry {}
+
+/// A ridge of the current step's horizon: the new facet through it and the new vertex.
+#[derive(Clone, Copy, Debug)]
+struct Horizon {
+    /// The ridge's vertices, sorted, then the new vertex.
+    vertices: [u32; D],
+    /// The facet across the ridge (not seen from the new vertex), and which of its neighbours
+    /// is the seen facet the ridge belonged to.
+    outside: u32,
+    outside_side: u8,
+    normal: [f64; D],
+    distance: f64,
+    /// The new facets across the ridges through the new vertex (indices into the horizon).
+    neighbours: [u32; D - 1],
+}
+
+/// Why the polytope stopped growing.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum End {
+    /// The bounds met the requested gap, or the support point lay on the nearest facet.
+    Met,
+    /// The next step would outgrow the buffers.
+    Full,
+    /// The next step's new facets were flat or did not close up (round-off).
+    Degenerate,
+}
+
+/// Bounds on the radius of the largest origin-centred ball in a space, and how they ended.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Bounds {
+    pub lower: f64,
+    pub upper: f64,
+    pub end: End,
+    /// The largest norm of the starting simplex's points: the space's size.
+    pub size: f64,
+    /// The unit normal of the polytope's nearest facet at the end.
+    pub normal: [f64; D],
+}
+
+/// The epsilon quality's buffers, allocated by the first epsilon call of a solver: the polytope,
+/// and for the exact cone the polygons inscribed in its contacts' cones.
 #[derive(Clone, Debug)]
 pub(crate) struct Epa {
-    vertices: Vec<[f64; D]>,
-    facets: Vec<Facet>,
-    /// The ridges (facets without one vertex, sorted) of the facets a new point sees.
-    ridges: Vec<[u32; D - 1]>,
-    interior: [f64; D],
+    polytope: Polytope,
+    polygons: Polygons,
 }
 
 impl Epa {
-    pub(crate) fn new() -> Self {
+    /// Buffers for `n` contacts.
+    pub(crate) fn new(n: usize) -> Self {
         Epa {
+            polytope: Polytope::new(),
+            polygons: Polygons::new(n),
+        }
+    }
+
+    /// Bounds on the radius of the largest origin-centred ball in `space`: grown until
+    /// `upper - lower <= gap upper` (to the round-off of the points' size), the support point
+    /// lies on the nearest facet, or the buffers are full.
+    pub(crate) fn epsilon(&mut self, space: &impl WrenchSpace, gap: f64) -> Result<Bounds, Error> {
+        self.polytope.grow(space, gap)
+    }
+}
+
+/// The polytope's buffers.
+#[derive(Clone, Debug)]
+struct Polytope {
+    vertices: Vec<[f64; D]>,
+    /// Facet slots; removed facets' slots are reused through `free`.
+    facets: Vec<Facet>,
+    free: Vec<u32>,
+    queue: BinaryHeap<Entry>,
+    /// The current step's seen facets and horizon.
+    seen: Vec<u32>,
+    horizon: Vec<Horizon>,
+    interior: [f64; D],
+    step: u32,
+}
+
+impl Polytope {
+    fn new() -> Self {
+        Polytope {
             vertices: Vec::with_capacity(MAX_VERTICES),
             facets: Vec::with_capacity(MAX_FACETS),
-            ridges: Vec::with_capacity(D * MAX_FACETS),
+            free: Vec::with_capacity(MAX_FACETS),
+            queue: BinaryHeap::with_capacity(QUEUE),
+            seen: Vec::with_capacity(MAX_FACETS),
+            horizon: Vec::with_capacity(MAX_HORIZON),
             interior: [0.0; D],
+            step: 0,
         }
     }
 }
@@ -89,19 +225,24 @@ impl Contacts<'_> {
             }
         }
     }
-}
 
-impl WrenchSpace for Contacts<'_> {
-    fn support(&self, u: &[f64; D]) -> (f64, [f64; D]) {
+    /// `G_i^T S u`: contact `i`'s local direction of `u`.
+    fn local(&self, i: usize, u: &[f64; D]) -> [f64; 3] {
+        let mut g = [0.0; 3];
+        for (gc, c) in g.iter_mut().zip(self.grasp.layout.range(i)) {
+            *gc = (0..D).map(|k| self.grasp.g[6 * c + k] * self.row_scale(k) * u[k]).sum();
+        }
+        g
+    }
+
+    /// The support along `u` of the space whose contact `i` has, for the local direction `g`,
+    /// the best local force (of unit normal component) `point(i, g)`.
+    fn support_with(&self, u: &[f64; D], point: impl Fn(usize, &[f64; 3]) -> [f64; 3]) -> (f64, [f64; D]) {
         let mut best: Option<(f64, usize, [f64; 3])> = None;
         let mut sum = (0.0, [0.0; D]);
         for i in 0..self.grasp.num_contacts() {
-            let mut g = [0.0; 3];
-            for (gc, c) in g.iter_mut().zip(self.grasp.layout.range(i)) {
-                *gc = (0..D).map(|k| self.grasp.g[6 * c + k] * self.row_scale(k) * u[k]).sum();
-            }
-            let set = self.grasp.set(i);
-            let e = set.best_edge(&g);
+            let g = self.local(i, u);
+            let e = point(i, &g);
             let h = dot(&g, &e);
             match self.norm {
                 QualityNorm::L1 => {
@@ -127,6 +268,12 @@ impl WrenchSpace for Contacts<'_> {
             (QualityNorm::L1, _) => (0.0, [0.0; D]),
             (QualityNorm::LInfinity, _) => sum,
         }
+    }
+}
+
+impl WrenchSpace for Contacts<'_> {
+    fn support(&self, u: &[f64; D]) -> (f64, [f64; D]) {
+        self.support_with(u, |i, g| self.grasp.set(i).best_edge(g))
     }
 }
 
@@ -165,6 +312,28 @@ fn hyperplane(points: [&[f64; D]; D], inside: &[f64; D]) -> Option<([f64; D], f6
     Some((normal, dot(&normal, points[0])))
 }
 
+/// The hyperplane through the ridge that facets `f` (seen from `p`) and `g` (not seen) share,
+/// and through `p`: every plane through the ridge combines theirs, and this one is the
+/// combination containing `p`. Kept when it passes through `points` (the ridge's and `p`) to
+/// round-off with `inside` behind it; `None` leaves the plane to [`hyperplane`].
+fn pencil(f: &Facet, g: &Facet, p: &[f64; D], points: &[&[f64; D]; D], inside: &[f64; D]) -> Option<([f64; D], f64)> {
+    let beyond_f = dot(&f.normal, p) - f.distance;
+    let beyond_g = dot(&g.normal, p) - g.distance;
+    let normal: [f64; D] = std::array::from_fn(|k| beyond_f * g.normal[k] - beyond_g * f.normal[k]);
+    let n = dot(&normal, &normal).sqrt();
+    // Cancellation would lose the planes' accuracy.
+    if n * n < 0.25 * (beyond_f * beyond_f + beyond_g * beyond_g) {
+        return None;
+    }
+    let normal = normal.map(|x| x / n);
+    let distance = (beyond_f * g.distance - beyond_g * f.distance) / n;
+    let size = points.iter().map(|x| dot(*x, *x)).fold(0.0, f64::max).sqrt();
+    let fits = points
+        .iter()
+        .all(|x| (dot(&normal, *x) - distance).abs() <= PLANE_ROUND_OFF * size);
+    (fits && dot(&normal, inside) < distance).then_some((normal, distance))
+}
+
 /// `v` minus its components along the orthonormal `basis`.
 fn project_out(v: &mut [f64; D], basis: &[[f64; D]]) {
     for b in basis {
@@ -175,32 +344,60 @@ fn project_out(v: &mut [f64; D], basis: &[[f64; D]]) {
     }
 }
 
-impl Epa {
-    fn facet(&self, vertices: [u32; D]) -> Option<Facet> {
-        let p = vertices.map(|v| &self.vertices[v as usize]);
-        let (normal, distance) = hyperplane(p, &self.interior)?;
-        Some(Facet {
+impl Polytope {
+    /// Makes a facet in a free slot (the caller has checked the room) and queues it.
+    fn insert(&mut self, vertices: [u32; D], normal: [f64; D], distance: f64) -> u32 {
+        let facet = |generation| Facet {
             vertices,
+            neighbours: [u32::MAX; D],
             normal,
             distance,
-        })
-    }
-
-    fn add_vertex(&mut self, p: [f64; D]) -> Result<u32, Error> {
-        if self.vertices.len() == MAX_VERTICES {
-            return Err(Error::MaxIterations);
+            generation,
+            live: true,
+            mark: 0,
+            horizon: [u32::MAX; D],
+        };
+        let slot = match self.free.pop() {
+            Some(slot) => {
+                let generation = self.facets[slot as usize].generation;
+                self.facets[slot as usize] = facet(generation);
+                slot
+            }
+            None => {
+                self.facets.push(facet(0));
+                (self.facets.len() - 1) as u32
+            }
+        };
+        if self.queue.len() == QUEUE {
+            // Only stale entries beyond the live facets: rebuilt from those.
+            self.queue.clear();
+            for (s, f) in self.facets.iter().enumerate().filter(|(_, f)| f.live) {
+                self.queue.push(Entry {
+                    distance: f.distance,
+                    slot: s as u32,
+                    generation: f.generation,
+                });
+            }
+        } else {
+            self.queue.push(Entry {
+                distance,
+                slot,
+                generation: self.facets[slot as usize].generation,
+            });
         }
-        self.vertices.push(p);
-        Ok((self.vertices.len() - 1) as u32)
+        slot
     }
 
     /// A simplex of support points around an interior point: each new vertex is the support
     /// point, along a direction orthogonal to the vertices so far, farthest from their span.
-    fn start(&mut self, space: &impl WrenchSpace) -> Result<(), Error> {
+    fn start(&mut self, space: &impl WrenchSpace) -> Result<f64, Error> {
         self.vertices.clear();
         self.facets.clear();
+        self.free.clear();
+        self.queue.clear();
+        self.step = 0;
         let first = space.support(&unit(0)).1;
-        self.add_vertex(first)?;
+        self.vertices.push(first);
         let mut basis = [[0.0; D]; D];
         while self.vertices.len() < D + 1 {
             let basis_len = self.vertices.len() - 1;
@@ -229,86 +426,299 @@ impl Epa {
             project_out(&mut e, &basis[..basis_len]);
             let n = dot(&e, &e).sqrt();
             basis[basis_len] = e.map(|x| x / n);
-            self.add_vertex(p)?;
+            self.vertices.push(p);
         }
         self.interior = std::array::from_fn(|k| self.vertices.iter().map(|v| v[k]).sum::<f64>() / (D + 1) as f64);
         let simplex: [u32; D + 1] = std::array::from_fn(|v| v as u32);
         for skip in 0..=D {
-            let facet = self.facet(without(&simplex, skip)).ok_or(Error::Numerical)?;
-            self.facets.push(facet);
+            let vertices = without(&simplex, skip);
+            let points = vertices.map(|v| &self.vertices[v as usize]);
+            let (normal, distance) = hyperplane(points, &self.interior).ok_or(Error::Numerical)?;
+            self.insert(vertices, normal, distance);
         }
-        Ok(())
+        // Facet `s` lacks vertex `s`; across its ridge without vertex `t` lies facet `t`.
+        for (s, facet) in self.facets.iter_mut().enumerate() {
+            for (side, &t) in facet.vertices.iter().enumerate() {
+                debug_assert!(t as usize != s);
+                facet.neighbours[side] = t;
+            }
+        }
+        Ok(self.vertices.iter().map(|v| dot(v, v).sqrt()).fold(0.0, f64::max))
     }
 
-    /// Adds vertex `p` (outside the polytope, beyond facet `nearest`): removes the facets it
-    /// sees (`nearest` always: round-off must not leave the point inside every facet) and joins
-    /// it to their horizon (the ridges of exactly one seen facet).
-    fn expand(&mut self, p: [f64; D], nearest: usize) -> Result<(), Error> {
-        let size = dot(&p, &p).sqrt();
-        let v = self.add_vertex(p)?;
-        self.ridges.clear();
-        let nearest = self.facets[nearest].vertices;
-        let mut i = 0;
-        while i < self.facets.len() {
-            let f = self.facets[i];
-            if f.vertices == nearest || dot(&f.normal, &p) - f.distance > 1e-13 * size {
-                for skip in 0..D {
-                    let mut r: [u32; D - 1] = without(&f.vertices, skip);
-                    r.sort_unstable();
-                    self.ridges.push(r);
-                }
-                self.facets.swap_remove(i);
-            } else {
-                i += 1;
+    /// The live facet nearest the origin (stale queue entries dropped on the way).
+    fn nearest(&mut self) -> Option<u32> {
+        while let Some(&top) = self.queue.peek() {
+            let f = &self.facets[top.slot as usize];
+            if f.live && f.generation == top.generation {
+                return Some(top.slot);
             }
+            self.queue.pop();
         }
-        self.ridges.sort_unstable();
-        let mut k = 0;
-        while k < self.ridges.len() {
-            let mut end = k + 1;
-            while end < self.ridges.len() && self.ridges[end] == self.ridges[k] {
-                end += 1;
-            }
-            if end - k == 1 {
-                let r = self.ridges[k];
-                let vertices = [r[0], r[1], r[2], r[3], r[4], v];
-                if let Some(f) = self.facet(vertices) {
-                    if self.facets.len() == MAX_FACETS {
-                        return Err(Error::MaxIterations);
+        None
+    }
+
+    /// Adds vertex `p` (beyond facet `nearest`): the facets it sees (connected, from `nearest`
+    /// on, which it always sees: round-off must not leave the point inside every facet) are
+    /// replaced by the new vertex joined to their horizon. Nothing changes unless the whole step
+    /// fits the buffers and its new facets are proper and close up.
+    fn expand(&mut self, p: [f64; D], nearest: u32) -> Result<(), End> {
+        if self.vertices.len() == MAX_VERTICES {
+            return Err(End::Full);
+        }
+        let v = self.vertices.len() as u32;
+        let tolerance = VISIBLE * dot(&p, &p).sqrt();
+        self.step += 1;
+        let (not_visible, visible) = (2 * self.step, 2 * self.step + 1);
+        self.seen.clear();
+        self.horizon.clear();
+        self.facets[nearest as usize].mark = visible;
+        self.seen.push(nearest);
+        let mut next = 0;
+        while next < self.seen.len() {
+            let f = self.seen[next];
+            next += 1;
+            for side in 0..D {
+                let g = self.facets[f as usize].neighbours[side];
+                let other = &self.facets[g as usize];
+                if other.mark == visible {
+                    continue;
+                }
+                if other.mark != not_visible {
+                    if dot(&other.normal, &p) - other.distance > tolerance {
+                        self.facets[g as usize].mark = visible;
+                        // Live facets fit `seen` (its capacity is the facets').
+                        self.seen.push(g);
+                        continue;
                     }
-                    self.facets.push(f);
+                    self.facets[g as usize].mark = not_visible;
+                }
+                if self.horizon.len() == MAX_HORIZON {
+                    return Err(End::Full);
+                }
+                let mut ridge: [u32; D - 1] = without(&self.facets[f as usize].vertices, side);
+                ridge.sort_unstable();
+                let points: [&[f64; D]; D] = std::array::from_fn(|k| {
+                    if k < D - 1 {
+                        &self.vertices[ridge[k] as usize]
+                    } else {
+                        &p
+                    }
+                });
+                let (inside, outside) = (&self.facets[f as usize], &self.facets[g as usize]);
+                let (normal, distance) = pencil(inside, outside, &p, &points, &self.interior)
+                    .or_else(|| hyperplane(points, &self.interior))
+                    .ok_or(End::Degenerate)?;
+                let outside_side = self.facets[g as usize].neighbours.iter().position(|&h| h == f);
+                self.facets[f as usize].horizon[side] = self.horizon.len() as u32;
+                self.horizon.push(Horizon {
+                    vertices: std::array::from_fn(|k| if k < D - 1 { ridge[k] } else { v }),
+                    outside: g,
+                    outside_side: outside_side.ok_or(End::Degenerate)? as u8,
+                    normal,
+                    distance,
+                    neighbours: [u32::MAX; D - 1],
+                });
+            }
+        }
+        let live = self.facets.len() - self.free.len();
+        if live - self.seen.len() + self.horizon.len() > MAX_FACETS {
+            return Err(End::Full);
+        }
+        // The new facets meet across their ridges through `v`: the new facet on horizon ridge
+        // `r` (of seen facet `f`) meets, across `S + v` with `S = r - r_i`, the one on the next
+        // horizon ridge around `S`, found by walking from `f` over seen facets around `S`.
+        for h in 0..self.horizon.len() {
+            let ridge: [u32; D - 1] = std::array::from_fn(|k| self.horizon[h].vertices[k]);
+            let start = self.facets[self.horizon[h].outside as usize].neighbours[self.horizon[h].outside_side as usize];
+            for i in 0..D - 1 {
+                let in_s = |x: u32| x != ridge[i] && ridge.contains(&x);
+                // The facet, and its vertex (not in `S`) whose opposite ridge is crossed next.
+                let (mut facet, mut across) = (start, ridge[i]);
+                let mut found = None;
+                for _ in 0..WALK {
+                    let f = &self.facets[facet as usize];
+                    let side = f.vertices.iter().position(|&x| x == across).ok_or(End::Degenerate)?;
+                    let next = f.neighbours[side];
+                    if self.facets[next as usize].mark != visible {
+                        found = Some(f.horizon[side]);
+                        break;
+                    }
+                    let other = f.vertices.iter().copied().find(|&x| x != across && !in_s(x));
+                    (facet, across) = (next, other.ok_or(End::Degenerate)?);
+                }
+                match found {
+                    Some(b) if (b as usize) < self.horizon.len() && b as usize != h => {
+                        self.horizon[h].neighbours[i] = b;
+                    }
+                    _ => return Err(End::Degenerate),
                 }
             }
-            k = end;
+        }
+        // Commit: the seen facets' slots freed, the new facets made and linked.
+        for k in 0..self.seen.len() {
+            let f = &mut self.facets[self.seen[k] as usize];
+            f.live = false;
+            f.generation = f.generation.wrapping_add(1);
+            self.free.push(self.seen[k]);
+        }
+        self.vertices.push(p);
+        // `seen` now holds the new facets' slots, in horizon order.
+        self.seen.clear();
+        for h in 0..self.horizon.len() {
+            let new = self.horizon[h];
+            let slot = self.insert(new.vertices, new.normal, new.distance);
+            self.seen.push(slot);
+            let outside = &mut self.facets[new.outside as usize];
+            outside.neighbours[new.outside_side as usize] = slot;
+        }
+        for h in 0..self.horizon.len() {
+            let new = self.horizon[h];
+            let facet = &mut self.facets[self.seen[h] as usize];
+            for side in 0..D - 1 {
+                facet.neighbours[side] = self.seen[new.neighbours[side] as usize];
+            }
+            facet.neighbours[D - 1] = new.outside;
         }
         Ok(())
     }
 
-    /// Bounds `(lower, upper)` on the radius of the largest origin-centred ball in `space`, with
-    /// the unit normal of the polytope's nearest facet at the end.
-    pub(crate) fn epsilon(&mut self, space: &impl WrenchSpace) -> Result<(f64, f64, [f64; D]), Error> {
-        let gap = POLYHEDRAL_GAP;
-        self.start(space)?;
+    /// Bounds on the radius of the largest origin-centred ball in `space`: grown until
+    /// `upper - lower <= gap upper` (to the round-off of the points' size), the support point
+    /// lies on the nearest facet, or the buffers are full.
+    fn grow(&mut self, space: &impl WrenchSpace, gap: f64) -> Result<Bounds, Error> {
+        let size = self.start(space)?;
         let mut upper = f64::INFINITY;
         loop {
-            let (index, nearest) = self
-                .facets
-                .iter()
-                .copied()
-                .enumerate()
-                .min_by(|a, b| a.1.distance.total_cmp(&b.1.distance))
-                .ok_or(Error::Numerical)?;
+            let slot = self.nearest().ok_or(Error::Numerical)?;
+            let nearest = self.facets[slot as usize];
             let (h, p) = space.support(&nearest.normal);
             upper = upper.min(h);
             let lower = nearest.distance;
-            // Done when the bounds meet, or when the support point lies on the nearest facet
+            let bounds = |end| Bounds {
+                lower: lower.clamp(0.0, upper.max(0.0)),
+                upper: upper.max(0.0),
+                end,
+                size,
+                normal: nearest.normal,
+            };
+            // Done when the bounds meet, when the support point lies on the nearest facet
             // (nothing of the space beyond it: its distance is the value), to round-off: of the
-            // value, or of the plane through points of the support point's size.
+            // value, or of the plane through points of the support point's size; or when no
+            // ball fits (a half-space through the origin holds the space).
             let round_off = ROUND_OFF * dot(&p, &p).sqrt();
-            if upper - lower <= gap * upper + round_off || h - lower <= gap * h + round_off {
-                return Ok((lower.clamp(0.0, upper), upper, nearest.normal));
+            // A support point already in the polytope is beyond no facet but by round-off.
+            if upper <= 0.0
+                || self.vertices.contains(&p)
+                || upper - lower <= gap * upper + round_off
+                || h - lower <= POLYHEDRAL_GAP * h + round_off
+            {
+                return Ok(bounds(End::Met));
             }
-            self.expand(p, index)?;
+            if let Err(end) = self.expand(p, slot) {
+                return Ok(bounds(end));
+            }
+        }
+    }
+}
+
+/// Points each contact's polygon may hold (it starts from the cone's starting edges).
+const MAX_POLYGON: usize = 64;
+
+/// For the exact cone's epsilon: points of each contact's cone at unit normal force (local
+/// forces), the vertices of polygons inscribed in the cones.
+#[derive(Clone, Debug)]
+struct Polygons {
+    /// Contact `i`'s points are `points[MAX_POLYGON * i..][..len[i]]`.
+    points: Vec<[f64; 3]>,
+    len: Vec<usize>,
+}
+
+impl Polygons {
+    fn new(n: usize) -> Self {
+        Polygons {
+            points: vec![[0.0; 3]; MAX_POLYGON * n],
+            len: vec![0; n],
+        }
+    }
+
+    fn of(&self, i: usize) -> &[[f64; 3]] {
+        &self.points[MAX_POLYGON * i..][..self.len[i]]
+    }
+
+    /// Adds `e` to contact `i`'s polygon; false when it is full or already has `e`.
+    fn add(&mut self, i: usize, e: [f64; 3]) -> bool {
+        if self.len[i] == MAX_POLYGON || self.of(i).contains(&e) {
+            return false;
+        }
+        self.points[MAX_POLYGON * i + self.len[i]] = e;
+        self.len[i] += 1;
+        true
+    }
+}
+
+/// The wrench space of the contacts' polygons (inside the cones' space).
+struct Inscribed<'a> {
+    cone: &'a Contacts<'a>,
+    polygons: &'a Polygons,
+}
+
+impl WrenchSpace for Inscribed<'_> {
+    fn support(&self, u: &[f64; D]) -> (f64, [f64; D]) {
+        self.cone.support_with(u, |i, g| {
+            let value = |e: &[f64; 3]| g[0] * e[0] + g[1] * e[1] + g[2] * e[2];
+            let best = self.polygons.of(i).iter().map(|e| (value(e), *e));
+            best.fold(
+                (f64::NEG_INFINITY, [1.0, 0.0, 0.0]),
+                |a, b| if b.0 > a.0 { b } else { a },
+            )
+            .1
+        })
+    }
+}
+
+impl Epa {
+    /// Bounds on the exact cone's epsilon, grown until `upper - lower <= gap upper` unless the
+    /// polygons or the polytope fill their buffers first (the interval reached is returned):
+    /// from below the exact epsilon of the space of polygons inscribed in the cones (its space
+    /// lies inside the cone's), from above the cone's support along that epsilon's normal. Each
+    /// round adds to every polygon the cone's point along that normal.
+    pub(crate) fn cone_epsilon(&mut self, cone: &Contacts, gap: f64) -> Result<(f64, f64), Error> {
+        let n = cone.grasp.num_contacts();
+        for i in 0..n {
+            self.polygons.len[i] = 0;
+            let polygons = &mut self.polygons;
+            cone.grasp.set(i).for_each_edge(|e| {
+                polygons.add(i, [e[0], e[1], e[2]]);
+            });
+        }
+        let (mut lower, mut upper) = (0.0f64, f64::INFINITY);
+        loop {
+            let space = Inscribed {
+                cone,
+                polygons: &self.polygons,
+            };
+            let b = match self.polytope.grow(&space, POLYHEDRAL_GAP) {
+                Ok(b) => b,
+                // A later round that fails to start keeps the interval reached.
+                Err(_) if upper.is_finite() => return Ok((lower.min(upper), upper)),
+                Err(e) => return Err(e),
+            };
+            // A polytope that stopped short of the polygons' exact epsilon still bounds it from
+            // below, and its normal still guides the next round.
+            lower = lower.max(b.lower);
+            upper = upper.min(cone.support(&b.normal).0);
+            if upper <= 0.0 || upper - lower <= gap * upper {
+                return Ok((lower.min(upper), upper));
+            }
+            let mut added = false;
+            for i in 0..n {
+                let g = cone.local(i, &b.normal);
+                added |= self.polygons.add(i, cone.grasp.set(i).best_edge(&g));
+            }
+            if !added {
+                return Ok((lower.min(upper), upper));
+            }
         }
     }
 }

@@ -17,7 +17,7 @@ use crate::geometry::layout::Layout;
 use crate::problem::Problem;
 use crate::settings::FrictionModel;
 pub use epsilon::QualityNorm;
-use epsilon::{Contacts, Epa, WrenchSpace, check_torque_scale};
+use epsilon::{Contacts, End, Epa, POLYHEDRAL_GAP, check_torque_scale};
 use lp::{Lp, LpEnd};
 use sets::{ContactSet, EdgeTable};
 use std::f64::consts::PI;
@@ -34,8 +34,12 @@ pub struct ForceClosure {
     pub wrench: [f64; 6],
 }
 
-/// Edges of the pyramid inscribed in the exact cone for its epsilon's lower bound.
-const CONE_EPSILON_EDGES: usize = 64;
+/// The exact cone's epsilon interval is grown until `upper - lower <= CONE_WIDTH upper`.
+const CONE_WIDTH: f64 = 1e-6;
+
+/// A pyramid's epsilon lower bound above this fraction of the wrench space's size shows a ball
+/// in the space, hence force closure, without the squeeze program.
+const BALL_MARGIN: f64 = 1e-9;
 
 /// Room the column generation has per contact, beyond the starting edges.
 const GENERATED_EDGES: usize = 128;
@@ -48,8 +52,6 @@ pub(crate) struct Analysis {
     work: Work,
     /// The epsilon quality's polytope, allocated by its first call.
     epa: Option<Box<Epa>>,
-    /// For the exact cone's epsilon: the inscribed pyramid whose exact epsilon is its lower bound.
-    cone_edges: EdgeTable,
 }
 
 /// The linear program and the buffers around it.
@@ -89,11 +91,6 @@ impl Analysis {
                 forces: vec![[0.0; 3]; n],
             },
             epa: None,
-            cone_edges: EdgeTable::new(if model == FrictionModel::ExactCone {
-                CONE_EPSILON_EDGES
-            } else {
-                0
-            }),
         }
     }
 }
@@ -107,26 +104,36 @@ impl Analysis {
         torque_scale: f64,
     ) -> Result<(f64, f64), Error> {
         check_torque_scale(torque_scale)?;
-        if !self.force_closure(problem)?.closed {
+        let cone = self.model == FrictionModel::ExactCone;
+        // The cone's polytope costs many programs' time, and on a grasp without closure it would
+        // grow until its buffers are full: the squeeze program decides first. A pyramid's costs
+        // a few programs: it runs first, and a positive lower bound (a ball in the space, so
+        // closure) spares the program.
+        if cone && !self.force_closure(problem)?.closed {
             return Ok((0.0, 0.0));
         }
-        let epa = self.epa.get_or_insert_with(|| Box::new(Epa::new()));
+        let n = problem.layout().num_contacts();
+        let epa = self.epa.get_or_insert_with(|| Box::new(Epa::new(n)));
         let grasp = Grasp::new(problem, &self.edges, self.model);
-        let space = |grasp| Contacts {
-            grasp,
+        let space = Contacts {
+            grasp: &grasp,
             torque_scale,
             norm,
         };
-        if self.model != FrictionModel::ExactCone {
-            let (lower, upper, _) = epa.epsilon(&space(&grasp))?;
-            return Ok((lower, upper));
+        if cone {
+            return epa.cone_epsilon(&space, CONE_WIDTH);
         }
-        // The exact cone: the inscribed pyramid's epsilon from below (its space lies inside the
-        // cone's), the cone's support along that pyramid's nearest facet normal from above.
-        let inscribed = Grasp::new(problem, &self.cone_edges, FrictionModel::InnerPyramid);
-        let (lower, _, normal) = epa.epsilon(&space(&inscribed))?;
-        let (upper, _) = space(&grasp).support(&normal);
-        Ok((lower.min(upper), upper))
+        let bounds = epa.epsilon(&space, POLYHEDRAL_GAP);
+        let shows_ball = matches!(bounds, Ok(b) if b.lower > BALL_MARGIN * b.size);
+        if !shows_ball && !self.force_closure(problem)?.closed {
+            return Ok((0.0, 0.0));
+        }
+        let b = bounds?;
+        match b.end {
+            End::Met => Ok((b.lower, b.upper)),
+            End::Full => Err(Error::MaxIterations),
+            End::Degenerate => Err(Error::Numerical),
+        }
     }
 }
 

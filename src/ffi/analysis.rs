@@ -92,9 +92,10 @@ pub unsafe extern "C" fn gf_solver_min_friction(solver: *mut GfSolver, out_scale
 /// bounded by `norm` (`GF_QUALITY_L1`: their sum <= 1; `GF_QUALITY_LINF`: each <= 1),
 /// torques divided by `torque_scale` (a length, finite and > 0); normal-force limits ignored;
 /// both 0 when the grasp is not force closure. Pyramids: exact (`upper - lower <= 1e-12
-/// upper`); the exact cone: an interval about `1e-3 upper` wide. The first call on a handle
-/// allocates the polytope's buffers; later calls allocate nothing. `GF_MAX_ITERATIONS` when the
-/// polytope outgrows its buffers.
+/// upper`); the exact cone: an interval that contains the value, `upper - lower <= 1e-6
+/// upper` unless the polytope fills its buffers first (then the interval it reached). The first
+/// call on a handle allocates the polytope's buffers; later calls allocate nothing.
+/// `GF_MAX_ITERATIONS` when a pyramid's polytope outgrows its buffers.
 ///
 /// # Safety
 /// `solver` is NULL or a live handle; `out_lower` and `out_upper` are NULL or writable.
