@@ -20,7 +20,7 @@
 
 use super::Grasp;
 use crate::error::{Error, invalid};
-use crate::linalg::dot;
+use crate::linalg::{dot3, dot6};
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
@@ -111,8 +111,11 @@ impl Eq for Entry {}
 struct Horizon {
     /// The ridge's vertices, sorted, then the new vertex.
     vertices: [u32; D],
+    /// The seen facet the ridge belonged to, and its vertex off the ridge.
+    inside: u32,
+    apex: u32,
     /// The facet across the ridge (not seen from the new vertex), and which of its neighbours
-    /// is the seen facet the ridge belonged to.
+    /// is `inside`.
     outside: u32,
     outside_side: u8,
     normal: [f64; D],
@@ -243,7 +246,7 @@ impl Contacts<'_> {
         for i in 0..self.grasp.num_contacts() {
             let g = self.local(i, u);
             let e = point(i, &g);
-            let h = dot(&g, &e);
+            let h = dot3(&g, &e);
             match self.norm {
                 QualityNorm::L1 => {
                     if best.is_none_or(|(b, _, _)| h > b) {
@@ -286,9 +289,9 @@ fn hyperplane(points: [&[f64; D]; D], inside: &[f64; D]) -> Option<([f64; D], f6
     let mut scale: f64 = 0.0;
     for (j, p) in points[1..].iter().enumerate() {
         let mut v: [f64; D] = std::array::from_fn(|k| p[k] - points[0][k]);
-        scale = scale.max(dot(&v, &v).sqrt());
+        scale = scale.max(dot6(&v, &v).sqrt());
         project_out(&mut v, &basis[..j]);
-        let n = dot(&v, &v).sqrt();
+        let n = dot6(&v, &v).sqrt();
         if n <= 1e-12 * scale {
             return None;
         }
@@ -303,41 +306,43 @@ fn hyperplane(points: [&[f64; D]; D], inside: &[f64; D]) -> Option<([f64; D], f6
     let mut normal = unit(axis);
     project_out(&mut normal, &basis);
     project_out(&mut normal, &basis);
-    let n = dot(&normal, &normal).sqrt();
+    let n = dot6(&normal, &normal).sqrt();
     let mut normal = normal.map(|x| x / n);
-    let offset = dot(&normal, points[0]);
-    if dot(&normal, inside) > offset {
+    let offset = dot6(&normal, points[0]);
+    if dot6(&normal, inside) > offset {
         normal = normal.map(|x| -x);
     }
-    Some((normal, dot(&normal, points[0])))
+    Some((normal, dot6(&normal, points[0])))
 }
 
 /// The hyperplane through the ridge that facets `f` (seen from `p`) and `g` (not seen) share,
 /// and through `p`: every plane through the ridge combines theirs, and this one is the
-/// combination containing `p`. Kept when it passes through `points` (the ridge's and `p`) to
+/// combination containing `p`. Kept when it passes through `points` (the ridge's, then `p`) to
 /// round-off with `inside` behind it; `None` leaves the plane to [`hyperplane`].
 fn pencil(f: &Facet, g: &Facet, p: &[f64; D], points: &[&[f64; D]; D], inside: &[f64; D]) -> Option<([f64; D], f64)> {
-    let beyond_f = dot(&f.normal, p) - f.distance;
-    let beyond_g = dot(&g.normal, p) - g.distance;
+    let beyond_f = dot6(&f.normal, p) - f.distance;
+    let beyond_g = dot6(&g.normal, p) - g.distance;
     let normal: [f64; D] = std::array::from_fn(|k| beyond_f * g.normal[k] - beyond_g * f.normal[k]);
-    let n = dot(&normal, &normal).sqrt();
+    let n = dot6(&normal, &normal).sqrt();
     // Cancellation would lose the planes' accuracy.
     if n * n < 0.25 * (beyond_f * beyond_f + beyond_g * beyond_g) {
         return None;
     }
     let normal = normal.map(|x| x / n);
     let distance = (beyond_f * g.distance - beyond_g * f.distance) / n;
-    let size = points.iter().map(|x| dot(*x, *x)).fold(0.0, f64::max).sqrt();
-    let fits = points
+    // It contains `p` by construction; the ridge's points are checked, against the round-off
+    // of points of `p`'s size (a support point's, like theirs).
+    let size = dot6(p, p).sqrt();
+    let fits = points[..D - 1]
         .iter()
-        .all(|x| (dot(&normal, *x) - distance).abs() <= PLANE_ROUND_OFF * size);
-    (fits && dot(&normal, inside) < distance).then_some((normal, distance))
+        .all(|x| (dot6(&normal, x) - distance).abs() <= PLANE_ROUND_OFF * size);
+    (fits && dot6(&normal, inside) < distance).then_some((normal, distance))
 }
 
 /// `v` minus its components along the orthonormal `basis`.
 fn project_out(v: &mut [f64; D], basis: &[[f64; D]]) {
     for b in basis {
-        let c = dot(v, b);
+        let c = dot6(v, b);
         for k in 0..D {
             v[k] -= c * b[k];
         }
@@ -407,7 +412,7 @@ impl Polytope {
                 let mut v = unit(axis);
                 project_out(&mut v, &basis[..basis_len]);
                 project_out(&mut v, &basis[..basis_len]);
-                let n = dot(&v, &v).sqrt();
+                let n = dot6(&v, &v).sqrt();
                 if n > best.1 {
                     best = (v.map(|x| x / n), n);
                 }
@@ -415,16 +420,16 @@ impl Polytope {
             let d = best.0;
             let (_, plus) = space.support(&d);
             let (_, minus) = space.support(&d.map(|x| -x));
-            let along = |p: &[f64; D]| (dot(&d, p) - dot(&d, &first)).abs();
+            let along = |p: &[f64; D]| (dot6(&d, p) - dot6(&d, &first)).abs();
             let p = if along(&plus) >= along(&minus) { plus } else { minus };
-            if along(&p) <= 1e-12 * (dot(&p, &p).sqrt() + dot(&first, &first).sqrt()) {
+            if along(&p) <= 1e-12 * (dot6(&p, &p).sqrt() + dot6(&first, &first).sqrt()) {
                 // The space is flat along d: no ball fits.
                 return Err(Error::Numerical);
             }
             let mut e: [f64; D] = std::array::from_fn(|k| p[k] - first[k]);
             project_out(&mut e, &basis[..basis_len]);
             project_out(&mut e, &basis[..basis_len]);
-            let n = dot(&e, &e).sqrt();
+            let n = dot6(&e, &e).sqrt();
             basis[basis_len] = e.map(|x| x / n);
             self.vertices.push(p);
         }
@@ -443,7 +448,7 @@ impl Polytope {
                 facet.neighbours[side] = t;
             }
         }
-        Ok(self.vertices.iter().map(|v| dot(v, v).sqrt()).fold(0.0, f64::max))
+        Ok(self.vertices.iter().map(|v| dot6(v, v).sqrt()).fold(0.0, f64::max))
     }
 
     /// The live facet nearest the origin (stale queue entries dropped on the way).
@@ -467,7 +472,7 @@ impl Polytope {
             return Err(End::Full);
         }
         let v = self.vertices.len() as u32;
-        let tolerance = VISIBLE * dot(&p, &p).sqrt();
+        let tolerance = VISIBLE * dot6(&p, &p).sqrt();
         self.step += 1;
         let (not_visible, visible) = (2 * self.step, 2 * self.step + 1);
         self.seen.clear();
@@ -485,7 +490,7 @@ impl Polytope {
                     continue;
                 }
                 if other.mark != not_visible {
-                    if dot(&other.normal, &p) - other.distance > tolerance {
+                    if dot6(&other.normal, &p) - other.distance > tolerance {
                         self.facets[g as usize].mark = visible;
                         // Live facets fit `seen` (its capacity is the facets').
                         self.seen.push(g);
@@ -513,6 +518,8 @@ impl Polytope {
                 self.facets[f as usize].horizon[side] = self.horizon.len() as u32;
                 self.horizon.push(Horizon {
                     vertices: std::array::from_fn(|k| if k < D - 1 { ridge[k] } else { v }),
+                    inside: f,
+                    apex: self.facets[f as usize].vertices[side],
                     outside: g,
                     outside_side: outside_side.ok_or(End::Degenerate)? as u8,
                     normal,
@@ -529,23 +536,24 @@ impl Polytope {
         // `r` (of seen facet `f`) meets, across `S + v` with `S = r - r_i`, the one on the next
         // horizon ridge around `S`, found by walking from `f` over seen facets around `S`.
         for h in 0..self.horizon.len() {
-            let ridge: [u32; D - 1] = std::array::from_fn(|k| self.horizon[h].vertices[k]);
-            let start = self.facets[self.horizon[h].outside as usize].neighbours[self.horizon[h].outside_side as usize];
+            let new = self.horizon[h];
             for i in 0..D - 1 {
-                let in_s = |x: u32| x != ridge[i] && ridge.contains(&x);
-                // The facet, and its vertex (not in `S`) whose opposite ridge is crossed next.
-                let (mut facet, mut across) = (start, ridge[i]);
+                // The walk's facet, its vertex (not in `S`) whose opposite ridge is crossed next,
+                // and its other vertex not in `S`.
+                let (mut facet, mut across, mut other) = (new.inside, new.vertices[i], new.apex);
                 let mut found = None;
                 for _ in 0..WALK {
                     let f = &self.facets[facet as usize];
                     let side = f.vertices.iter().position(|&x| x == across).ok_or(End::Degenerate)?;
                     let next = f.neighbours[side];
-                    if self.facets[next as usize].mark != visible {
+                    let g = &self.facets[next as usize];
+                    if g.mark != visible {
                         found = Some(f.horizon[side]);
                         break;
                     }
-                    let other = f.vertices.iter().copied().find(|&x| x != across && !in_s(x));
-                    (facet, across) = (next, other.ok_or(End::Degenerate)?);
+                    // `g` is `f` without `across`, with the vertex opposite their shared ridge.
+                    let back = g.neighbours.iter().position(|&x| x == facet).ok_or(End::Degenerate)?;
+                    (facet, across, other) = (next, other, g.vertices[back]);
                 }
                 match found {
                     Some(b) if (b as usize) < self.horizon.len() && b as usize != h => {
@@ -606,7 +614,7 @@ impl Polytope {
             // (nothing of the space beyond it: its distance is the value), to round-off: of the
             // value, or of the plane through points of the support point's size; or when no
             // ball fits (a half-space through the origin holds the space).
-            let round_off = ROUND_OFF * dot(&p, &p).sqrt();
+            let round_off = ROUND_OFF * dot6(&p, &p).sqrt();
             // A support point already in the polytope is beyond no facet but by round-off.
             if upper <= 0.0
                 || self.vertices.contains(&p)
@@ -666,7 +674,7 @@ struct Inscribed<'a> {
 impl WrenchSpace for Inscribed<'_> {
     fn support(&self, u: &[f64; D]) -> (f64, [f64; D]) {
         self.cone.support_with(u, |i, g| {
-            let value = |e: &[f64; 3]| g[0] * e[0] + g[1] * e[1] + g[2] * e[2];
+            let value = |e: &[f64; 3]| dot3(g, e);
             let best = self.polygons.of(i).iter().map(|e| (value(e), *e));
             best.fold(
                 (f64::NEG_INFINITY, [1.0, 0.0, 0.0]),
