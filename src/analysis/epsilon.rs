@@ -41,6 +41,8 @@ const MAX_VERTICES: usize = 4096;
 const MAX_FACETS: usize = 1 << 15;
 /// New facets one step may make (the horizon's ridges).
 const MAX_HORIZON: usize = 4096;
+/// Facets a step may take as seen to avoid flat new facets.
+const FORCED: usize = 8;
 /// Seen facets a walk around a horizon ridge's face may cross before the step is refused.
 const WALK: usize = 256;
 /// Room of the nearest-facet queue: the live facets and the removed ones not yet popped.
@@ -108,8 +110,8 @@ impl Eq for Entry {}
 
 /// A ridge of the current step's horizon: the new facet through it and the new vertex.
 #[derive(Clone, Copy, Debug)]
-struct Horizon {
-    /// The ridge's vertices, sorted, then the new vertex.
+struct Ridge {
+    /// The ridge's vertices, sorted, then the new vertex (the largest).
     vertices: [u32; D],
     /// The seen facet the ridge belonged to, and its vertex off the ridge.
     inside: u32,
@@ -122,6 +124,13 @@ struct Horizon {
     distance: f64,
     /// The new facets across the ridges through the new vertex (indices into the horizon).
     neighbours: [u32; D - 1],
+}
+
+/// Why a step's horizon was not found: a new facet would be flat (the facet across its ridge
+/// given), or the polytope stops.
+enum Horizon {
+    Flat(u32),
+    End(End),
 }
 
 /// Why the polytope stopped growing.
@@ -182,7 +191,7 @@ struct Polytope {
     queue: BinaryHeap<Entry>,
     /// The current step's seen facets and horizon.
     seen: Vec<u32>,
-    horizon: Vec<Horizon>,
+    horizon: Vec<Ridge>,
     interior: [f64; D],
     step: u32,
 }
@@ -216,35 +225,48 @@ pub(crate) struct Contacts<'a> {
 }
 
 impl Contacts<'_> {
-    fn row_scale(&self, k: usize) -> f64 {
-        if k < 3 { 1.0 } else { 1.0 / self.torque_scale }
+    /// `S v`: `v` with its torque rows divided by the length.
+    fn scaled(&self, v: &[f64; D]) -> [f64; D] {
+        std::array::from_fn(|k| if k < 3 { v[k] } else { v[k] / self.torque_scale })
     }
 
-    /// `S G_i e` for contact `i`'s local force `e`, added to `out`.
+    fn columns(&self) -> &[[f64; D]] {
+        self.grasp.g.as_chunks::<D>().0
+    }
+
+    /// `G_i e` for contact `i`'s local force `e`, added to `out` (rows not scaled).
     fn add_wrench(&self, i: usize, e: &[f64], out: &mut [f64; D]) {
+        let columns = self.columns();
         for (c, &ec) in self.grasp.layout.range(i).zip(e) {
             for k in 0..D {
-                out[k] += self.grasp.g[6 * c + k] * self.row_scale(k) * ec;
+                out[k] += columns[c][k] * ec;
             }
         }
     }
 
-    /// `G_i^T S u`: contact `i`'s local direction of `u`.
-    fn local(&self, i: usize, u: &[f64; D]) -> [f64; 3] {
+    /// `G_i^T v`: contact `i`'s local direction of `u` for `v = S u`.
+    fn local_of_scaled(&self, i: usize, v: &[f64; D]) -> [f64; 3] {
+        let columns = self.columns();
         let mut g = [0.0; 3];
         for (gc, c) in g.iter_mut().zip(self.grasp.layout.range(i)) {
-            *gc = (0..D).map(|k| self.grasp.g[6 * c + k] * self.row_scale(k) * u[k]).sum();
+            *gc = dot6(&columns[c], v);
         }
         g
+    }
+
+    /// `G_i^T S u`: contact `i`'s local direction of `u`.
+    fn local(&self, i: usize, u: &[f64; D]) -> [f64; 3] {
+        self.local_of_scaled(i, &self.scaled(u))
     }
 
     /// The support along `u` of the space whose contact `i` has, for the local direction `g`,
     /// the best local force (of unit normal component) `point(i, g)`.
     fn support_with(&self, u: &[f64; D], point: impl Fn(usize, &[f64; 3]) -> [f64; 3]) -> (f64, [f64; D]) {
+        let v = self.scaled(u);
         let mut best: Option<(f64, usize, [f64; 3])> = None;
         let mut sum = (0.0, [0.0; D]);
         for i in 0..self.grasp.num_contacts() {
-            let g = self.local(i, u);
+            let g = self.local_of_scaled(i, &v);
             let e = point(i, &g);
             let h = dot3(&g, &e);
             match self.norm {
@@ -265,11 +287,11 @@ impl Contacts<'_> {
             (QualityNorm::L1, Some((h, i, e))) if h > 0.0 => {
                 let mut p = [0.0; D];
                 self.add_wrench(i, &e, &mut p);
-                (h, p)
+                (h, self.scaled(&p))
             }
             // The origin belongs to the space (all forces zero).
             (QualityNorm::L1, _) => (0.0, [0.0; D]),
-            (QualityNorm::LInfinity, _) => sum,
+            (QualityNorm::LInfinity, _) => (sum.0, self.scaled(&sum.1)),
         }
     }
 }
@@ -463,22 +485,19 @@ impl Polytope {
         None
     }
 
-    /// Adds vertex `p` (beyond facet `nearest`): the facets it sees (connected, from `nearest`
-    /// on, which it always sees: round-off must not leave the point inside every facet) are
-    /// replaced by the new vertex joined to their horizon. Nothing changes unless the whole step
-    /// fits the buffers and its new facets are proper and close up.
-    fn expand(&mut self, p: [f64; D], nearest: u32) -> Result<(), End> {
-        if self.vertices.len() == MAX_VERTICES {
-            return Err(End::Full);
-        }
+    /// The current step's seen facets and horizon for the new vertex `p`, from `nearest` and
+    /// the `forced` facets (taken as seen) on.
+    fn find_horizon(&mut self, p: &[f64; D], nearest: u32, forced: &[u32]) -> Result<(), Horizon> {
         let v = self.vertices.len() as u32;
-        let tolerance = VISIBLE * dot6(&p, &p).sqrt();
+        let tolerance = VISIBLE * dot6(p, p).sqrt();
         self.step += 1;
         let (not_visible, visible) = (2 * self.step, 2 * self.step + 1);
         self.seen.clear();
         self.horizon.clear();
-        self.facets[nearest as usize].mark = visible;
-        self.seen.push(nearest);
+        for &f in std::iter::once(&nearest).chain(forced) {
+            self.facets[f as usize].mark = visible;
+            self.seen.push(f);
+        }
         let mut next = 0;
         while next < self.seen.len() {
             let f = self.seen[next];
@@ -490,7 +509,7 @@ impl Polytope {
                     continue;
                 }
                 if other.mark != not_visible {
-                    if dot6(&other.normal, &p) - other.distance > tolerance {
+                    if dot6(&other.normal, p) - other.distance > tolerance {
                         self.facets[g as usize].mark = visible;
                         // Live facets fit `seen` (its capacity is the facets').
                         self.seen.push(g);
@@ -499,35 +518,64 @@ impl Polytope {
                     self.facets[g as usize].mark = not_visible;
                 }
                 if self.horizon.len() == MAX_HORIZON {
-                    return Err(End::Full);
+                    return Err(Horizon::End(End::Full));
                 }
-                let mut ridge: [u32; D - 1] = without(&self.facets[f as usize].vertices, side);
-                ridge.sort_unstable();
+                // Facets keep their vertices in increasing order (the new vertex is the
+                // largest), so their ridges are sorted too.
+                let ridge: [u32; D - 1] = without(&self.facets[f as usize].vertices, side);
+                debug_assert!(ridge.is_sorted());
                 let points: [&[f64; D]; D] = std::array::from_fn(|k| {
                     if k < D - 1 {
                         &self.vertices[ridge[k] as usize]
                     } else {
-                        &p
+                        p
                     }
                 });
                 let (inside, outside) = (&self.facets[f as usize], &self.facets[g as usize]);
-                let (normal, distance) = pencil(inside, outside, &p, &points, &self.interior)
+                let (normal, distance) = pencil(inside, outside, p, &points, &self.interior)
                     .or_else(|| hyperplane(points, &self.interior))
-                    .ok_or(End::Degenerate)?;
+                    .ok_or(Horizon::Flat(g))?;
                 let outside_side = self.facets[g as usize].neighbours.iter().position(|&h| h == f);
                 self.facets[f as usize].horizon[side] = self.horizon.len() as u32;
-                self.horizon.push(Horizon {
+                self.horizon.push(Ridge {
                     vertices: std::array::from_fn(|k| if k < D - 1 { ridge[k] } else { v }),
                     inside: f,
                     apex: self.facets[f as usize].vertices[side],
                     outside: g,
-                    outside_side: outside_side.ok_or(End::Degenerate)? as u8,
+                    outside_side: outside_side.ok_or(Horizon::End(End::Degenerate))? as u8,
                     normal,
                     distance,
                     neighbours: [u32::MAX; D - 1],
                 });
             }
         }
+        Ok(())
+    }
+
+    /// Adds vertex `p` (beyond facet `nearest`): the facets it sees (connected, from `nearest`
+    /// on, which it always sees: round-off must not leave the point inside every facet) are
+    /// replaced by the new vertex joined to their horizon. Nothing changes unless the whole step
+    /// fits the buffers and its new facets are proper and close up.
+    fn expand(&mut self, p: [f64; D], nearest: u32) -> Result<(), End> {
+        if self.vertices.len() == MAX_VERTICES {
+            return Err(End::Full);
+        }
+        // A new facet that would be flat (the point in its ridge's plane, so in the plane of
+        // the facet across the ridge too) is avoided by taking that facet as seen as well.
+        let mut forced = [0; FORCED];
+        let mut count = 0;
+        loop {
+            match self.find_horizon(&p, nearest, &forced[..count]) {
+                Ok(()) => break,
+                Err(Horizon::Flat(g)) if count < FORCED && !forced[..count].contains(&g) => {
+                    forced[count] = g;
+                    count += 1;
+                }
+                Err(Horizon::Flat(_)) => return Err(End::Degenerate),
+                Err(Horizon::End(end)) => return Err(end),
+            }
+        }
+        let visible = 2 * self.step + 1;
         let live = self.facets.len() - self.free.len();
         if live - self.seen.len() + self.horizon.len() > MAX_FACETS {
             return Err(End::Full);
@@ -733,11 +781,10 @@ impl Epa {
 
 /// The entries of `from` but the one at `skip`, in order.
 fn without<const N: usize, const M: usize>(from: &[u32; N], skip: usize) -> [u32; M] {
+    debug_assert!(M + 1 == N);
     let mut out = [0; M];
-    let kept = from.iter().enumerate().filter(|&(k, _)| k != skip);
-    for (slot, (_, &v)) in out.iter_mut().zip(kept) {
-        *slot = v;
-    }
+    out[..skip].copy_from_slice(&from[..skip]);
+    out[skip..].copy_from_slice(&from[skip + 1..]);
     out
 }
 
