@@ -586,6 +586,10 @@ impl Polytope {
         for h in 0..self.horizon.len() {
             let new = self.horizon[h];
             for i in 0..D - 1 {
+                if self.horizon[h].neighbours[i] != u32::MAX {
+                    // Linked from the other side's walk.
+                    continue;
+                }
                 // The walk's facet, its vertex (not in `S`) whose opposite ridge is crossed next,
                 // and its other vertex not in `S`.
                 let (mut facet, mut across, mut other) = (new.inside, new.vertices[i], new.apex);
@@ -596,19 +600,26 @@ impl Polytope {
                     let next = f.neighbours[side];
                     let g = &self.facets[next as usize];
                     if g.mark != visible {
-                        found = Some(f.horizon[side]);
+                        // The new facet on ridge `f - across` meets this one across `S + v`
+                        // opposite its vertex `other`.
+                        found = Some((f.horizon[side], other));
                         break;
                     }
                     // `g` is `f` without `across`, with the vertex opposite their shared ridge.
                     let back = g.neighbours.iter().position(|&x| x == facet).ok_or(End::Degenerate)?;
                     (facet, across, other) = (next, other, g.vertices[back]);
                 }
-                match found {
-                    Some(b) if (b as usize) < self.horizon.len() && b as usize != h => {
-                        self.horizon[h].neighbours[i] = b;
-                    }
+                let (b, other) = match found {
+                    Some((b, other)) if (b as usize) < self.horizon.len() && b as usize != h => (b, other),
                     _ => return Err(End::Degenerate),
+                };
+                let ridge_b = &self.horizon[b as usize].vertices[..D - 1];
+                let j = ridge_b.iter().position(|&x| x == other).ok_or(End::Degenerate)?;
+                if ![u32::MAX, h as u32].contains(&self.horizon[b as usize].neighbours[j]) {
+                    return Err(End::Degenerate);
                 }
+                self.horizon[h].neighbours[i] = b;
+                self.horizon[b as usize].neighbours[j] = h as u32;
             }
         }
         // Commit: the seen facets' slots freed, the new facets made and linked.
