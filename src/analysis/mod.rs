@@ -75,7 +75,7 @@ impl Analysis {
     /// ignored for the cone).
     pub(crate) fn new(problem: &Problem, model: FrictionModel) -> Self {
         let n = problem.num_contacts();
-        let tables = SetTables::new(model, problem.faces(), problem.faces());
+        let tables = SetTables::new(model, problem.faces());
         // Generators a program may add per contact on average, beyond the starting ones (a
         // pyramid's need no more than its generators).
         let most = (0..n)

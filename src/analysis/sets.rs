@@ -171,14 +171,14 @@ pub(crate) struct SetTables {
 }
 
 impl SetTables {
-    /// Tables of `model` with `faces` pyramid faces for hard contacts and `soft_faces` azimuths
-    /// for soft fingers (both ignored for the exact cone).
-    pub(crate) fn new(model: FrictionModel, faces: usize, soft_faces: usize) -> Self {
-        let cone = model == FrictionModel::ExactCone;
+    /// Tables of `model` with `faces` pyramid faces for hard contacts and as many azimuths for
+    /// soft fingers (ignored for the exact cone).
+    pub(crate) fn new(model: FrictionModel, faces: usize) -> Self {
+        let m = if model == FrictionModel::ExactCone { 0 } else { faces };
         SetTables {
             model,
-            edges: EdgeTable::new(if cone { 0 } else { faces }),
-            soft: SoftPolytope::new(model, if cone { 0 } else { soft_faces }),
+            edges: EdgeTable::new(m),
+            soft: SoftPolytope::new(model, m),
         }
     }
 
@@ -428,7 +428,7 @@ mod tests {
     fn soft_pyramid_vertices_are_the_polytope_of_its_faces() {
         for model in [FrictionModel::OuterPyramid, FrictionModel::InnerPyramid] {
             for m in [3, 4, 5, 6, 8, 12, 16] {
-                let tables = SetTables::new(model, m, m);
+                let tables = SetTables::new(model, m);
                 let faces = all_faces(model, m);
                 let mine = vertices(&tables.soft);
                 assert_eq!(mine.len(), 2 * m.div_ceil(4) * m, "m = {m}");
