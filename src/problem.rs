@@ -91,6 +91,7 @@ pub(crate) struct Problem {
     models: Vec<ContactModel>,
     /// Of the models: fixed at creation, asked on the hot paths.
     all_hard: bool,
+    uniform_width: Option<usize>,
     has_torsion: bool,
     /// `gamma / mu` of each soft contact (1 for the others): the torsion is `tau = k tau'`, and
     /// its grasp-matrix column is `k` times the model's.
@@ -144,6 +145,7 @@ impl Problem {
         let has_torsion = models.iter().any(|m| matches!(m, ContactModel::Soft { .. }));
         let mut p = Problem {
             all_hard: layout.all_hard(),
+            uniform_width: layout.uniform_width(),
             has_torsion,
             layout,
             models: models.to_vec(),
@@ -204,6 +206,18 @@ impl Problem {
     /// Whether every contact is hard (what the exact cone's methods take).
     pub(crate) fn all_hard(&self) -> bool {
         self.all_hard
+    }
+
+    /// The number of components of every contact, when all contacts have the same (all hard,
+    /// all soft or all frictionless): per-contact tables then split into fixed-size chunks.
+    pub(crate) fn uniform_width(&self) -> Option<usize> {
+        self.uniform_width
+    }
+
+    /// [`Problem::tangential_gram`] of every contact, in contact order (empty when none is
+    /// soft).
+    pub(crate) fn tangential_grams(&self) -> &[[f64; 21]] {
+        &self.tangential_grams
     }
 
     /// Whether some contact is a soft finger, whose torsion the solver holds scaled.

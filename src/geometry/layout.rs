@@ -53,6 +53,12 @@ impl Layout {
         &self.offsets[..self.offsets.len() - 1]
     }
 
+    /// The number of components every contact has, if they all have the same.
+    pub(crate) fn uniform_width(&self) -> Option<usize> {
+        let first = self.offsets.get(1)? - self.offsets[0];
+        self.offsets.windows(2).all(|w| w[1] - w[0] == first).then_some(first)
+    }
+
     /// Whether every contact has a hard contact's three components.
     pub(crate) fn all_hard(&self) -> bool {
         self.offsets.windows(2).all(|w| w[1] - w[0] == HARD)

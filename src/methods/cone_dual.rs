@@ -541,43 +541,57 @@ impl Projections for RoundCones {
     const PLANES: usize = 1;
 
     fn project(p: &Problem, z: &[f64; 6], f: &mut [f64], pieces: &mut [Piece], r: &mut [f64; 6]) -> f64 {
-        let mut squares = 0.0;
         let (columns, _) = p.range_rows();
-        if p.all_hard() {
-            let contacts = Layout::hard_contacts(columns).iter().zip(Layout::hard_contacts_mut(f));
-            for (((g, fi), piece), lim) in contacts.zip(pieces.iter_mut()).zip(p.friction_sets()) {
-                squares += project_contact(g, z, fi, piece, r, |v| project_onto_cone(lim, v));
-            }
-        } else {
-            for (i, (piece, lim)) in pieces.iter_mut().zip(p.friction_sets()).enumerate() {
-                let range = p.layout().range(i);
-                let (g, fi) = (&columns[range.clone()], &mut f[range]);
-                squares += match g.len() {
-                    3 => project_contact::<3, _>(fixed(g), z, fixed_mut(fi), piece, r, |v| project_onto_cone(lim, v)),
-                    4 => project_contact::<4, _>(fixed(g), z, fixed_mut(fi), piece, r, |v| project_onto_cone(lim, v)),
-                    _ => project_contact::<1, _>(fixed(g), z, fixed_mut(fi), piece, r, |v| project_onto_cone(lim, v)),
-                };
+        match p.uniform_width() {
+            Some(3) => project_uniform::<3>(p, columns, z, f, pieces, r),
+            Some(4) => project_uniform::<4>(p, columns, z, f, pieces, r),
+            _ => {
+                let mut squares = 0.0;
+                for (i, (piece, lim)) in pieces.iter_mut().zip(p.friction_sets()).enumerate() {
+                    let range = p.layout().range(i);
+                    let (g, fi) = (&columns[range.clone()], &mut f[range]);
+                    squares += match g.len() {
+                        3 => {
+                            project_contact::<3, _>(fixed(g), z, fixed_mut(fi), piece, r, |v| project_onto_cone(lim, v))
+                        }
+                        4 => {
+                            project_contact::<4, _>(fixed(g), z, fixed_mut(fi), piece, r, |v| project_onto_cone(lim, v))
+                        }
+                        _ => {
+                            project_contact::<1, _>(fixed(g), z, fixed_mut(fi), piece, r, |v| project_onto_cone(lim, v))
+                        }
+                    };
+                }
+                squares
             }
         }
-        squares
     }
 
     fn lose_curvature(p: &Problem, pieces: &[Piece], planes: &mut [Option<Plane>], m: &mut [[f64; 6]; 6]) {
-        let contacts = p.friction_sets().iter().zip(pieces).zip(planes);
-        if p.all_hard() {
-            let (columns, _) = p.range_rows();
-            for (((lim, piece), plane), g) in contacts.zip(Layout::hard_contacts(columns)) {
-                *plane = lose_cone_curvature(piece, lim, g, None, m);
+        let (columns, _) = p.range_rows();
+        let contacts = p.friction_sets().iter().zip(pieces).zip(planes.iter_mut());
+        match p.uniform_width() {
+            Some(3) => {
+                for (((lim, piece), plane), g) in contacts.zip(columns.as_chunks::<3>().0) {
+                    *plane = lose_cone_curvature(piece, lim, g, None, m);
+                }
             }
-            return;
-        }
-        for (i, ((lim, piece), plane)) in contacts.enumerate() {
-            let g = p.contact_columns(i);
-            *plane = match g.len() {
-                3 => lose_cone_curvature::<3>(piece, lim, fixed(g), None, m),
-                4 => lose_cone_curvature::<4>(piece, lim, fixed(g), Some(p.tangential_gram(i)), m),
-                _ => lose_cone_curvature::<1>(piece, lim, fixed(g), None, m),
-            };
+            Some(4) => {
+                let soft = columns.as_chunks::<4>().0.iter().zip(p.tangential_grams());
+                for (((lim, piece), plane), (g, t)) in contacts.zip(soft) {
+                    *plane = lose_cone_curvature(piece, lim, g, Some(t), m);
+                }
+            }
+            _ => {
+                for (i, ((lim, piece), plane)) in contacts.enumerate() {
+                    let g = p.contact_columns(i);
+                    *plane = match g.len() {
+                        3 => lose_cone_curvature::<3>(piece, lim, fixed(g), None, m),
+                        4 => lose_cone_curvature::<4>(piece, lim, fixed(g), Some(p.tangential_gram(i)), m),
+                        _ => lose_cone_curvature::<1>(piece, lim, fixed(g), None, m),
+                    };
+                }
+            }
         }
     }
 
@@ -601,6 +615,24 @@ impl Projections for RoundCones {
     fn scale(piece: &mut Piece, alpha: f64) {
         piece.scale(alpha);
     }
+}
+
+/// [`RoundCones::project`] where every contact has `W` components: the per-contact tables split
+/// into chunks of `W`, without a contact's range looked up and its width dispatched.
+fn project_uniform<const W: usize>(
+    p: &Problem,
+    columns: &[[f64; 6]],
+    z: &[f64; 6],
+    f: &mut [f64],
+    pieces: &mut [Piece],
+    r: &mut [f64; 6],
+) -> f64 {
+    let contacts = columns.as_chunks::<W>().0.iter().zip(f.as_chunks_mut::<W>().0);
+    let mut squares = 0.0;
+    for (((g, fi), piece), lim) in contacts.zip(pieces.iter_mut()).zip(p.friction_sets()) {
+        squares += project_contact(g, z, fi, piece, r, |v| project_onto_cone(lim, v));
+    }
+    squares
 }
 
 /// Contact `i`'s active rows `(kind, lambda)` at the forces `f`: `lambda a` added to its part
