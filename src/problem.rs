@@ -4,7 +4,7 @@ use crate::domain::check_magnitude;
 use crate::error::{Error, invalid};
 use crate::friction::{Friction, FrictionSet, Kind, Row, Shape};
 use crate::geometry::contact::{Contact, ContactModel, Frame, check_friction, grasp_block, validate_contact};
-use crate::geometry::layout::Layout;
+use crate::geometry::layout::{HARD, Layout};
 use crate::geometry::reduction::Reduction;
 use crate::linalg::{axpy, column, dot, max, norm, packed_gram};
 use crate::report::Evaluation;
@@ -90,7 +90,6 @@ pub(crate) struct Problem {
     layout: Layout,
     models: Vec<ContactModel>,
     /// Of the models: fixed at creation, asked on the hot paths.
-    all_hard: bool,
     uniform_width: Option<usize>,
     has_torsion: bool,
     /// `gamma / mu` of each soft contact (1 for the others): the torsion is `tau = k tau'`, and
@@ -144,7 +143,6 @@ impl Problem {
             .collect();
         let has_torsion = models.iter().any(|m| matches!(m, ContactModel::Soft { .. }));
         let mut p = Problem {
-            all_hard: layout.all_hard(),
             uniform_width: layout.uniform_width(),
             has_torsion,
             layout,
@@ -205,7 +203,7 @@ impl Problem {
 
     /// Whether every contact is hard (what the exact cone's methods take).
     pub(crate) fn all_hard(&self) -> bool {
-        self.all_hard
+        self.uniform_width == Some(HARD)
     }
 
     /// The number of components of every contact, when all contacts have the same (all hard,
@@ -542,7 +540,7 @@ impl Problem {
         let mut squares = 0.0;
         for (i, (lim, &o)) in self.sets.iter().zip(self.layout.starts()).enumerate() {
             // Hard contacts' own path first: the common case, and the shortest.
-            let e = if self.all_hard || lim.shape == Shape::Hard {
+            let e = if self.all_hard() || lim.shape == Shape::Hard {
                 let fi = Layout::hard(f, o);
                 squares += fi[0] * fi[0] + fi[1] * fi[1] + fi[2] * fi[2];
                 self.friction.examine(lim, fi)
