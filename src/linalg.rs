@@ -169,35 +169,47 @@ pub(crate) fn jacobi_svd(a: &mut [f64], rows: usize, cols: usize, v: &mut [f64])
     }
 }
 
-/// Orthonormal basis of the orthogonal complement of the span of the `r` orthonormal columns of
-/// `u` (`rows x r`, destroyed), written as the rows of `out` (`(rows - r) x rows`, column-major,
-/// leading dimension `rows - r`). Householder QR of `u`; `tau` holds `r` scratch values.
-pub(crate) fn orthogonal_complement(u: &mut [f64], rows: usize, r: usize, tau: &mut [f64], out: &mut [f64]) {
+/// Householder QR of the `rows x r` column-major `a` (`rows >= r`), in place: `R`'s strict upper
+/// triangle stays above `a`'s diagonal, its diagonal goes to `diag`, and reflector `k`
+/// (`H_k = I - tau[k] v_k v_k^T`, `v_k` zero above row `k`) takes rows `k..` of column `k`, so
+/// that `a_in = H_0 ... H_{r-1} [R; 0]`. A zero column gives `tau[k] = 0` and `R_kk = 0`.
+pub(crate) fn householder_qr(a: &mut [f64], rows: usize, r: usize, tau: &mut [f64], diag: &mut [f64]) {
     for k in 0..r {
-        let x = &mut u[k * rows + k..(k + 1) * rows];
+        let x = &mut a[k * rows + k..(k + 1) * rows];
         let len = norm(x);
         let alpha = if x[0] > 0.0 { -len } else { len };
         x[0] -= alpha;
         let vv = dot(x, x);
         tau[k] = if vv > 0.0 { 2.0 / vv } else { 0.0 };
+        diag[k] = alpha;
         for j in k + 1..r {
-            let (vk, cj) = two_columns(u, rows, k, j);
+            let (vk, cj) = two_columns(a, rows, k, j);
             let w = tau[k] * dot(&vk[k..], &cj[k..]);
             axpy(-w, &vk[k..], &mut cj[k..]);
         }
     }
+}
+
+/// `x = H_0 ... H_{r-1} x` with the reflectors [`householder_qr`] left in `a`: column `j` of `Q`
+/// from `e_j`.
+pub(crate) fn apply_reflectors(a: &[f64], rows: usize, r: usize, tau: &[f64], x: &mut [f64]) {
+    for k in (0..r).rev() {
+        let vk = &a[k * rows + k..(k + 1) * rows];
+        let w = tau[k] * dot(vk, &x[k..]);
+        axpy(-w, vk, &mut x[k..]);
+    }
+}
+
+/// Orthonormal basis of the orthogonal complement of the span of the `r` columns that
+/// [`householder_qr`] factored into `a`: columns `r..rows` of `Q`, written as the columns of `out`
+/// (`rows x (rows - r)`, column-major).
+pub(crate) fn complement_from_reflectors(a: &[f64], rows: usize, r: usize, tau: &[f64], out: &mut [f64]) {
     let d = rows - r;
     out[..d * rows].fill(0.0);
     for c in 0..d {
-        // Column r + c of Q = H_0 ... H_{r-1} e_{r+c}, assembled in row c of `out`.
-        out[c + d * (r + c)] = 1.0;
-        for k in (0..r).rev() {
-            let vk = &u[k * rows..(k + 1) * rows];
-            let w = tau[k] * (k..rows).map(|i| vk[i] * out[c + d * i]).sum::<f64>();
-            for i in k..rows {
-                out[c + d * i] -= w * vk[i];
-            }
-        }
+        let x = &mut out[c * rows..(c + 1) * rows];
+        x[r + c] = 1.0;
+        apply_reflectors(a, rows, r, tau, x);
     }
 }
 
@@ -361,18 +373,48 @@ mod tests {
         let s = 0.5f64.sqrt();
         let u0 = vec![s, s, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0];
         let mut u = u0.clone();
-        let mut tau = [0.0; 2];
+        let (mut tau, mut diag) = ([0.0; 2], [0.0; 2]);
         let mut out = vec![0.0; 8];
-        orthogonal_complement(&mut u, rows, 2, &mut tau, &mut out);
-        let d = 2;
-        let row = |c: usize| -> Vec<f64> { (0..rows).map(|i| out[c + d * i]).collect() };
-        for c in 0..d {
-            assert!((norm(&row(c)) - 1.0).abs() < 1e-15);
+        householder_qr(&mut u, rows, 2, &mut tau, &mut diag);
+        complement_from_reflectors(&u, rows, 2, &tau, &mut out);
+        let col = |c: usize| &out[c * rows..(c + 1) * rows];
+        for c in 0..2 {
+            assert!((norm(col(c)) - 1.0).abs() < 1e-15);
             for k in 0..2 {
-                assert!(dot(&row(c), &u0[k * rows..(k + 1) * rows]).abs() < 1e-15);
+                assert!(dot(col(c), &u0[k * rows..(k + 1) * rows]).abs() < 1e-15);
             }
         }
-        assert!(dot(&row(0), &row(1)).abs() < 1e-15);
+        assert!(dot(col(0), col(1)).abs() < 1e-15);
+    }
+
+    /// `Q R` with `Q`'s columns from the reflectors gives back the factored matrix, and those
+    /// columns are orthonormal.
+    #[test]
+    fn householder_factors_multiply_back() {
+        let (rows, r) = (7, 4);
+        let a0: Vec<f64> = (0..rows * r).map(|k| ((k * 37 % 11) as f64 - 5.0) / 3.0).collect();
+        let mut a = a0.clone();
+        let (mut tau, mut diag) = ([0.0; 4], [0.0; 4]);
+        householder_qr(&mut a, rows, r, &mut tau, &mut diag);
+        let q: Vec<Vec<f64>> = (0..r)
+            .map(|j| {
+                let mut x = vec![0.0; rows];
+                x[j] = 1.0;
+                apply_reflectors(&a, rows, r, &tau, &mut x);
+                x
+            })
+            .collect();
+        for j in 0..r {
+            for k in 0..r {
+                let want = if j == k { 1.0 } else { 0.0 };
+                assert!((dot(&q[j], &q[k]) - want).abs() < 1e-14);
+            }
+            for i in 0..rows {
+                let rkj = |k: usize| if k == j { diag[j] } else { a[j * rows + k] };
+                let back: f64 = (0..=j).map(|k| q[k][i] * rkj(k)).sum();
+                assert!((back - a0[i + rows * j]).abs() < 1e-13, "({i},{j})");
+            }
+        }
     }
 
     #[test]

@@ -100,6 +100,8 @@ pub(crate) struct Problem {
     /// curvature a soft finger on its cone's surface loses in part (see the exact cone's dual
     /// Newton method); fixed by the geometry.
     tangential_grams: Vec<[f64; 21]>,
+    /// The contact frames of the geometry being loaded, checked before any is used.
+    frames: Vec<Frame>,
     /// The grasp matrix in the solver's coordinates (soft contacts' torsion scaled to `tau'`),
     /// and as the contact models define it (the same when no contact is soft).
     g: Vec<f64>,
@@ -149,6 +151,7 @@ impl Problem {
             models: models.to_vec(),
             torsion_scale: vec![1.0; models.len()],
             tangential_grams: vec![[0.0; 21]; if has_torsion { models.len() } else { 0 }],
+            frames: vec![[[0.0; 3]; 3]; models.len()],
             g: vec![0.0; 6 * cols],
             g_model: vec![0.0; 6 * cols],
             g_norm: 0.0,
@@ -286,16 +289,15 @@ impl Problem {
         self.check_count(n)?;
         for i in 0..n {
             let c = contact(i);
-            validate_contact(&c, &self.models[i]).map_err(|e| prefix(e, i))?;
+            self.frames[i] = validate_contact(&c, &self.models[i]).map_err(|e| prefix(e, i))?;
             check_magnitude(&c.position, "contact position").map_err(|e| prefix(e, i))?;
         }
         for i in 0..n {
             let c = contact(i);
-            let frame: Frame = validate_contact(&c, &self.models[i])?;
             let columns = self.layout.range(i);
             grasp_block(
                 &c.position,
-                &frame,
+                &self.frames[i],
                 &mut self.g_model[6 * columns.start..6 * columns.end],
             );
             self.set_friction(i, c.friction);
@@ -459,6 +461,17 @@ impl Problem {
     /// in it (active set, dual gradient) ask for it before they run.
     pub(crate) fn update_null(&mut self) {
         self.red.update_null();
+    }
+
+    /// Multipliers of the rows [`Problem::range_rows`] as those of the equilibrium `G f = -w`
+    /// (see [`Reduction::wrench_multipliers`]).
+    pub(crate) fn wrench_multipliers(&self, z: &[f64; 6]) -> [f64; 6] {
+        self.red.wrench_multipliers(z)
+    }
+
+    /// The inverse of [`Problem::wrench_multipliers`] on the current grasp.
+    pub(crate) fn range_multipliers(&self, u: &[f64; 6]) -> [f64; 6] {
+        self.red.range_multipliers(u)
     }
 
     /// `||N^T g||` without the basis (see [`Reduction::null_part_norm`]); `g` is overwritten.

@@ -1,7 +1,12 @@
 //! The paper's reduction `f = f_p + N h`: particular solution `f_p = -G^+ w` and an orthonormal
-//! null-space basis `N` of the grasp matrix, from a rank-revealing SVD.
+//! null-space basis `N` of the grasp matrix. A well-conditioned grasp (nearly all of them) is
+//! factored by one Householder QR of `(D G)^T`; the others by a rank-revealing SVD, slower but
+//! accurate to round-off relative to each singular value, which a rank decision and a grasp
+//! near singular need.
 
-use crate::linalg::{axpy, axpy6, dot6, jacobi_svd, norm, orthogonal_complement};
+use crate::linalg::{
+    apply_reflectors, axpy, axpy6, complement_from_reflectors, dot6, householder_qr, jacobi_svd, norm,
+};
 
 /// Singular values at or below this fraction of the largest one count as zero. Decided on the
 /// grasp matrix with its torque rows divided by the grasp's length scale, so that the rank does
@@ -21,14 +26,28 @@ pub const RANK_TOLERANCE: f64 = 1e-10;
 /// explicit one.
 const FACTORED_BELOW: f64 = 1e-4;
 
+/// Which factorisation describes the current grasp.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Factors {
+    /// `(D G)^T = Q [R; 0]`, full rank, `||R||_F ||R^-1||_F <= 1 / FACTORED_BELOW`: `usig`
+    /// holds the Householder reflectors, `tri` `R` and `tri_inv` `R^-1`.
+    Qr,
+    /// The SVD: `usig` holds `(D G)^T V`, `v` holds `V`.
+    Svd,
+}
+
 /// SVD-based reduction of one grasp matrix, in buffers sized once for `cols = 3n` columns.
 #[derive(Clone, Debug)]
 pub(crate) struct Reduction {
     cols: usize,
     rank: usize,
+    factors: Factors,
+    /// `R` and `R^-1` of [`Factors::Qr`] (upper triangular, `tri[k][j] = R_kj`).
+    tri: [[f64; 6]; 6],
+    tri_inv: [[f64; 6]; 6],
     /// Length scale `L` dividing the torque rows (`D = diag(1, 1, 1, 1/L, 1/L, 1/L)`).
     length: f64,
-    /// `(D G)^T V`: columns are `sigma_j u_j` (`cols x 6`).
+    /// `(D G)^T V`: columns are `sigma_j u_j` (`cols x 6`); the reflectors of [`Factors::Qr`].
     usig: Vec<f64>,
     v: [f64; 36],
     in_range: [bool; 6],
@@ -38,10 +57,11 @@ pub(crate) struct Reduction {
     nt: Vec<f64>,
     /// `N` (`cols x d`, column-major): each basis vector is contiguous.
     n: Vec<f64>,
-    /// Columns of `V^T D G`, one per force component, zero in the rows outside the range: the
-    /// equilibrium rows in a basis where their Gram matrix is diagonal,
+    /// Columns of `B`, one per force component: the equilibrium rows in a basis where their
+    /// Gram matrix is diagonal, `B = V^T D G` (zero in the rows outside the range) or
+    /// `B = Q_1^T = R^-T D G` (the first six columns of `Q`, transposed),
     range_columns: Vec<[f64; 6]>,
-    /// and that diagonal, `sigma_j^2` (0 outside the range).
+    /// and that diagonal, `sigma_j^2` (0 outside the range) or 1.
     range_gram: [f64; 6],
     scratch: Vec<f64>,
     tau: [f64; 6],
@@ -57,6 +77,9 @@ impl Reduction {
         Reduction {
             cols,
             rank: 0,
+            factors: Factors::Svd,
+            tri: [[0.0; 6]; 6],
+            tri_inv: [[0.0; 6]; 6],
             length: 1.0,
             usig: vec![0.0; cols * 6],
             v: [0.0; 36],
@@ -73,7 +96,8 @@ impl Reduction {
         }
     }
 
-    /// Recomputes everything from `g` (6 x cols, column-major).
+    /// Recomputes everything from `g` (6 x cols, column-major): by QR when the grasp is well
+    /// conditioned, else by the SVD.
     pub(crate) fn compute(&mut self, g: &[f64]) {
         let cols = self.cols;
         let (force, torque) = (0..cols).fold((0.0f64, 0.0f64), |(f, t), c| {
@@ -85,12 +109,87 @@ impl Reduction {
         } else {
             1.0
         };
+        self.scaled_transpose(g);
+        self.null_stale = true;
+        if cols >= 6 && self.factor_qr() {
+            self.factors = Factors::Qr;
+            self.rank = 6;
+            self.in_range = [true; 6];
+            self.ill_conditioned = false;
+            self.qr_rows();
+            return;
+        }
+        self.factors = Factors::Svd;
+        self.scaled_transpose(g);
+        self.compute_svd();
+    }
+
+    /// `usig = (D G)^T`.
+    fn scaled_transpose(&mut self, g: &[f64]) {
+        let cols = self.cols;
         for j in 0..6 {
             let dj = self.row_scale(j);
             for c in 0..cols {
                 self.usig[c + cols * j] = dj * g[j + 6 * c];
             }
         }
+    }
+
+    /// Householder QR of `usig`, with `R^-1`: `true` if the grasp is well conditioned enough for
+    /// the explicit pseudo-inverse (`||R||_F ||R^-1||_F`, an upper bound on the condition number
+    /// within a factor `6`, at most `1 / FACTORED_BELOW`).
+    fn factor_qr(&mut self) -> bool {
+        let mut diag = [0.0; 6];
+        householder_qr(&mut self.usig, self.cols, 6, &mut self.tau, &mut diag);
+        let cols = self.cols;
+        for k in 0..6 {
+            for j in 0..6 {
+                self.tri[k][j] = match j {
+                    _ if j == k => diag[k],
+                    _ if j > k => self.usig[j * cols + k],
+                    _ => 0.0,
+                };
+            }
+        }
+        for j in 0..6 {
+            self.tri_inv[j] = [0.0; 6];
+        }
+        for j in 0..6 {
+            self.tri_inv[j][j] = 1.0 / diag[j];
+            for i in (0..j).rev() {
+                let s: f64 = (i + 1..=j).map(|k| self.tri[i][k] * self.tri_inv[k][j]).sum();
+                self.tri_inv[i][j] = -s / diag[i];
+            }
+        }
+        let frobenius = |m: &[[f64; 6]; 6]| m.iter().flatten().map(|x| x * x).sum::<f64>().sqrt();
+        let bound = frobenius(&self.tri) * frobenius(&self.tri_inv);
+        bound.is_finite() && bound * FACTORED_BELOW <= 1.0
+    }
+
+    /// The equilibrium rows `Q_1^T` and `-(D G)^+ D = -Q_1 R^-T D` from the QR factors.
+    fn qr_rows(&mut self) {
+        let cols = self.cols;
+        let q = &mut self.scratch[..cols];
+        for j in 0..6 {
+            q.fill(0.0);
+            q[j] = 1.0;
+            apply_reflectors(&self.usig, cols, 6, &self.tau, q);
+            for (row, &x) in self.range_columns.iter_mut().zip(q.iter()) {
+                row[j] = x;
+            }
+        }
+        self.range_gram = [1.0; 6];
+        for (p, row) in self.pinv.iter_mut().zip(&self.range_columns) {
+            *p = std::array::from_fn(|k| {
+                let s: f64 = (k..6).map(|j| row[j] * self.tri_inv[k][j]).sum();
+                -s * if k < 3 { 1.0 } else { 1.0 / self.length }
+            });
+        }
+    }
+
+    /// The SVD of `usig`, and everything from it.
+    fn compute_svd(&mut self) {
+        let cols = self.cols;
         jacobi_svd(&mut self.usig, cols, 6, &mut self.v);
         let sigma: [f64; 6] = std::array::from_fn(|j| norm(&self.usig[cols * j..cols * (j + 1)]));
         let smax = sigma.iter().cloned().fold(0.0, f64::max);
@@ -119,24 +218,56 @@ impl Reduction {
             }
             self.range_gram[j] = sigma[j] * sigma[j];
         }
-        self.null_stale = true;
     }
 
     /// Builds `N` and `N^T` for the current grasp if not done since it changed: the orthogonal
-    /// complement of the range basis `u_j` that [`Reduction::compute`] left in `scratch`.
+    /// complement of the range, from the QR's reflectors, or from a QR of the SVD's range basis
+    /// `u_j` that [`Reduction::compute_svd`] left in `scratch`.
     pub(crate) fn update_null(&mut self) {
         if !self.null_stale {
             return;
         }
-        let cols = self.cols;
-        orthogonal_complement(&mut self.scratch, cols, self.rank, &mut self.tau, &mut self.nt);
+        let (cols, rank) = (self.cols, self.rank);
+        let reflectors = match self.factors {
+            Factors::Qr => &self.usig,
+            Factors::Svd => {
+                let mut diag = [0.0; 6];
+                householder_qr(&mut self.scratch, cols, rank, &mut self.tau, &mut diag);
+                &self.scratch
+            }
+        };
+        complement_from_reflectors(reflectors, cols, rank, &self.tau, &mut self.n);
         let d = self.null_dim();
         for k in 0..d {
             for c in 0..cols {
-                self.n[c + cols * k] = self.nt[k + d * c];
+                self.nt[k + d * c] = self.n[c + cols * k];
             }
         }
         self.null_stale = false;
+    }
+
+    /// The multipliers `z` of the rows `B f = t` ([`Reduction::range_rows`]) as the multipliers
+    /// `u` of the equilibrium `G f = -w` itself (`z . B f = u . G f`): independent of the basis,
+    /// so they carry a warm start from one grasp to the next.
+    pub(crate) fn wrench_multipliers(&self, z: &[f64; 6]) -> [f64; 6] {
+        std::array::from_fn(|k| {
+            let s: f64 = match self.factors {
+                Factors::Qr => (k..6).map(|j| self.tri_inv[k][j] * z[j]).sum(),
+                Factors::Svd => (0..6).filter(|&j| self.in_range[j]).map(|j| self.v[k + 6 * j] * z[j]).sum(),
+            };
+            s * self.row_scale(k)
+        })
+    }
+
+    /// The inverse of [`Reduction::wrench_multipliers`] on this grasp (the part of `u` outside
+    /// the range, which no force feels, dropped).
+    pub(crate) fn range_multipliers(&self, u: &[f64; 6]) -> [f64; 6] {
+        let y: [f64; 6] = std::array::from_fn(|k| u[k] / self.row_scale(k));
+        std::array::from_fn(|j| match self.factors {
+            Factors::Qr => (j..6).map(|k| self.tri[j][k] * y[k]).sum(),
+            Factors::Svd if self.in_range[j] => (0..6).map(|k| self.v[k + 6 * j] * y[k]).sum(),
+            Factors::Svd => 0.0,
+        })
     }
 
     /// `||N^T g||`, the part of `g` outside the range of `G^T`, without `N`: `g` less its
@@ -314,19 +445,71 @@ pub(crate) mod tests {
         }
     }
 
+    impl Reduction {
+        /// [`Reduction::compute`] through the SVD whatever the grasp's condition.
+        fn compute_by_svd(&mut self, g: &[f64]) {
+            self.compute(g);
+            self.factors = Factors::Svd;
+            self.scaled_transpose(g);
+            self.compute_svd();
+        }
+    }
+
+    /// On the report's grasp and on random ones, the QR's reduction is the SVD's: the same
+    /// pseudo-inverse (and the SVD's factored product), the same null space, and multipliers of
+    /// the equilibrium that act on the forces as `G^T u` through either basis of rows and come
+    /// back unchanged.
     #[test]
-    fn factored_and_explicit_particular_solutions_agree() {
-        let g = report_g();
-        let mut red = Reduction::new(9);
-        red.compute(&g);
-        red.update_null();
-        assert!(!red.ill_conditioned());
-        let w = [1.0, -2.0, 5.0, -4.0, 1.0, 2.0];
-        let (mut explicit, mut factored) = (vec![0.0; 9], vec![0.0; 9]);
-        red.particular(&w, &mut explicit);
-        red.particular_factored(&w, &mut factored);
-        for (a, b) in explicit.iter().zip(&factored) {
-            assert!((a - b).abs() < 1e-14, "{explicit:?} vs {factored:?}");
+    fn qr_and_svd_reductions_agree() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut random = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut grasps = vec![report_g()];
+        for cols in [6, 9, 12, 30] {
+            grasps.push((0..6 * cols).map(|_| random()).collect());
+        }
+        for g in grasps {
+            let cols = g.len() / 6;
+            let (mut qr, mut svd) = (Reduction::new(cols), Reduction::new(cols));
+            qr.compute(&g);
+            svd.compute_by_svd(&g);
+            assert_eq!((qr.factors, svd.factors), (Factors::Qr, Factors::Svd), "{cols}");
+            assert!(!svd.ill_conditioned());
+            let w = [1.0, -2.0, 5.0, -4.0, 1.0, 2.0];
+            let (mut a, mut b, mut c) = (vec![0.0; cols], vec![0.0; cols], vec![0.0; cols]);
+            qr.particular(&w, &mut a);
+            svd.particular(&w, &mut b);
+            svd.particular_factored(&w, &mut c);
+            let size = norm(&b);
+            for k in 0..cols {
+                assert!((a[k] - b[k]).abs() < 1e-13 * size && (c[k] - b[k]).abs() < 1e-13 * size);
+            }
+            qr.update_null();
+            svd.update_null();
+            let d = qr.null_dim();
+            let projector = |r: &Reduction, i: usize, j: usize| -> f64 {
+                (0..d).map(|k| r.nt()[k + d * i] * r.nt()[k + d * j]).sum()
+            };
+            for i in 0..cols {
+                for j in 0..cols {
+                    assert!((projector(&qr, i, j) - projector(&svd, i, j)).abs() < 1e-13);
+                }
+            }
+            let u = [0.3, -1.0, 0.7, 2.0, -0.4, 1.1];
+            for r in [&qr, &svd] {
+                let z = r.range_multipliers(&u);
+                let (columns, _) = r.range_rows();
+                for (col, c) in columns.iter().zip(0..) {
+                    let want: f64 = (0..6).map(|k| g[k + 6 * c] * u[k]).sum();
+                    assert!((dot6(col, &z) - want).abs() < 1e-13 * (1.0 + want.abs()));
+                }
+                let back = r.wrench_multipliers(&z);
+                assert!((0..6).all(|k| (back[k] - u[k]).abs() < 1e-13), "{back:?}");
+            }
         }
     }
 

@@ -180,7 +180,9 @@ pub(crate) type ConeDual = DualNewton<RoundCones>;
 /// State of the method, sized once for `n` contacts.
 #[derive(Clone, Debug)]
 pub(crate) struct DualNewton<S: Projections> {
-    /// The last solve's multipliers, and the problem scale they belong to, if it converged.
+    /// The last solve's multipliers, as those of the equilibrium itself
+    /// ([`Problem::wrench_multipliers`]: they stay a start when the grasp changes), and the problem
+    /// scale they belong to, if it converged.
     warm: Option<([f64; 6], f64)>,
     target: [f64; 6],
     /// `1 / sigma^2` on the range rows, 0 outside.
@@ -255,7 +257,7 @@ impl<S: Projections> DualNewton<S> {
         self.inv_gram = gram.map(|g| if g > 0.0 { 1.0 / g } else { 0.0 });
         let mut point = match self.warm.take() {
             // A change of scale means the wrench changed by orders of magnitude: nothing to keep.
-            Some((z, scale)) if scale == p.scale() => self.evaluate(p, z, false),
+            Some((u, scale)) if scale == p.scale() => self.evaluate(p, p.range_multipliers(&u), false),
             _ => self.cold_start(p),
         };
         self.lm = LM_START;
@@ -282,7 +284,7 @@ impl<S: Projections> DualNewton<S> {
             steps += 1;
             point = self.step(p, point).ok_or(steps)?;
         }
-        self.warm = Some((point.z, p.scale()));
+        self.warm = Some((p.wrench_multipliers(&point.z), p.scale()));
         Ok(self.converged(p, steps))
     }
 
@@ -880,7 +882,7 @@ pub(crate) mod tests {
         scales: &[f64],
     ) -> Vec<Vec<S::Piece>> {
         let _ = d.solve(p, 100);
-        let optimum = d.warm.map(|(z, _)| z);
+        let optimum = d.warm.map(|(u, _)| p.range_multipliers(&u));
         let start: [f64; 6] = std::array::from_fn(|j| d.target[j] * d.inv_gram[j]);
         let target = d.target;
         let scaled = scales
@@ -928,7 +930,7 @@ pub(crate) mod tests {
                 let mut d = ConeDual::new(p.layout());
                 // The start (`v = f_p`), scaled, and the optimum, where limits hold contacts.
                 let _ = d.solve(&p, 100);
-                let optimum = d.warm.map_or([0.0; 6], |(z, _)| z);
+                let optimum = d.warm.map_or([0.0; 6], |(u, _)| p.range_multipliers(&u));
                 let gram = *p.range_rows().1;
                 let start: [f64; 6] = std::array::from_fn(|j| d.target[j] * d.inv_gram[j]);
                 for z in [start, start.map(|x| 3.0 * x), start.map(|x| 0.5 * x), optimum] {
