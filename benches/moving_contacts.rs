@@ -177,13 +177,19 @@ fn percentile(v: &mut [f64], q: f64) -> f64 {
 fn main() {
     let mut c = Criterion::default().configure_from_args();
     let scene = scene();
-    let mut cases = Vec::new();
+    let (mut cases, mut iterations) = (Vec::new(), Vec::new());
     for (model, friction_model) in [("pyramid", FrictionModel::OuterPyramid), ("cone", FrictionModel::ExactCone)] {
         for moving in [false, true] {
             let mut case = Case::new(model, friction_model, moving, &scene);
-            for t in &scene {
-                assert_eq!(case.tick(t), Status::Optimal, "{}: a tick failed", case.id);
+            // The second lap is the one counted: it starts warm from the scene's last tick.
+            let mut total = 0;
+            for lap in 0..2 {
+                for t in &scene {
+                    assert_eq!(case.tick(t), Status::Optimal, "{}: a tick failed", case.id);
+                    total += lap * case.solver.report().iterations;
+                }
             }
+            iterations.push(f64::from(total) / TICKS as f64);
             cases.push(case);
         }
     }
@@ -198,15 +204,17 @@ fn main() {
     let mut times = tick_times(&mut cases, &scene, laps);
     let mut records = Vec::new();
     let mut group = c.benchmark_group("moving_contacts");
-    for (case, times) in cases.iter_mut().zip(times.iter_mut()) {
+    for ((case, times), iterations) in cases.iter_mut().zip(times.iter_mut()).zip(iterations) {
         let (p50, p99) = (percentile(times, 0.5), percentile(times, 0.99));
         println!(
-            "moving_contacts {}: tick p50 {p50:.0} ns, p99 {p99:.0} ns over {laps} laps of {TICKS} ticks",
+            "moving_contacts {}: tick p50 {p50:.0} ns, p99 {p99:.0} ns over {laps} laps of {TICKS} ticks; \
+             {iterations:.2} iterations per tick",
             case.id
         );
         records.push(
             Record::new()
                 .str("case", &case.id)
+                .num("iterations_mean", iterations)
                 .num("laps", laps as f64)
                 .num("tick_ns_p50", p50)
                 .num("tick_ns_p99", p99),

@@ -169,47 +169,69 @@ pub(crate) fn jacobi_svd(a: &mut [f64], rows: usize, cols: usize, v: &mut [f64])
     }
 }
 
-/// Householder QR of the `rows x r` column-major `a` (`rows >= r`), in place: `R`'s strict upper
-/// triangle stays above `a`'s diagonal, its diagonal goes to `diag`, and reflector `k`
-/// (`H_k = I - tau[k] v_k v_k^T`, `v_k` zero above row `k`) takes rows `k..` of column `k`, so
-/// that `a_in = H_0 ... H_{r-1} [R; 0]`. A zero column gives `tau[k] = 0` and `R_kk = 0`.
-pub(crate) fn householder_qr(a: &mut [f64], rows: usize, r: usize, tau: &mut [f64], diag: &mut [f64]) {
+/// Householder QR of the first `r <= min(6, rows)` columns of the `rows x 6` matrix `a` (one
+/// 6-wide row per array: a reflector updates every row with two 6-wide products), in place.
+/// Afterwards `R`'s strict upper triangle is above `a`'s diagonal, its diagonal in `diag`, and
+/// reflector `k` (`H_k = I - tau[k] v_k v_k^T`, `v_k` zero above row `k`) in rows `k..` of
+/// column `k`, so that `a_in = H_0 ... H_{r-1} [R; 0]` on those columns. A zero column gives
+/// `tau[k] = 0` and `R_kk = 0`.
+pub(crate) fn householder_qr6(a: &mut [[f64; 6]], r: usize, tau: &mut [f64; 6], diag: &mut [f64; 6]) {
     for k in 0..r {
-        let x = &mut a[k * rows + k..(k + 1) * rows];
-        let len = norm(x);
-        let alpha = if x[0] > 0.0 { -len } else { len };
-        x[0] -= alpha;
-        let vv = dot(x, x);
+        let len = a[k..].iter().map(|row| row[k] * row[k]).sum::<f64>().sqrt();
+        let x0 = a[k][k];
+        let alpha = if x0 > 0.0 { -len } else { len };
+        a[k][k] = x0 - alpha;
+        // ||x - alpha e_0||^2, with -alpha x0 = len |x0|.
+        let vv = 2.0 * len * (len + x0.abs());
         tau[k] = if vv > 0.0 { 2.0 / vv } else { 0.0 };
         diag[k] = alpha;
-        for j in k + 1..r {
-            let (vk, cj) = two_columns(a, rows, k, j);
-            let w = tau[k] * dot(&vk[k..], &cj[k..]);
-            axpy(-w, &vk[k..], &mut cj[k..]);
+        let mut w = [0.0; 6];
+        for row in &a[k..] {
+            axpy6(row[k], row, &mut w);
+        }
+        // Columns up to `k` stay: the reflector's own column holds it.
+        w[..=k].fill(0.0);
+        for row in &mut a[k..] {
+            let s = -tau[k] * row[k];
+            axpy6(s, &w, row);
         }
     }
 }
 
-/// `x = H_0 ... H_{r-1} x` with the reflectors [`householder_qr`] left in `a`: column `j` of `Q`
-/// from `e_j`.
-pub(crate) fn apply_reflectors(a: &[f64], rows: usize, r: usize, tau: &[f64], x: &mut [f64]) {
-    for k in (0..r).rev() {
-        let vk = &a[k * rows + k..(k + 1) * rows];
-        let w = tau[k] * dot(vk, &x[k..]);
-        axpy(-w, vk, &mut x[k..]);
+/// `Q_1`, the first six columns of `Q = H_0 ... H_5` from [`householder_qr6`]'s reflectors in
+/// `a`, one row per array of `q` (`a.len()` rows).
+pub(crate) fn thin_q6(a: &[[f64; 6]], tau: &[f64; 6], q: &mut [[f64; 6]]) {
+    q.fill([0.0; 6]);
+    for (j, row) in q.iter_mut().take(6).enumerate() {
+        row[j] = 1.0;
+    }
+    for k in (0..6).rev() {
+        let mut w = [0.0; 6];
+        for (v, row) in a[k..].iter().zip(&q[k..]) {
+            axpy6(v[k], row, &mut w);
+        }
+        for (v, row) in a[k..].iter().zip(&mut q[k..]) {
+            axpy6(-tau[k] * v[k], &w, row);
+        }
     }
 }
 
-/// Orthonormal basis of the orthogonal complement of the span of the `r` columns that
-/// [`householder_qr`] factored into `a`: columns `r..rows` of `Q`, written as the columns of `out`
-/// (`rows x (rows - r)`, column-major).
-pub(crate) fn complement_from_reflectors(a: &[f64], rows: usize, r: usize, tau: &[f64], out: &mut [f64]) {
+/// Orthonormal basis of the orthogonal complement of the span of the first `r` columns that
+/// [`householder_qr6`] factored into `a`: columns `r..rows` of `Q`, written as the columns of
+/// `out` (`rows x (rows - r)`, column-major).
+pub(crate) fn complement6(a: &[[f64; 6]], r: usize, tau: &[f64; 6], out: &mut [f64]) {
+    let rows = a.len();
     let d = rows - r;
     out[..d * rows].fill(0.0);
     for c in 0..d {
         let x = &mut out[c * rows..(c + 1) * rows];
         x[r + c] = 1.0;
-        apply_reflectors(a, rows, r, tau, x);
+        for k in (0..r).rev() {
+            let w = tau[k] * a[k..].iter().zip(&x[k..]).map(|(v, xi)| v[k] * xi).sum::<f64>();
+            for (v, xi) in a[k..].iter().zip(&mut x[k..]) {
+                *xi -= w * v[k];
+            }
+        }
     }
 }
 
@@ -369,50 +391,53 @@ mod tests {
 
     #[test]
     fn complement_is_orthonormal_and_orthogonal_to_u() {
-        let rows = 4;
         let s = 0.5f64.sqrt();
-        let u0 = vec![s, s, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0];
-        let mut u = u0.clone();
-        let (mut tau, mut diag) = ([0.0; 2], [0.0; 2]);
+        let u0 = [[s, 0.0], [s, 0.0], [0.0, 1.0], [0.0, 0.0]];
+        let mut u: Vec<[f64; 6]> = u0.iter().map(|r| [r[0], r[1], 0.0, 0.0, 0.0, 0.0]).collect();
+        let (mut tau, mut diag) = ([0.0; 6], [0.0; 6]);
         let mut out = vec![0.0; 8];
-        householder_qr(&mut u, rows, 2, &mut tau, &mut diag);
-        complement_from_reflectors(&u, rows, 2, &tau, &mut out);
-        let col = |c: usize| &out[c * rows..(c + 1) * rows];
+        householder_qr6(&mut u, 2, &mut tau, &mut diag);
+        complement6(&u, 2, &tau, &mut out);
+        let col = |c: usize| &out[c * 4..(c + 1) * 4];
         for c in 0..2 {
             assert!((norm(col(c)) - 1.0).abs() < 1e-15);
             for k in 0..2 {
-                assert!(dot(col(c), &u0[k * rows..(k + 1) * rows]).abs() < 1e-15);
+                let along: f64 = (0..4).map(|i| col(c)[i] * u0[i][k]).sum();
+                assert!(along.abs() < 1e-15);
             }
         }
         assert!(dot(col(0), col(1)).abs() < 1e-15);
     }
 
-    /// `Q R` with `Q`'s columns from the reflectors gives back the factored matrix, and those
-    /// columns are orthonormal.
+    /// `Q_1 R` gives back the factored matrix, `Q_1`'s columns are orthonormal and the
+    /// complement's columns are orthogonal to them.
     #[test]
     fn householder_factors_multiply_back() {
-        let (rows, r) = (7, 4);
-        let a0: Vec<f64> = (0..rows * r).map(|k| ((k * 37 % 11) as f64 - 5.0) / 3.0).collect();
-        let mut a = a0.clone();
-        let (mut tau, mut diag) = ([0.0; 4], [0.0; 4]);
-        householder_qr(&mut a, rows, r, &mut tau, &mut diag);
-        let q: Vec<Vec<f64>> = (0..r)
-            .map(|j| {
-                let mut x = vec![0.0; rows];
-                x[j] = 1.0;
-                apply_reflectors(&a, rows, r, &tau, &mut x);
-                x
-            })
+        let rows = 9;
+        let a0: Vec<[f64; 6]> = (0..rows)
+            .map(|i| std::array::from_fn(|j| (((i * 6 + j) * 37 % 11) as f64 - 5.0) / 3.0))
             .collect();
-        for j in 0..r {
-            for k in 0..r {
+        let mut a = a0.clone();
+        let (mut tau, mut diag) = ([0.0; 6], [0.0; 6]);
+        householder_qr6(&mut a, 6, &mut tau, &mut diag);
+        let mut q = vec![[0.0; 6]; rows];
+        thin_q6(&a, &tau, &mut q);
+        let mut n = vec![0.0; rows * (rows - 6)];
+        complement6(&a, 6, &tau, &mut n);
+        for j in 0..6 {
+            for k in 0..6 {
                 let want = if j == k { 1.0 } else { 0.0 };
-                assert!((dot(&q[j], &q[k]) - want).abs() < 1e-14);
+                let qq: f64 = q.iter().map(|row| row[j] * row[k]).sum();
+                assert!((qq - want).abs() < 1e-14);
+            }
+            for c in 0..rows - 6 {
+                let qn: f64 = (0..rows).map(|i| q[i][j] * n[c * rows + i]).sum();
+                assert!(qn.abs() < 1e-14);
             }
             for i in 0..rows {
-                let rkj = |k: usize| if k == j { diag[j] } else { a[j * rows + k] };
-                let back: f64 = (0..=j).map(|k| q[k][i] * rkj(k)).sum();
-                assert!((back - a0[i + rows * j]).abs() < 1e-13, "({i},{j})");
+                let rkj = |k: usize| if k == j { diag[j] } else { a[k][j] };
+                let back: f64 = (0..=j).map(|k| q[i][k] * rkj(k)).sum();
+                assert!((back - a0[i][j]).abs() < 1e-13, "({i},{j})");
             }
         }
     }

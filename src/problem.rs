@@ -83,6 +83,12 @@ pub(crate) struct Scan {
     pub force_norm: f64,
 }
 
+/// Violations within this fraction of each other count as equal in [`Problem::scan`]: the lower
+/// contact is taken, so that round-off (another factorisation of the same grasp, another
+/// compiler's contraction of a product) does not choose between the mirror-image constraints of
+/// a symmetric grasp, which would change the active-set method's path and its count of changes.
+const TIE: f64 = 1e-12;
+
 /// The grasp, its friction sets, the wrench and the reduction, held for every method: they read
 /// it through its methods, and only the solver changes it.
 #[derive(Clone, Debug)]
@@ -535,8 +541,9 @@ impl Problem {
         }
     }
 
-    /// The most violated constraint (per unit row norm) at forces `f`, with the friction figures
-    /// a solve report needs, in one pass over the contacts.
+    /// The most violated constraint (per unit row norm) at forces `f`, the lowest contact among
+    /// those within [`TIE`] of it, with the friction figures a solve report needs, in one pass
+    /// over the contacts.
     // Inlined into the methods' loops, which it ends or continues once per step.
     #[inline(always)]
     pub(crate) fn scan(&self, f: &[f64]) -> Scan {
@@ -561,7 +568,7 @@ impl Problem {
                 squares += f[o..o + lim.shape.components()].iter().map(|x| x * x).sum::<f64>();
                 self.friction.examine_at(lim, f, o)
             };
-            if e.value > scan.worst.value {
+            if e.value - scan.worst.value > TIE * e.value.abs() {
                 scan.worst = Worst {
                     contact: i,
                     kind: e.kind,
@@ -695,6 +702,15 @@ impl Problem {
     /// rank is below 6.
     pub(crate) fn left_null_vector(&self) -> Option<[f64; 6]> {
         self.red.left_null_vector()
+    }
+}
+
+#[cfg(test)]
+impl Problem {
+    /// The grasp reduced again through the SVD, whatever its condition.
+    pub(crate) fn reduce_by_svd(&mut self) {
+        self.red.compute_by_svd(&self.g);
+        self.fp_stale = true;
     }
 }
 

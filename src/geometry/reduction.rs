@@ -4,9 +4,7 @@
 //! accurate to round-off relative to each singular value, which a rank decision and a grasp
 //! near singular need.
 
-use crate::linalg::{
-    apply_reflectors, axpy, axpy6, complement_from_reflectors, dot6, householder_qr, jacobi_svd, norm,
-};
+use crate::linalg::{axpy, axpy6, complement6, dot6, householder_qr6, jacobi_svd, norm, thin_q6};
 
 /// Singular values at or below this fraction of the largest one count as zero. Decided on the
 /// grasp matrix with its torque rows divided by the grasp's length scale, so that the rank does
@@ -29,8 +27,8 @@ const FACTORED_BELOW: f64 = 1e-4;
 /// Which factorisation describes the current grasp.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Factors {
-    /// `(D G)^T = Q [R; 0]`, full rank, `||R||_F ||R^-1||_F <= 1 / FACTORED_BELOW`: `usig`
-    /// holds the Householder reflectors, `tri` `R` and `tri_inv` `R^-1`.
+    /// `(D G)^T = Q [R; 0]`, full rank, `||R||_F ||R^-1||_F <= 1 / FACTORED_BELOW`:
+    /// `reflectors` holds the Householder reflectors, `tri` `R` and `tri_inv` `R^-1`.
     Qr,
     /// The SVD: `usig` holds `(D G)^T V`, `v` holds `V`.
     Svd,
@@ -47,8 +45,11 @@ pub(crate) struct Reduction {
     tri_inv: [[f64; 6]; 6],
     /// Length scale `L` dividing the torque rows (`D = diag(1, 1, 1, 1/L, 1/L, 1/L)`).
     length: f64,
-    /// `(D G)^T V`: columns are `sigma_j u_j` (`cols x 6`); the reflectors of [`Factors::Qr`].
+    /// `(D G)^T V` of [`Factors::Svd`]: columns are `sigma_j u_j` (`cols x 6`).
     usig: Vec<f64>,
+    /// One row per force component: the Householder reflectors of `(D G)^T` ([`Factors::Qr`]),
+    /// or the SVD's orthonormal range basis `u_j`, then its reflectors once `N` is built.
+    reflectors: Vec<[f64; 6]>,
     v: [f64; 36],
     in_range: [bool; 6],
     /// `-(D G)^+ D` (`cols x 6`), one row per force component: `f_p[c] = pinv[c] . w`.
@@ -63,7 +64,6 @@ pub(crate) struct Reduction {
     range_columns: Vec<[f64; 6]>,
     /// and that diagonal, `sigma_j^2` (0 outside the range) or 1.
     range_gram: [f64; 6],
-    scratch: Vec<f64>,
     tau: [f64; 6],
     /// Whether the kept singular values span more than `1 / FACTORED_BELOW`.
     ill_conditioned: bool,
@@ -89,7 +89,7 @@ impl Reduction {
             n: vec![0.0; cols * cols],
             range_columns: vec![[0.0; 6]; cols],
             range_gram: [0.0; 6],
-            scratch: vec![0.0; cols * 6],
+            reflectors: vec![[0.0; 6]; cols],
             tau: [0.0; 6],
             ill_conditioned: false,
             null_stale: true,
@@ -109,9 +109,8 @@ impl Reduction {
         } else {
             1.0
         };
-        self.scaled_transpose(g);
         self.null_stale = true;
-        if cols >= 6 && self.factor_qr() {
+        if cols >= 6 && self.factor_qr(g) {
             self.factors = Factors::Qr;
             self.rank = 6;
             self.in_range = [true; 6];
@@ -124,7 +123,7 @@ impl Reduction {
         self.compute_svd();
     }
 
-    /// `usig = (D G)^T`.
+    /// `usig = (D G)^T`, column-major.
     fn scaled_transpose(&mut self, g: &[f64]) {
         let cols = self.cols;
         for j in 0..6 {
@@ -135,25 +134,24 @@ impl Reduction {
         }
     }
 
-    /// Householder QR of `usig`, with `R^-1`: `true` if the grasp is well conditioned enough for
-    /// the explicit pseudo-inverse (`||R||_F ||R^-1||_F`, an upper bound on the condition number
-    /// within a factor `6`, at most `1 / FACTORED_BELOW`).
-    fn factor_qr(&mut self) -> bool {
+    /// Householder QR of `(D G)^T`, with `R^-1`: `true` if the grasp is well conditioned enough
+    /// for the explicit pseudo-inverse (`||R||_F ||R^-1||_F`, an upper bound on the condition
+    /// number within a factor `6`, at most `1 / FACTORED_BELOW`).
+    fn factor_qr(&mut self, g: &[f64]) -> bool {
+        let d = self.row_scales();
+        for (row, col) in self.reflectors.iter_mut().zip(g.chunks_exact(6)) {
+            *row = std::array::from_fn(|k| d[k] * col[k]);
+        }
         let mut diag = [0.0; 6];
-        householder_qr(&mut self.usig, self.cols, 6, &mut self.tau, &mut diag);
-        let cols = self.cols;
+        householder_qr6(&mut self.reflectors, 6, &mut self.tau, &mut diag);
         for k in 0..6 {
-            for j in 0..6 {
-                self.tri[k][j] = match j {
-                    _ if j == k => diag[k],
-                    _ if j > k => self.usig[j * cols + k],
-                    _ => 0.0,
-                };
-            }
+            self.tri[k] = std::array::from_fn(|j| match j {
+                _ if j == k => diag[k],
+                _ if j > k => self.reflectors[k][j],
+                _ => 0.0,
+            });
         }
-        for j in 0..6 {
-            self.tri_inv[j] = [0.0; 6];
-        }
+        self.tri_inv = [[0.0; 6]; 6];
         for j in 0..6 {
             self.tri_inv[j][j] = 1.0 / diag[j];
             for i in (0..j).rev() {
@@ -168,22 +166,11 @@ impl Reduction {
 
     /// The equilibrium rows `Q_1^T` and `-(D G)^+ D = -Q_1 R^-T D` from the QR factors.
     fn qr_rows(&mut self) {
-        let cols = self.cols;
-        let q = &mut self.scratch[..cols];
-        for j in 0..6 {
-            q.fill(0.0);
-            q[j] = 1.0;
-            apply_reflectors(&self.usig, cols, 6, &self.tau, q);
-            for (row, &x) in self.range_columns.iter_mut().zip(q.iter()) {
-                row[j] = x;
-            }
-        }
+        thin_q6(&self.reflectors, &self.tau, &mut self.range_columns);
         self.range_gram = [1.0; 6];
+        let d = self.row_scales();
         for (p, row) in self.pinv.iter_mut().zip(&self.range_columns) {
-            *p = std::array::from_fn(|k| {
-                let s: f64 = (k..6).map(|j| row[j] * self.tri_inv[k][j]).sum();
-                -s * if k < 3 { 1.0 } else { 1.0 / self.length }
-            });
+            *p = std::array::from_fn(|k| -d[k] * (k..6).map(|j| row[j] * self.tri_inv[k][j]).sum::<f64>());
         }
     }
 
@@ -203,6 +190,7 @@ impl Reduction {
 
         self.pinv.fill([0.0; 6]);
         self.range_columns.fill([0.0; 6]);
+        self.reflectors.fill([0.0; 6]);
         self.range_gram = [0.0; 6];
         for (r, j) in (0..6).filter(|&j| self.in_range[j]).enumerate() {
             let col = &self.usig[cols * j..cols * (j + 1)];
@@ -213,7 +201,7 @@ impl Reduction {
                 }
             }
             for c in 0..cols {
-                self.scratch[c + cols * r] = col[c] / sigma[j];
+                self.reflectors[c][r] = col[c] / sigma[j];
                 self.range_columns[c][j] = col[c];
             }
             self.range_gram[j] = sigma[j] * sigma[j];
@@ -222,21 +210,16 @@ impl Reduction {
 
     /// Builds `N` and `N^T` for the current grasp if not done since it changed: the orthogonal
     /// complement of the range, from the QR's reflectors, or from a QR of the SVD's range basis
-    /// `u_j` that [`Reduction::compute_svd`] left in `scratch`.
+    /// `u_j` that [`Reduction::compute_svd`] left in `reflectors`.
     pub(crate) fn update_null(&mut self) {
         if !self.null_stale {
             return;
         }
         let (cols, rank) = (self.cols, self.rank);
-        let reflectors = match self.factors {
-            Factors::Qr => &self.usig,
-            Factors::Svd => {
-                let mut diag = [0.0; 6];
-                householder_qr(&mut self.scratch, cols, rank, &mut self.tau, &mut diag);
-                &self.scratch
-            }
-        };
-        complement_from_reflectors(reflectors, cols, rank, &self.tau, &mut self.n);
+        if self.factors == Factors::Svd {
+            householder_qr6(&mut self.reflectors, rank, &mut self.tau, &mut [0.0; 6]);
+        }
+        complement6(&self.reflectors, rank, &self.tau, &mut self.n);
         let d = self.null_dim();
         for k in 0..d {
             for c in 0..cols {
@@ -290,6 +273,11 @@ impl Reduction {
 
     fn row_scale(&self, row: usize) -> f64 {
         if row < 3 { 1.0 } else { 1.0 / self.length }
+    }
+
+    /// The diagonal of `D`.
+    fn row_scales(&self) -> [f64; 6] {
+        std::array::from_fn(|k| self.row_scale(k))
     }
 
     pub(crate) fn rank(&self) -> usize {
@@ -447,7 +435,7 @@ pub(crate) mod tests {
 
     impl Reduction {
         /// [`Reduction::compute`] through the SVD whatever the grasp's condition.
-        fn compute_by_svd(&mut self, g: &[f64]) {
+        pub(crate) fn compute_by_svd(&mut self, g: &[f64]) {
             self.compute(g);
             self.factors = Factors::Svd;
             self.scaled_transpose(g);

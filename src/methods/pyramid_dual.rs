@@ -282,12 +282,20 @@ mod paper_tests {
                 let size = done.scan.force_norm;
                 assert_eq!(done.steps, steps, "{model:?} {w:?}");
                 assert!(done.kkt <= 1e-12 * size, "{model:?} {w:?}: {done:?}");
-                let mut active = ActiveSet::new(9);
-                let mut f = vec![0.0; 9];
-                p.update_null();
-                let alone = active.solve(&mut p, &mut f, 100);
-                assert_eq!((alone.status, alone.iterations), (Status::Optimal, changes));
-                assert!(distance(dual.forces(), &f) <= 1e-12 * size, "{model:?} {w:?}");
+                // Through either factorisation of the grasp: the mirror-image faces of contacts
+                // 1 and 3 tie on Example 1, and round-off must not break the tie.
+                for svd in [false, true] {
+                    if svd {
+                        p.reduce_by_svd();
+                        p.update_particular();
+                    }
+                    let mut active = ActiveSet::new(9);
+                    let mut f = vec![0.0; 9];
+                    p.update_null();
+                    let alone = active.solve(&mut p, &mut f, 100);
+                    assert_eq!((alone.status, alone.iterations), (Status::Optimal, changes), "{svd}");
+                    assert!(distance(dual.forces(), &f) <= 1e-12 * size, "{model:?} {w:?}");
+                }
                 if model == FrictionModel::OuterPyramid {
                     assert!((size - optimum).abs() < 1e-10, "{size}");
                 }
