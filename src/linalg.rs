@@ -176,8 +176,10 @@ pub(crate) fn jacobi_svd(a: &mut [f64], rows: usize, cols: usize, v: &mut [f64])
 /// column `k`, so that `a_in = H_0 ... H_{r-1} [R; 0]` on those columns. A zero column gives
 /// `tau[k] = 0` and `R_kk = 0`.
 pub(crate) fn householder_qr6(a: &mut [[f64; 6]], r: usize, tau: &mut [f64; 6], diag: &mut [f64; 6]) {
+    // `||x||^2` of the column being reduced, gathered while the previous reflector is applied.
+    let mut squares: f64 = a.iter().map(|row| row[0] * row[0]).sum();
     for k in 0..r {
-        let len = a[k..].iter().map(|row| row[k] * row[k]).sum::<f64>().sqrt();
+        let len = squares.sqrt();
         let x0 = a[k][k];
         let alpha = if x0 > 0.0 { -len } else { len };
         a[k][k] = x0 - alpha;
@@ -191,27 +193,15 @@ pub(crate) fn householder_qr6(a: &mut [[f64; 6]], r: usize, tau: &mut [f64; 6], 
         }
         // Columns up to `k` stay: the reflector's own column holds it.
         w[..=k].fill(0.0);
-        for row in &mut a[k..] {
+        let next = (k + 1).min(5);
+        let (head, rest) = a[k..].split_at_mut(1);
+        axpy6(-tau[k] * head[0][k], &w, &mut head[0]);
+        // Row `k` is `R`'s from here on, outside the next column's reflector.
+        squares = 0.0;
+        for row in rest {
             let s = -tau[k] * row[k];
             axpy6(s, &w, row);
-        }
-    }
-}
-
-/// `Q_1`, the first six columns of `Q = H_0 ... H_5` from [`householder_qr6`]'s reflectors in
-/// `a`, one row per array of `q` (`a.len()` rows).
-pub(crate) fn thin_q6(a: &[[f64; 6]], tau: &[f64; 6], q: &mut [[f64; 6]]) {
-    q.fill([0.0; 6]);
-    for (j, row) in q.iter_mut().take(6).enumerate() {
-        row[j] = 1.0;
-    }
-    for k in (0..6).rev() {
-        let mut w = [0.0; 6];
-        for (v, row) in a[k..].iter().zip(&q[k..]) {
-            axpy6(v[k], row, &mut w);
-        }
-        for (v, row) in a[k..].iter().zip(&mut q[k..]) {
-            axpy6(-tau[k] * v[k], &w, row);
+            squares += row[next] * row[next];
         }
     }
 }
@@ -409,8 +399,8 @@ mod tests {
         assert!(dot(col(0), col(1)).abs() < 1e-15);
     }
 
-    /// `Q_1 R` gives back the factored matrix, `Q_1`'s columns are orthonormal and the
-    /// complement's columns are orthogonal to them.
+    /// `R^T R` is the factored matrix's Gram matrix, and the complement's columns are
+    /// orthonormal and orthogonal to the factored columns.
     #[test]
     fn householder_factors_multiply_back() {
         let rows = 9;
@@ -420,24 +410,29 @@ mod tests {
         let mut a = a0.clone();
         let (mut tau, mut diag) = ([0.0; 6], [0.0; 6]);
         householder_qr6(&mut a, 6, &mut tau, &mut diag);
-        let mut q = vec![[0.0; 6]; rows];
-        thin_q6(&a, &tau, &mut q);
-        let mut n = vec![0.0; rows * (rows - 6)];
-        complement6(&a, 6, &tau, &mut n);
+        let r = |k: usize, j: usize| match j {
+            _ if j == k => diag[k],
+            _ if j > k => a[k][j],
+            _ => 0.0,
+        };
         for j in 0..6 {
             for k in 0..6 {
-                let want = if j == k { 1.0 } else { 0.0 };
-                let qq: f64 = q.iter().map(|row| row[j] * row[k]).sum();
-                assert!((qq - want).abs() < 1e-14);
+                let gram: f64 = a0.iter().map(|row| row[j] * row[k]).sum();
+                let rtr: f64 = (0..6).map(|i| r(i, j) * r(i, k)).sum();
+                assert!((gram - rtr).abs() < 1e-13 * (1.0 + gram.abs()), "({j},{k})");
             }
-            for c in 0..rows - 6 {
-                let qn: f64 = (0..rows).map(|i| q[i][j] * n[c * rows + i]).sum();
-                assert!(qn.abs() < 1e-14);
+        }
+        let d = rows - 6;
+        let mut n = vec![0.0; rows * d];
+        complement6(&a, 6, &tau, &mut n);
+        for c in 0..d {
+            for e in 0..d {
+                let want = if c == e { 1.0 } else { 0.0 };
+                assert!((dot(&n[c * rows..(c + 1) * rows], &n[e * rows..(e + 1) * rows]) - want).abs() < 1e-14);
             }
-            for i in 0..rows {
-                let rkj = |k: usize| if k == j { diag[j] } else { a[k][j] };
-                let back: f64 = (0..=j).map(|k| q[i][k] * rkj(k)).sum();
-                assert!((back - a0[i][j]).abs() < 1e-13, "({i},{j})");
+            for j in 0..6 {
+                let along: f64 = (0..rows).map(|i| a0[i][j] * n[c * rows + i]).sum();
+                assert!(along.abs() < 1e-13);
             }
         }
     }

@@ -469,17 +469,6 @@ impl Problem {
         self.red.update_null();
     }
 
-    /// Multipliers of the rows [`Problem::range_rows`] as those of the equilibrium `G f = -w`
-    /// (see [`Reduction::wrench_multipliers`]).
-    pub(crate) fn wrench_multipliers(&self, z: &[f64; 6]) -> [f64; 6] {
-        self.red.wrench_multipliers(z)
-    }
-
-    /// The inverse of [`Problem::wrench_multipliers`] on the current grasp.
-    pub(crate) fn range_multipliers(&self, u: &[f64; 6]) -> [f64; 6] {
-        self.red.range_multipliers(u)
-    }
-
     /// `||N^T g||` without the basis (see [`Reduction::null_part_norm`]); `g` is overwritten.
     pub(crate) fn null_part_norm(&self, g: &mut [f64]) -> f64 {
         self.red.null_part_norm(g)

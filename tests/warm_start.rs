@@ -417,3 +417,76 @@ proptest! {
         warm_and_cold_starts_agree(grasp(n, 12, seed, FrictionModel::ExactCone, true, false))?;
     }
 }
+
+/// A grasp moved rigidly with its wrench (turned and shifted, the contact frames with it) has
+/// the same forces in the contacts' frames: the dual Newton methods (the exact cone, and the pyramids from 8 contacts
+/// on) carry their start over to the moved grasp's rows and end without a Newton step, at the
+/// forces of a cold solve.
+#[test]
+fn a_rigidly_moved_grasp_starts_at_its_optimum() {
+    let mut rng = SplitMix::new(0x6d6f_7665);
+    let (axis, angle, shift) = (rng.unit3(), 0.7, [0.3, -0.2, 0.5]);
+    let turn = |v: &[f64; 3]| rotate(&axis, angle, v);
+    let moved = |c: &Contact| Contact {
+        position: std::array::from_fn(|k| turn(&c.position)[k] + shift[k]),
+        normal: turn(&c.normal),
+        tangent: turn(&c.tangent),
+        ..*c
+    };
+    let mut checked = 0;
+    for (model, n) in [(FrictionModel::ExactCone, 4), (FrictionModel::ExactCone, 10), (FrictionModel::OuterPyramid, 10)] {
+        while checked < 8 {
+            let object = Object::random(&mut rng);
+            // Explicit tangents: an automatic one follows the object's axes, not the motion.
+            let contacts: Vec<Contact> = random_contacts(&mut rng, &object, n, (0.5, 1.0))
+                .into_iter()
+                .map(|c| Contact {
+                    tangent: graspforce::contact_frame(&c.normal, &c.tangent).unwrap()[1],
+                    ..c
+                })
+                .collect();
+            let settings = Settings {
+                friction_model: model,
+                ..Settings::default()
+            };
+            let w: [f64; 6] = std::array::from_fn(|_| rng.range(-0.3, 0.3) * object.scale);
+            let Ok(mut s) = Solver::new(&contacts, &settings) else { continue };
+            s.set_wrench(&w).unwrap();
+            if s.solve().status != Status::Optimal {
+                continue;
+            }
+            let before = s.forces().unwrap().to_vec();
+            // The wrench about the moved origin: force and moment turned, moment shifted.
+            let force = turn(&[w[0], w[1], w[2]]);
+            let moment = turn(&[w[3], w[4], w[5]]);
+            let carried = cross3(&shift, &force);
+            let w2 = [force[0], force[1], force[2], moment[0] + carried[0], moment[1] + carried[1], moment[2] + carried[2]];
+            let contacts2: Vec<Contact> = contacts.iter().map(moved).collect();
+            s.set_contacts(&contacts2).unwrap();
+            s.set_wrench(&w2).unwrap();
+            let r = s.solve();
+            assert_eq!((r.status, r.iterations), (Status::Optimal, 0), "{model:?} n = {n}");
+            let diff = max_abs_diff(s.forces().unwrap(), &before);
+            assert!(diff <= 1e-9 * r.force_norm, "{model:?} n = {n}: {diff:e}");
+            let mut cold = Solver::new(&contacts2, &settings).unwrap();
+            cold.set_wrench(&w2).unwrap();
+            cold.solve();
+            let diff = max_abs_diff(s.forces().unwrap(), cold.forces().unwrap());
+            assert!(diff <= 1e-9 * r.force_norm, "{model:?} n = {n}: {diff:e} from the cold solve");
+            checked += 1;
+        }
+        checked = 0;
+    }
+}
+
+/// `v` turned by `angle` about the unit `axis` (Rodrigues).
+fn rotate(axis: &[f64; 3], angle: f64, v: &[f64; 3]) -> [f64; 3] {
+    let (s, c) = angle.sin_cos();
+    let k = cross3(axis, v);
+    let along = dot(axis, v) * (1.0 - c);
+    std::array::from_fn(|i| v[i] * c + k[i] * s + axis[i] * along)
+}
+
+fn cross3(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}

@@ -4,7 +4,7 @@
 //! accurate to round-off relative to each singular value, which a rank decision and a grasp
 //! near singular need.
 
-use crate::linalg::{axpy, axpy6, complement6, dot6, householder_qr6, jacobi_svd, norm, thin_q6};
+use crate::linalg::{axpy, axpy6, complement6, dot6, householder_qr6, jacobi_svd, norm};
 
 /// Singular values at or below this fraction of the largest one count as zero. Decided on the
 /// grasp matrix with its torque rows divided by the grasp's length scale, so that the rank does
@@ -100,9 +100,9 @@ impl Reduction {
     /// conditioned, else by the SVD.
     pub(crate) fn compute(&mut self, g: &[f64]) {
         let cols = self.cols;
-        let (force, torque) = (0..cols).fold((0.0f64, 0.0f64), |(f, t), c| {
-            let col = &g[6 * c..6 * c + 6];
-            (f + norm(&col[..3]).powi(2), t + norm(&col[3..]).powi(2))
+        let (force, torque) = g.chunks_exact(6).fold((0.0f64, 0.0f64), |(f, t), col| {
+            let square = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>();
+            (f + square(&col[..3]), t + square(&col[3..]))
         });
         self.length = if force > 0.0 && torque > 0.0 {
             (torque / force).sqrt()
@@ -115,7 +115,7 @@ impl Reduction {
             self.rank = 6;
             self.in_range = [true; 6];
             self.ill_conditioned = false;
-            self.qr_rows();
+            self.qr_rows(g);
             return;
         }
         self.factors = Factors::Svd;
@@ -151,12 +151,14 @@ impl Reduction {
                 _ => 0.0,
             });
         }
+        // The six divisions are independent, and the substitution below multiplies.
+        let inv_diag = diag.map(|x| 1.0 / x);
         self.tri_inv = [[0.0; 6]; 6];
         for j in 0..6 {
-            self.tri_inv[j][j] = 1.0 / diag[j];
+            self.tri_inv[j][j] = inv_diag[j];
             for i in (0..j).rev() {
                 let s: f64 = (i + 1..=j).map(|k| self.tri[i][k] * self.tri_inv[k][j]).sum();
-                self.tri_inv[i][j] = -s / diag[i];
+                self.tri_inv[i][j] = -s * inv_diag[i];
             }
         }
         let frobenius = |m: &[[f64; 6]; 6]| m.iter().flatten().map(|x| x * x).sum::<f64>().sqrt();
@@ -164,13 +166,19 @@ impl Reduction {
         bound.is_finite() && bound * FACTORED_BELOW <= 1.0
     }
 
-    /// The equilibrium rows `Q_1^T` and `-(D G)^+ D = -Q_1 R^-T D` from the QR factors.
-    fn qr_rows(&mut self) {
-        thin_q6(&self.reflectors, &self.tau, &mut self.range_columns);
-        self.range_gram = [1.0; 6];
+    /// The equilibrium rows `Q_1^T` and `-(D G)^+ D = -Q_1 R^-T D` from the QR factors, with
+    /// `Q_1 = (D G)^T R^-1`: one triangular product per row instead of applying the six
+    /// reflectors, orthonormal to `eps` times the condition number (below `1e-11`), which the
+    /// methods' round-off tolerates (the rows are exact linear combinations of `G`'s, whatever
+    /// their Gram matrix).
+    fn qr_rows(&mut self, g: &[f64]) {
         let d = self.row_scales();
-        for (p, row) in self.pinv.iter_mut().zip(&self.range_columns) {
-            *p = std::array::from_fn(|k| -d[k] * (k..6).map(|j| row[j] * self.tri_inv[k][j]).sum::<f64>());
+        self.range_gram = [1.0; 6];
+        let (inv, pinv) = (&self.tri_inv, &mut self.pinv);
+        for ((q, p), col) in self.range_columns.iter_mut().zip(pinv.iter_mut()).zip(g.chunks_exact(6)) {
+            let a: [f64; 6] = std::array::from_fn(|k| d[k] * col[k]);
+            *q = std::array::from_fn(|j| (0..=j).map(|k| a[k] * inv[k][j]).sum());
+            *p = std::array::from_fn(|k| -d[k] * (k..6).map(|j| q[j] * inv[k][j]).sum::<f64>());
         }
     }
 
@@ -227,30 +235,6 @@ impl Reduction {
             }
         }
         self.null_stale = false;
-    }
-
-    /// The multipliers `z` of the rows `B f = t` ([`Reduction::range_rows`]) as the multipliers
-    /// `u` of the equilibrium `G f = -w` itself (`z . B f = u . G f`): independent of the basis,
-    /// so they carry a warm start from one grasp to the next.
-    pub(crate) fn wrench_multipliers(&self, z: &[f64; 6]) -> [f64; 6] {
-        std::array::from_fn(|k| {
-            let s: f64 = match self.factors {
-                Factors::Qr => (k..6).map(|j| self.tri_inv[k][j] * z[j]).sum(),
-                Factors::Svd => (0..6).filter(|&j| self.in_range[j]).map(|j| self.v[k + 6 * j] * z[j]).sum(),
-            };
-            s * self.row_scale(k)
-        })
-    }
-
-    /// The inverse of [`Reduction::wrench_multipliers`] on this grasp (the part of `u` outside
-    /// the range, which no force feels, dropped).
-    pub(crate) fn range_multipliers(&self, u: &[f64; 6]) -> [f64; 6] {
-        let y: [f64; 6] = std::array::from_fn(|k| u[k] / self.row_scale(k));
-        std::array::from_fn(|j| match self.factors {
-            Factors::Qr => (j..6).map(|k| self.tri[j][k] * y[k]).sum(),
-            Factors::Svd if self.in_range[j] => (0..6).map(|k| self.v[k + 6 * j] * y[k]).sum(),
-            Factors::Svd => 0.0,
-        })
     }
 
     /// `||N^T g||`, the part of `g` outside the range of `G^T`, without `N`: `g` less its
@@ -444,9 +428,8 @@ pub(crate) mod tests {
     }
 
     /// On the report's grasp and on random ones, the QR's reduction is the SVD's: the same
-    /// pseudo-inverse (and the SVD's factored product), the same null space, and multipliers of
-    /// the equilibrium that act on the forces as `G^T u` through either basis of rows and come
-    /// back unchanged.
+    /// pseudo-inverse (and the SVD's factored product), the same null space, and orthonormal
+    /// rows.
     #[test]
     fn qr_and_svd_reductions_agree() {
         let mut state = 0x2545_f491_4f6c_dd1du64;
@@ -487,16 +470,12 @@ pub(crate) mod tests {
                     assert!((projector(&qr, i, j) - projector(&svd, i, j)).abs() < 1e-13);
                 }
             }
-            let u = [0.3, -1.0, 0.7, 2.0, -0.4, 1.1];
-            for r in [&qr, &svd] {
-                let z = r.range_multipliers(&u);
-                let (columns, _) = r.range_rows();
-                for (col, c) in columns.iter().zip(0..) {
-                    let want: f64 = (0..6).map(|k| g[k + 6 * c] * u[k]).sum();
-                    assert!((dot6(col, &z) - want).abs() < 1e-13 * (1.0 + want.abs()));
+            let (rows, _) = qr.range_rows();
+            for j in 0..6 {
+                for k in 0..6 {
+                    let want = if j == k { 1.0 } else { 0.0 };
+                    assert!((rows.iter().map(|q| q[j] * q[k]).sum::<f64>() - want).abs() < 1e-13);
                 }
-                let back = r.wrench_multipliers(&z);
-                assert!((0..6).all(|k| (back[k] - u[k]).abs() < 1e-13), "{back:?}");
             }
         }
     }

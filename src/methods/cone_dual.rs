@@ -180,10 +180,13 @@ pub(crate) type ConeDual = DualNewton<RoundCones>;
 /// State of the method, sized once for `n` contacts.
 #[derive(Clone, Debug)]
 pub(crate) struct DualNewton<S: Projections> {
-    /// The last solve's multipliers, as those of the equilibrium itself
-    /// ([`Problem::wrench_multipliers`]: they stay a start when the grasp changes), and the problem
-    /// scale they belong to, if it converged.
+    /// The last solve's multipliers, and the problem scale they belong to, if it converged.
     warm: Option<([f64; 6], f64)>,
+    /// Whether the grasp changed since: the multipliers then start from [`DualNewton::unprojected`].
+    moved: bool,
+    /// `B^T z` of the last converged solve, in the contacts' own frames: the point each contact's
+    /// force is the projection of, which contacts that move with their frames keep.
+    unprojected: Vec<f64>,
     target: [f64; 6],
     /// `1 / sigma^2` on the range rows, 0 outside.
     inv_gram: [f64; 6],
@@ -224,6 +227,8 @@ impl<S: Projections> DualNewton<S> {
         let (n, cols) = (layout.num_contacts(), layout.num_forces());
         DualNewton {
             warm: None,
+            moved: false,
+            unprojected: vec![0.0; cols],
             target: [0.0; 6],
             inv_gram: [0.0; 6],
             lm: LM_START,
@@ -238,6 +243,26 @@ impl<S: Projections> DualNewton<S> {
     /// Forget the warm start.
     pub(crate) fn reset(&mut self) {
         self.warm = None;
+    }
+
+    /// The grasp changed: the next solve starts from the multipliers of the new rows that come
+    /// closest to the last solve's unprojected forces (`z = (B B^T)^-1 B v`), so that a start
+    /// follows contacts that move and turn with their frames.
+    pub(crate) fn invalidate(&mut self) {
+        self.moved = true;
+    }
+
+    /// The warm start's multipliers on the current grasp.
+    fn warm_multipliers(&mut self, p: &Problem, z: [f64; 6]) -> [f64; 6] {
+        if !std::mem::take(&mut self.moved) {
+            return z;
+        }
+        let (columns, _) = p.range_rows();
+        let mut y = [0.0; 6];
+        for (col, &v) in columns.iter().zip(&self.unprojected) {
+            axpy6(v, col, &mut y);
+        }
+        std::array::from_fn(|j| y[j] * self.inv_gram[j])
     }
 
     /// The forces of the last converged solve.
@@ -257,7 +282,10 @@ impl<S: Projections> DualNewton<S> {
         self.inv_gram = gram.map(|g| if g > 0.0 { 1.0 / g } else { 0.0 });
         let mut point = match self.warm.take() {
             // A change of scale means the wrench changed by orders of magnitude: nothing to keep.
-            Some((u, scale)) if scale == p.scale() => self.evaluate(p, p.range_multipliers(&u), false),
+            Some((z, scale)) if scale == p.scale() => {
+                let z = self.warm_multipliers(p, z);
+                self.evaluate(p, z, false)
+            }
             _ => self.cold_start(p),
         };
         self.lm = LM_START;
@@ -284,7 +312,10 @@ impl<S: Projections> DualNewton<S> {
             steps += 1;
             point = self.step(p, point).ok_or(steps)?;
         }
-        self.warm = Some((p.wrench_multipliers(&point.z), p.scale()));
+        (self.warm, self.moved) = (Some((point.z, p.scale())), false);
+        for (v, col) in self.unprojected.iter_mut().zip(columns) {
+            *v = dot6(col, &point.z);
+        }
         Ok(self.converged(p, steps))
     }
 
@@ -882,7 +913,7 @@ pub(crate) mod tests {
         scales: &[f64],
     ) -> Vec<Vec<S::Piece>> {
         let _ = d.solve(p, 100);
-        let optimum = d.warm.map(|(u, _)| p.range_multipliers(&u));
+        let optimum = d.warm.map(|(z, _)| z);
         let start: [f64; 6] = std::array::from_fn(|j| d.target[j] * d.inv_gram[j]);
         let target = d.target;
         let scaled = scales
@@ -930,7 +961,7 @@ pub(crate) mod tests {
                 let mut d = ConeDual::new(p.layout());
                 // The start (`v = f_p`), scaled, and the optimum, where limits hold contacts.
                 let _ = d.solve(&p, 100);
-                let optimum = d.warm.map_or([0.0; 6], |(u, _)| p.range_multipliers(&u));
+                let optimum = d.warm.map_or([0.0; 6], |(z, _)| z);
                 let gram = *p.range_rows().1;
                 let start: [f64; 6] = std::array::from_fn(|j| d.target[j] * d.inv_gram[j]);
                 for z in [start, start.map(|x| 3.0 * x), start.map(|x| 0.5 * x), optimum] {

@@ -51,10 +51,11 @@ impl ExactCone {
         self.planes.reset();
     }
 
-    /// The geometry changed: the planes refactor before their next solve (the dual method's
-    /// multipliers stay a valid start).
+    /// The geometry changed: the planes refactor before their next solve, the dual method
+    /// carries its start over to the new rows.
     pub(crate) fn invalidate(&mut self) {
         self.planes.invalidate();
+        self.dual.invalidate();
     }
 
     pub(crate) fn solve(&mut self, p: &mut Problem, f: &mut [f64], max_iterations: u32) -> Outcome {

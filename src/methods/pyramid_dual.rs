@@ -207,10 +207,11 @@ impl ExactPyramids {
         self.active.reset();
     }
 
-    /// The geometry changed: the active set refactors before its next solve (the dual method's
-    /// multipliers stay a valid start).
+    /// The geometry changed: the active set refactors before its next solve, the dual method
+    /// carries its start over to the new rows.
     pub(crate) fn invalidate(&mut self) {
         self.active.invalidate();
+        self.dual.invalidate();
     }
 
     /// Solves into `f`: the dual method's optimum, or the active set's outcome after the steps
