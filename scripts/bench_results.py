@@ -130,6 +130,7 @@ class Report:
         self.scaling_gf = {(r["model"], int(r["n"]), r.get("method", "exact")): r for r in side("scaling_graspforce")}
         self.scaling_acc = {(r["model"], int(r["n"]), r["peer"]): r for r in side("scaling_accuracy")}
         self.daqp_runs = {r["case"]: r for r in side("daqp")}
+        self.moving = {r["case"]: r for r in side("moving_contacts")}
         self.targets = []
         # The targets of issue 15 ("Pyramids at the cost of the cone"), in their own table.
         self.targets15 = []
@@ -282,6 +283,36 @@ class Report:
         extra = f"\n\nCriterion's per-step estimate, exact: cold / warm = {fmt_ratio(ratio(cc, cw))}."
         return text + extra
 
+    def moving_contacts(self):
+        rows = []
+        for model in ("pyramid", "cone"):
+            for mode in ("fixed", "moving"):
+                r = self.moving.get(f"{model}_{mode}", {})
+                rows.append(
+                    (
+                        model,
+                        mode,
+                        fmt_time(self.get(f"moving_contacts/{model}_{mode}")),
+                        fmt_time(r.get("tick_ns_p50")),
+                        fmt_time(r.get("tick_ns_p99")),
+                        fmt_num(r.get("iterations_mean"), ".2f"),
+                    )
+                )
+            fixed, moving = self.moving.get(f"{model}_fixed"), self.moving.get(f"{model}_moving")
+            for q, factor in (("p50", 2), ("p99", 3)):
+                key = f"tick_ns_{q}"
+                if fixed and moving:
+                    x = moving[key] / fixed[key]
+                    measured = f"{x:.3g}x ({fmt_time(moving[key])} vs {fmt_time(fixed[key])})"
+                    note = "" if x <= factor else f"over by a factor {x / factor:.3g}"
+                    self.target(f"moving contacts, {model}: tick {q} vs fixed contacts", measured, f"<= {factor}x", x <= factor, note, self.targets15)
+                else:
+                    self.target(f"moving contacts, {model}: tick {q}", "not measured", f"<= {factor}x", None, into=self.targets15)
+        return table(
+            ["model", "contacts", "criterion median per tick", "tick p50", "tick p99", "iterations per tick"],
+            rows,
+        )
+
     def scaling(self):
         out = []
         for method, prefix, models in (("exact", "gf", MODELS), ("active_set", "gf_active_set", MODELS[:-1])):
@@ -429,7 +460,7 @@ class Report:
         if not self.t:
             sys.exit(f"no criterion estimates under {CRITERION}: run scripts/bench first")
         examples, capi, traj, scaling = self.examples(), self.capi(), self.trajectory(), self.scaling()
-        daqp, many = self.daqp(), self.m_independence()
+        daqp, many, moving = self.daqp(), self.m_independence(), self.moving_contacts()
         newest = max(
             os.path.getmtime(p) for p in glob.glob(os.path.join(CRITERION, "**", "new", "estimates.json"), recursive=True)
         )
@@ -480,6 +511,17 @@ class Report:
             "Per-step medians: each of the 100 steps timed on its own over many laps (side file).",
             "",
             traj,
+            "",
+            "## A control loop whose contacts move (benches/moving_contacts.rs)",
+            "",
+            "Four fingertips on a box the hand turns back and forth (0.6 rad, 1 s period, 1 kHz ticks), each "
+            "sliding about 5 mm on its face, the weight and a small inertial wrench, minimum normal force 0.5 N, "
+            "mu = 0.8; outer pyramid (m = 12) and exact cone, default method, warm-started tick to tick. A tick: "
+            "`set_contacts` (moving only) + `set_wrench` + `solve` + reading the forces. p50 and p99 over every "
+            "tick of many laps of the 2000-tick scene, each tick timed on its own, the four cases' laps "
+            "alternating.",
+            "",
+            moving,
             "",
             "## Scaling: random grasps (fixed seed), n contacts, m pyramid faces",
             "",
