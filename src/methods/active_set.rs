@@ -14,6 +14,7 @@
 
 use super::kkt::Kkt;
 use super::outcome::Outcome;
+use super::stays_put::StaysPut;
 use super::warm_map::{Factors, WarmMap};
 use crate::linalg::{
     axpy, column, givens, norm, reciprocal_diagonal, rotate, solve_upper, solve_upper_transposed, two_columns,
@@ -67,8 +68,10 @@ pub(crate) struct ActiveSet {
     zf: Vec<f64>,
     dir: Vec<f64>,
     g: Vec<f64>,
-    /// The warm start for an active set that stays put.
+    /// The warm start for an active set that stays put,
     map: WarmMap,
+    /// and for one that stays put while the grasp or the limits change.
+    stays: StaysPut,
     factored: bool,
     /// The problem scale of the factorisation and of the active rows.
     scale: f64,
@@ -89,6 +92,7 @@ impl ActiveSet {
             dir: vec![0.0; cols],
             g: vec![0.0; cols],
             map: WarmMap::new(cols),
+            stays: StaysPut::new(cols),
             factored: false,
             scale: 1.0,
         }
@@ -106,8 +110,17 @@ impl ActiveSet {
         self.factored = false;
     }
 
-    /// Solves the pyramid problem from the warm start.
+    /// Solves the pyramid problem from the warm start: after a change of grasp or limits first
+    /// as the same active set's optimum ([`StaysPut`]), then by the method in the null space.
     pub(crate) fn solve(&mut self, p: &mut Problem, f: &mut [f64], max_iterations: u32) -> Outcome {
+        if !self.factored
+            && !self.active.is_empty()
+            && self.scale == p.scale()
+            && let Some(outcome) = self.stay_put(p, f)
+        {
+            return outcome;
+        }
+        p.update_null();
         let mut iterations = 0;
         self.start(p, f, &mut iterations, max_iterations);
         self.run(p, f, TERMINATION, &mut iterations, max_iterations, |_, _| None)
@@ -267,6 +280,28 @@ impl ActiveSet {
         self.factored = true;
     }
 
+    /// The optimum when the active set stays put across a change of grasp or limits: its rows
+    /// taken from the current friction sets (the active set stays unfactored, so that a solve
+    /// that needs the factors rebuilds them), the KKT residual measured through the range rows.
+    fn stay_put(&mut self, p: &mut Problem, f: &mut [f64]) -> Option<Outcome> {
+        for c in self.active.iter_mut() {
+            if !p.exists(c.contact, c.kind) {
+                return None;
+            }
+            *c = p.constraint(c.contact, c.kind);
+        }
+        p.update_particular();
+        let scan = self.stays.solve(p, &self.active, &mut self.u, f, TERMINATION)?;
+        let mut kkt = Kkt::half();
+        self.g.copy_from_slice(f);
+        for (c, &u) in self.active.iter().zip(&self.u) {
+            c.add_to(u, &mut self.g);
+            kkt.row(u, c.value(f));
+        }
+        let stationarity = p.null_part_norm(&mut self.g);
+        Some(Outcome::measured(Status::Optimal, 0, kkt.with_stationarity(stationarity)).with_scan(scan))
+    }
+
     /// The warm start from the map of an active set that stays put, when it is dual feasible.
     fn start_from_map(&mut self, p: &Problem, f: &mut [f64]) -> bool {
         let fact = Factors {
@@ -372,6 +407,12 @@ impl ActiveSet {
                 return Step::IterationLimit;
             }
         }
+    }
+
+    /// The active constraints and their multipliers.
+    #[cfg(test)]
+    pub(crate) fn active_and_multipliers(&self) -> (Vec<Constraint>, Vec<f64>) {
+        (self.active.clone(), self.u.clone())
     }
 
     // Inlined for the same reason as `WarmMap::start`: it ends every solve.

@@ -10,6 +10,7 @@ pub(crate) mod exact_cone;
 pub(crate) mod kkt;
 pub(crate) mod outcome;
 pub(crate) mod pyramid_dual;
+pub(crate) mod stays_put;
 pub(crate) mod warm_map;
 
 pub(crate) use outcome::Outcome;
@@ -121,10 +122,7 @@ impl Methods {
         }
         let limit = settings.max_iterations;
         match self {
-            Methods::ActiveSet(a) => {
-                p.update_null();
-                a.solve(p, f, limit)
-            }
+            Methods::ActiveSet(a) => a.solve(p, f, limit),
             Methods::ExactCone(c) => c.solve(p, f, limit),
             Methods::CuttingPlanes(c) => c.solve_without_dual(p, f, limit),
             Methods::PyramidDual(d) => d.solve(p, f, limit),
