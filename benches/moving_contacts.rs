@@ -178,7 +178,10 @@ fn main() {
     let mut c = Criterion::default().configure_from_args();
     let scene = scene();
     let (mut cases, mut iterations) = (Vec::new(), Vec::new());
-    for (model, friction_model) in [("pyramid", FrictionModel::OuterPyramid), ("cone", FrictionModel::ExactCone)] {
+    for (model, friction_model) in [
+        ("pyramid", FrictionModel::OuterPyramid),
+        ("cone", FrictionModel::ExactCone),
+    ] {
         for moving in [false, true] {
             let mut case = Case::new(model, friction_model, moving, &scene);
             // The second lap is the one counted: it starts warm from the scene's last tick.

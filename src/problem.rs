@@ -490,7 +490,13 @@ impl Problem {
         self.red.ill_conditioned()
     }
 
-    /// `P` with `f_p = P w` ([`Problem::wrench`]), one row per force component.
+    /// Builds [`Problem::pseudo_inverse`] if not done since the grasp changed.
+    pub(crate) fn update_pseudo_inverse(&mut self) {
+        self.red.update_pseudo_inverse();
+    }
+
+    /// `P` with `f_p = P w` ([`Problem::wrench`]), one row per force component
+    /// ([`Problem::update_pseudo_inverse`] must have run since the grasp changed).
     pub(crate) fn pseudo_inverse(&self) -> &[[f64; 6]] {
         self.red.pseudo_inverse()
     }

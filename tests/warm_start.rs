@@ -434,7 +434,11 @@ fn a_rigidly_moved_grasp_starts_at_its_optimum() {
         ..*c
     };
     let mut checked = 0;
-    for (model, n) in [(FrictionModel::ExactCone, 4), (FrictionModel::ExactCone, 10), (FrictionModel::OuterPyramid, 10)] {
+    for (model, n) in [
+        (FrictionModel::ExactCone, 4),
+        (FrictionModel::ExactCone, 10),
+        (FrictionModel::OuterPyramid, 10),
+    ] {
         while checked < 8 {
             let object = Object::random(&mut rng);
             // Explicit tangents: an automatic one follows the object's axes, not the motion.
@@ -450,7 +454,9 @@ fn a_rigidly_moved_grasp_starts_at_its_optimum() {
                 ..Settings::default()
             };
             let w: [f64; 6] = std::array::from_fn(|_| rng.range(-0.3, 0.3) * object.scale);
-            let Ok(mut s) = Solver::new(&contacts, &settings) else { continue };
+            let Ok(mut s) = Solver::new(&contacts, &settings) else {
+                continue;
+            };
             s.set_wrench(&w).unwrap();
             if s.solve().status != Status::Optimal {
                 continue;
@@ -460,7 +466,14 @@ fn a_rigidly_moved_grasp_starts_at_its_optimum() {
             let force = turn(&[w[0], w[1], w[2]]);
             let moment = turn(&[w[3], w[4], w[5]]);
             let carried = cross3(&shift, &force);
-            let w2 = [force[0], force[1], force[2], moment[0] + carried[0], moment[1] + carried[1], moment[2] + carried[2]];
+            let w2 = [
+                force[0],
+                force[1],
+                force[2],
+                moment[0] + carried[0],
+                moment[1] + carried[1],
+                moment[2] + carried[2],
+            ];
             let contacts2: Vec<Contact> = contacts.iter().map(moved).collect();
             s.set_contacts(&contacts2).unwrap();
             s.set_wrench(&w2).unwrap();
@@ -472,7 +485,10 @@ fn a_rigidly_moved_grasp_starts_at_its_optimum() {
             cold.set_wrench(&w2).unwrap();
             cold.solve();
             let diff = max_abs_diff(s.forces().unwrap(), cold.forces().unwrap());
-            assert!(diff <= 1e-9 * r.force_norm, "{model:?} n = {n}: {diff:e} from the cold solve");
+            assert!(
+                diff <= 1e-9 * r.force_norm,
+                "{model:?} n = {n}: {diff:e} from the cold solve"
+            );
             checked += 1;
         }
         checked = 0;
@@ -488,5 +504,9 @@ fn rotate(axis: &[f64; 3], angle: f64, v: &[f64; 3]) -> [f64; 3] {
 }
 
 fn cross3(a: &[f64; 3], b: &[f64; 3]) -> [f64; 3] {
-    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
 }

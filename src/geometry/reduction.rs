@@ -52,8 +52,11 @@ pub(crate) struct Reduction {
     reflectors: Vec<[f64; 6]>,
     v: [f64; 36],
     in_range: [bool; 6],
-    /// `-(D G)^+ D` (`cols x 6`), one row per force component: `f_p[c] = pinv[c] . w`.
+    /// `-(D G)^+ D` (`cols x 6`), one row per force component: `f_p[c] = pinv[c] . w`;
     pinv: Vec<[f64; 6]>,
+    /// whether it still belongs to an earlier grasp: with the QR it is built on demand
+    /// ([`Reduction::update_pseudo_inverse`]), since `f_p` comes from the factors.
+    pinv_stale: bool,
     /// `N^T` (`d x cols`, column-major, leading dimension `d`): a contact's rows are contiguous.
     nt: Vec<f64>,
     /// `N` (`cols x d`, column-major): each basis vector is contiguous.
@@ -85,6 +88,7 @@ impl Reduction {
             v: [0.0; 36],
             in_range: [false; 6],
             pinv: vec![[0.0; 6]; cols],
+            pinv_stale: true,
             nt: vec![0.0; cols * cols],
             n: vec![0.0; cols * cols],
             range_columns: vec![[0.0; 6]; cols],
@@ -166,20 +170,32 @@ impl Reduction {
         bound.is_finite() && bound * FACTORED_BELOW <= 1.0
     }
 
-    /// The equilibrium rows `Q_1^T` and `-(D G)^+ D = -Q_1 R^-T D` from the QR factors, with
-    /// `Q_1 = (D G)^T R^-1`: one triangular product per row instead of applying the six
-    /// reflectors, orthonormal to `eps` times the condition number (below `1e-11`), which the
-    /// methods' round-off tolerates (the rows are exact linear combinations of `G`'s, whatever
-    /// their Gram matrix).
+    /// The equilibrium rows `Q_1^T` from the QR factors, with `Q_1 = (D G)^T R^-1`: one
+    /// triangular product per row instead of applying the six reflectors, orthonormal to `eps`
+    /// times the condition number (below `1e-11`), which the methods' round-off tolerates (the
+    /// rows are exact linear combinations of `G`'s, whatever their Gram matrix).
     fn qr_rows(&mut self, g: &[f64]) {
         let d = self.row_scales();
         self.range_gram = [1.0; 6];
-        let (inv, pinv) = (&self.tri_inv, &mut self.pinv);
-        for ((q, p), col) in self.range_columns.iter_mut().zip(pinv.iter_mut()).zip(g.chunks_exact(6)) {
+        self.pinv_stale = true;
+        let inv = &self.tri_inv;
+        for (q, col) in self.range_columns.iter_mut().zip(g.chunks_exact(6)) {
             let a: [f64; 6] = std::array::from_fn(|k| d[k] * col[k]);
             *q = std::array::from_fn(|j| (0..=j).map(|k| a[k] * inv[k][j]).sum());
+        }
+    }
+
+    /// Builds `-(D G)^+ D = -Q_1 R^-T D` if not done since the grasp changed (the SVD builds it
+    /// at once).
+    pub(crate) fn update_pseudo_inverse(&mut self) {
+        if !self.pinv_stale {
+            return;
+        }
+        let (d, inv) = (self.row_scales(), &self.tri_inv);
+        for (p, q) in self.pinv.iter_mut().zip(&self.range_columns) {
             *p = std::array::from_fn(|k| -d[k] * (k..6).map(|j| q[j] * inv[k][j]).sum::<f64>());
         }
+        self.pinv_stale = false;
     }
 
     /// The SVD of `usig`, and everything from it.
@@ -197,6 +213,7 @@ impl Reduction {
         self.ill_conditioned = smin < FACTORED_BELOW * smax;
 
         self.pinv.fill([0.0; 6]);
+        self.pinv_stale = false;
         self.range_columns.fill([0.0; 6]);
         self.reflectors.fill([0.0; 6]);
         self.range_gram = [0.0; 6];
@@ -273,8 +290,10 @@ impl Reduction {
         self.cols - self.rank
     }
 
-    /// `-(D G)^+ D`, one row per force component: `f_p[c] = pinv[c] . w`.
+    /// `-(D G)^+ D`, one row per force component: `f_p[c] = pinv[c] . w`
+    /// ([`Reduction::update_pseudo_inverse`] must have run since the grasp changed).
     pub(crate) fn pseudo_inverse(&self) -> &[[f64; 6]] {
+        debug_assert!(!self.pinv_stale, "P read before it was built");
         &self.pinv
     }
 
@@ -304,15 +323,24 @@ impl Reduction {
         self.ill_conditioned
     }
 
-    /// Writes `f_p = -G^+ w`: through the SVD's factors on an ill-conditioned grasp (see
-    /// [`FACTORED_BELOW`]), through the explicit pseudo-inverse otherwise.
+    /// Writes `f_p = -G^+ w`: through the QR's factors (`-Q_1 R^-T D w`), through the SVD's
+    /// factors on an ill-conditioned grasp (see [`FACTORED_BELOW`]), through the explicit
+    /// pseudo-inverse otherwise.
     pub(crate) fn particular(&self, w: &[f64; 6], fp: &mut [f64]) {
-        if self.ill_conditioned {
-            self.particular_factored(w, fp);
-            return;
-        }
-        for (fc, row) in fp.iter_mut().zip(&self.pinv) {
-            *fc = dot6(row, w);
+        match self.factors {
+            Factors::Qr => {
+                let d = self.row_scales();
+                let y: [f64; 6] = std::array::from_fn(|j| (0..=j).map(|k| self.tri_inv[k][j] * d[k] * w[k]).sum());
+                for (fc, q) in fp.iter_mut().zip(&self.range_columns) {
+                    *fc = -dot6(q, &y);
+                }
+            }
+            Factors::Svd if self.ill_conditioned => self.particular_factored(w, fp),
+            Factors::Svd => {
+                for (fc, row) in fp.iter_mut().zip(&self.pinv) {
+                    *fc = dot6(row, w);
+                }
+            }
         }
     }
 
@@ -458,6 +486,16 @@ pub(crate) mod tests {
             let size = norm(&b);
             for k in 0..cols {
                 assert!((a[k] - b[k]).abs() < 1e-13 * size && (c[k] - b[k]).abs() < 1e-13 * size);
+            }
+            qr.update_pseudo_inverse();
+            let largest = svd.pinv.iter().flatten().fold(0.0f64, |m, x| m.max(x.abs()));
+            for (x, y) in qr
+                .pseudo_inverse()
+                .iter()
+                .flatten()
+                .zip(svd.pseudo_inverse().iter().flatten())
+            {
+                assert!((x - y).abs() < 1e-13 * largest, "{x} vs {y}");
             }
             qr.update_null();
             svd.update_null();

@@ -134,6 +134,7 @@ impl ActiveSet {
         if !self.factored || self.d != p.null_dim() || self.scale != p.scale() {
             self.refactor(p);
         }
+        p.update_pseudo_inverse();
         if !self.start_from_map(p, f) {
             p.update_particular();
             self.warm_start(p, f, iterations, max_iterations);

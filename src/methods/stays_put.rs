@@ -103,7 +103,11 @@ impl StaysPut {
             for (l, other) in active[..=j].iter().enumerate() {
                 let mut s = -dot6(&scaled, &self.ab[l]);
                 if other.contact == c.contact {
-                    s += c.a[..c.width].iter().zip(&other.a[..c.width]).map(|(x, y)| x * y).sum::<f64>();
+                    s += c.a[..c.width]
+                        .iter()
+                        .zip(&other.a[..c.width])
+                        .map(|(x, y)| x * y)
+                        .sum::<f64>();
                 }
                 self.m[j + q * l] = s;
             }
@@ -181,11 +185,17 @@ mod tests {
                 let scan = stays.solve(&p, &active, &mut v, &mut g, 1e-13).expect("it stays put");
                 let size = scan.force_norm;
                 assert!(distance(&f, &g) <= 1e-12 * size, "{model:?} {min}: {f:?} vs {g:?}");
-                assert!(u.iter().zip(&v).all(|(x, y)| (x - y).abs() <= 1e-10 * (1.0 + x.abs())), "{u:?} {v:?}");
+                assert!(
+                    u.iter().zip(&v).all(|(x, y)| (x - y).abs() <= 1e-10 * (1.0 + x.abs())),
+                    "{u:?} {v:?}"
+                );
 
                 p.set_wrench(&[1.0, -2.0, 5.0, -4.0, 1.0, 2.0]).unwrap();
                 p.update_particular();
-                assert!(stays.solve(&p, &active, &mut v, &mut g, 1e-13).is_none(), "{model:?} {min}");
+                assert!(
+                    stays.solve(&p, &active, &mut v, &mut g, 1e-13).is_none(),
+                    "{model:?} {min}"
+                );
             }
         }
     }
