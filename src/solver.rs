@@ -150,6 +150,7 @@ impl Solver {
     }
 
     pub(crate) fn update_contacts(&mut self, n: usize, contact: impl Fn(usize) -> Contact) -> Result<(), Error> {
+        self.methods.before_geometry_change(&self.problem);
         self.problem.set_contacts(n, contact)?;
         self.geometry_changed();
         Ok(())
@@ -157,6 +158,7 @@ impl Solver {
 
     /// New raw grasp matrix and friction coefficients (same contact count).
     pub fn set_grasp_matrix(&mut self, grasp_matrix: &[f64], friction: &[f64]) -> Result<(), Error> {
+        self.methods.before_geometry_change(&self.problem);
         self.problem.set_grasp_matrix(grasp_matrix, friction)?;
         self.geometry_changed();
         Ok(())
@@ -165,6 +167,7 @@ impl Solver {
     /// Per-contact normal-force limits `min[i] <= fn_i <= max[i]` (`max` may be `+inf`),
     /// replacing the settings' uniform ones.
     pub fn set_normal_force_limits(&mut self, min: &[f64], max: &[f64]) -> Result<(), Error> {
+        self.methods.before_geometry_change(&self.problem);
         self.problem.set_normal_limits(min, max)?;
         self.geometry_changed();
         Ok(())

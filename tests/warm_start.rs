@@ -418,8 +418,9 @@ proptest! {
     }
 }
 
-/// A grasp moved rigidly with its wrench (turned and shifted, the contact frames with it) has
-/// the same forces in the contacts' frames: the dual Newton methods (the exact cone, and the pyramids from 8 contacts
+/// A grasp moved rigidly with its wrench (turned and shifted, the contact frames with it, after
+/// a detour through another grasp that is never solved) has the same forces in the contacts'
+/// frames: the dual Newton methods (the exact cone, and the pyramids from 8 contacts
 /// on) carry their start over to the moved grasp's rows and end without a Newton step, at the
 /// forces of a cold solve.
 #[test]
@@ -475,6 +476,9 @@ fn a_rigidly_moved_grasp_starts_at_its_optimum() {
                 moment[2] + carried[2],
             ];
             let contacts2: Vec<Contact> = contacts.iter().map(moved).collect();
+            // A detour first, never solved: the start still comes from the solved grasp.
+            let detour: Vec<Contact> = contacts2.iter().map(moved).collect();
+            s.set_contacts(&detour).unwrap();
             s.set_contacts(&contacts2).unwrap();
             s.set_wrench(&w2).unwrap();
             let r = s.solve();

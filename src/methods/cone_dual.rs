@@ -184,8 +184,9 @@ pub(crate) struct DualNewton<S: Projections> {
     warm: Option<([f64; 6], f64)>,
     /// Whether the grasp changed since: the multipliers then start from [`DualNewton::unprojected`].
     moved: bool,
-    /// `B^T z` of the last converged solve, in the contacts' own frames: the point each contact's
-    /// force is the projection of, which contacts that move with their frames keep.
+    /// `B^T z` of the warm multipliers on the grasp before the change, in the contacts' own
+    /// frames: the point each contact's force is the projection of, which contacts that move with
+    /// their frames keep.
     unprojected: Vec<f64>,
     target: [f64; 6],
     /// `1 / sigma^2` on the range rows, 0 outside.
@@ -245,9 +246,24 @@ impl<S: Projections> DualNewton<S> {
         self.warm = None;
     }
 
+    /// The grasp is about to change: keeps the warm multipliers' unprojected forces on it (on
+    /// the grasp they belong to: after a first change without a solve, those are kept).
+    pub(crate) fn before_change(&mut self, p: &Problem) {
+        if self.moved {
+            return;
+        }
+        if let Some((z, _)) = self.warm {
+            let (columns, _) = p.range_rows();
+            for (v, col) in self.unprojected.iter_mut().zip(columns) {
+                *v = dot6(col, &z);
+            }
+        }
+    }
+
     /// The grasp changed: the next solve starts from the multipliers of the new rows that come
-    /// closest to the last solve's unprojected forces (`z = (B B^T)^-1 B v`), so that a start
-    /// follows contacts that move and turn with their frames.
+    /// closest to the unprojected forces kept by [`DualNewton::before_change`]
+    /// (`z = (B B^T)^-1 B v`), so that a start follows contacts that move and turn with their
+    /// frames.
     pub(crate) fn invalidate(&mut self) {
         self.moved = true;
     }
@@ -313,9 +329,6 @@ impl<S: Projections> DualNewton<S> {
             point = self.step(p, point).ok_or(steps)?;
         }
         (self.warm, self.moved) = (Some((point.z, p.scale())), false);
-        for (v, col) in self.unprojected.iter_mut().zip(columns) {
-            *v = dot6(col, &point.z);
-        }
         Ok(self.converged(p, steps))
     }
 

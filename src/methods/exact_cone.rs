@@ -51,6 +51,11 @@ impl ExactCone {
         self.planes.reset();
     }
 
+    /// The grasp is about to change (see [`ConeDual::before_change`]).
+    pub(crate) fn before_change(&mut self, p: &Problem) {
+        self.dual.before_change(p);
+    }
+
     /// The geometry changed: the planes refactor before their next solve, the dual method
     /// carries its start over to the new rows.
     pub(crate) fn invalidate(&mut self) {

@@ -84,6 +84,16 @@ impl Methods {
         }
     }
 
+    /// The grasp or the limits are about to change: the dual Newton methods keep what carries
+    /// their start over.
+    pub(crate) fn before_geometry_change(&mut self, p: &Problem) {
+        match self {
+            Methods::ExactCone(c) | Methods::CuttingPlanes(c) => c.before_change(p),
+            Methods::PyramidDual(d) => d.before_change(p),
+            Methods::ActiveSet(_) | Methods::DualGradient(_) => {}
+        }
+    }
+
     /// The grasp or the limits changed: keep the warm starts' labels, refactor before the next
     /// solve (and the dual gradient's step follows the new grasp).
     pub(crate) fn geometry_changed(&mut self, p: &mut Problem) {

@@ -207,6 +207,11 @@ impl ExactPyramids {
         self.active.reset();
     }
 
+    /// The grasp is about to change (see [`DualNewton::before_change`]).
+    pub(crate) fn before_change(&mut self, p: &Problem) {
+        self.dual.before_change(p);
+    }
+
     /// The geometry changed: the active set refactors before its next solve, the dual method
     /// carries its start over to the new rows.
     pub(crate) fn invalidate(&mut self) {
