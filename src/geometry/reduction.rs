@@ -329,8 +329,8 @@ impl Reduction {
     pub(crate) fn particular(&self, w: &[f64; 6], fp: &mut [f64]) {
         match self.factors {
             Factors::Qr => {
-                let d = self.row_scales();
-                let y: [f64; 6] = std::array::from_fn(|j| (0..=j).map(|k| self.tri_inv[k][j] * d[k] * w[k]).sum());
+                let dw: [f64; 6] = std::array::from_fn(|k| w[k] * self.row_scale(k));
+                let y: [f64; 6] = std::array::from_fn(|j| (0..=j).map(|k| self.tri_inv[k][j] * dw[k]).sum());
                 for (fc, q) in fp.iter_mut().zip(&self.range_columns) {
                     *fc = -dot6(q, &y);
                 }
