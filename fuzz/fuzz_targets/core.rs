@@ -1,6 +1,7 @@
 #![no_main]
 //! The Rust API: build (all hard, or one fuzzed model per contact: hard, soft with hostile
-//! torsions, frictionless), solve a few warm-started wrenches, check every outcome, and every
+//! torsions, frictionless), solve a few warm-started wrenches, then move the contacts a little
+//! and solve again (the starts carried across a change of grasp), check every outcome, and every
 //! warm-started optimum against a cold solve.
 
 use fuzz_input::{Bytes, check, check_against_cold, torsion_accepted};
@@ -42,7 +43,24 @@ fuzz_target!(|data: &[u8]| {
     );
     let mut cold = build().expect("the same inputs");
     let mu: Vec<f64> = contacts.iter().map(|c| c.friction).collect();
-    for _ in 0..3 {
+    for round in 0..4 {
+        if round == 3 {
+            // The contacts move by a fuzzed fraction of their positions and normals.
+            let step = (f64::from(b.byte()) - 127.5) * 1e-4;
+            let moved: Vec<_> = contacts
+                .iter()
+                .map(|c| graspforce::Contact {
+                    position: c.position.map(|x| x * (1.0 + step) + step),
+                    normal: [c.normal[0] + step, c.normal[1], c.normal[2] - step],
+                    ..*c
+                })
+                .collect();
+            let (warm_set, cold_set) = (solver.set_contacts(&moved), cold.set_contacts(&moved));
+            assert_eq!(warm_set.is_ok(), cold_set.is_ok(), "{warm_set:?} vs {cold_set:?}");
+            if warm_set.is_err() {
+                return;
+            }
+        }
         let w = b.wrench();
         if solver.set_wrench(&w).is_err() {
             continue;
