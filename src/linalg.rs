@@ -206,6 +206,39 @@ pub(crate) fn householder_qr6(a: &mut [[f64; 6]], r: usize, tau: &mut [f64; 6], 
     }
 }
 
+/// Modified Gram–Schmidt on the six columns of the `rows x 6` matrix `a` (one 6-wide row per
+/// array), in place: afterwards `a` holds `Q_1` (orthonormal to `eps` times the condition
+/// number) and `r` the upper triangle of `R` with `a_in = Q_1 R`. Each column costs two passes
+/// over the rows, each a 6-wide product per row. `false` if a column is (numerically) zero.
+pub(crate) fn gram_schmidt6(a: &mut [[f64; 6]], r: &mut [[f64; 6]; 6]) -> bool {
+    // `||a_k||^2` of the next column, gathered while the previous one is taken out.
+    let mut squares: f64 = a.iter().map(|row| row[0] * row[0]).sum();
+    for k in 0..6 {
+        let len = squares.sqrt();
+        if !(len > 0.0 && len.is_finite()) {
+            return false;
+        }
+        let inv = 1.0 / len;
+        let mut w = [0.0; 6];
+        for row in a.iter_mut() {
+            row[k] *= inv;
+            axpy6(row[k], row, &mut w);
+        }
+        // `w[j] = q_k . a_j` for `j > k`; the columns up to `k` stay.
+        w[..=k].fill(0.0);
+        r[k] = w;
+        r[k][k] = len;
+        let next = (k + 1).min(5);
+        squares = 0.0;
+        for row in a.iter_mut() {
+            let s = -row[k];
+            axpy6(s, &w, row);
+            squares += row[next] * row[next];
+        }
+    }
+    true
+}
+
 /// Orthonormal basis of the orthogonal complement of the span of the first `r` columns that
 /// [`householder_qr6`] factored into `a`: columns `r..rows` of `Q`, written as the columns of
 /// `out` (`rows x (rows - r)`, column-major).
@@ -435,6 +468,32 @@ mod tests {
                 assert!(along.abs() < 1e-13);
             }
         }
+    }
+
+    /// Gram–Schmidt's `Q_1 R` gives back the matrix, with `Q_1` orthonormal; a zero column is
+    /// refused.
+    #[test]
+    fn gram_schmidt_factors_multiply_back() {
+        let rows = 9;
+        let a0: Vec<[f64; 6]> = (0..rows)
+            .map(|i| std::array::from_fn(|j| (((i * 6 + j) * 37 % 11) as f64 - 5.0) / 3.0))
+            .collect();
+        let (mut q, mut r) = (a0.clone(), [[0.0; 6]; 6]);
+        assert!(gram_schmidt6(&mut q, &mut r));
+        for j in 0..6 {
+            for k in 0..6 {
+                let want = if j == k { 1.0 } else { 0.0 };
+                assert!((q.iter().map(|row| row[j] * row[k]).sum::<f64>() - want).abs() < 1e-14);
+                assert!(k >= j || r[j][k] == 0.0);
+            }
+            for i in 0..rows {
+                let back: f64 = (0..=j).map(|k| q[i][k] * r[k][j]).sum();
+                assert!((back - a0[i][j]).abs() < 1e-13, "({i},{j})");
+            }
+        }
+        let mut zero = a0.clone();
+        zero.iter_mut().for_each(|row| row[3] = 0.0);
+        assert!(!gram_schmidt6(&mut zero, &mut r));
     }
 
     #[test]

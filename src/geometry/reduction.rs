@@ -4,7 +4,7 @@
 //! accurate to round-off relative to each singular value, which a rank decision and a grasp
 //! near singular need.
 
-use crate::linalg::{axpy, axpy6, complement6, dot6, householder_qr6, jacobi_svd, norm};
+use crate::linalg::{axpy, axpy6, complement6, dot6, gram_schmidt6, householder_qr6, jacobi_svd, norm};
 
 /// Singular values at or below this fraction of the largest one count as zero. Decided on the
 /// grasp matrix with its torque rows divided by the grasp's length scale, so that the rank does
@@ -27,8 +27,8 @@ const FACTORED_BELOW: f64 = 1e-4;
 /// Which factorisation describes the current grasp.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Factors {
-    /// `(D G)^T = Q [R; 0]`, full rank, `||R||_F ||R^-1||_F <= 1 / FACTORED_BELOW`:
-    /// `reflectors` holds the Householder reflectors, `tri` `R` and `tri_inv` `R^-1`.
+    /// `(D G)^T = Q_1 R` by Gram–Schmidt, full rank, `||R||_F ||R^-1||_F <= 1 / FACTORED_BELOW`:
+    /// `range_columns` holds `Q_1`, `tri` `R` and `tri_inv` `R^-1`.
     Qr,
     /// The SVD: `usig` holds `(D G)^T V`, `v` holds `V`.
     Svd,
@@ -47,8 +47,8 @@ pub(crate) struct Reduction {
     length: f64,
     /// `(D G)^T V` of [`Factors::Svd`]: columns are `sigma_j u_j` (`cols x 6`).
     usig: Vec<f64>,
-    /// One row per force component: the Householder reflectors of `(D G)^T` ([`Factors::Qr`]),
-    /// or the SVD's orthonormal range basis `u_j`, then its reflectors once `N` is built.
+    /// One row per force component: the orthonormal range basis (`Q_1`, or the SVD's `u_j`),
+    /// then its Householder reflectors once `N` is built.
     reflectors: Vec<[f64; 6]>,
     v: [f64; 36],
     in_range: [bool; 6],
@@ -119,7 +119,8 @@ impl Reduction {
             self.rank = 6;
             self.in_range = [true; 6];
             self.ill_conditioned = false;
-            self.qr_rows(g);
+            self.range_gram = [1.0; 6];
+            self.pinv_stale = true;
             return;
         }
         self.factors = Factors::Svd;
@@ -138,23 +139,21 @@ impl Reduction {
         }
     }
 
-    /// Householder QR of `(D G)^T`, with `R^-1`: `true` if the grasp is well conditioned enough
-    /// for the explicit pseudo-inverse (`||R||_F ||R^-1||_F`, an upper bound on the condition
-    /// number within a factor `6`, at most `1 / FACTORED_BELOW`).
+    /// `(D G)^T = Q_1 R` by Gram–Schmidt into the range rows, with `R^-1`: `true` if the grasp is
+    /// well conditioned enough for them and for the explicit pseudo-inverse
+    /// (`||R||_F ||R^-1||_F`, an upper bound on the condition number within a factor `6`, at most
+    /// `1 / FACTORED_BELOW`; `Q_1` is then orthonormal to below `1e-11`, which the methods'
+    /// round-off tolerates: its rows are combinations of `G`'s to round-off, whatever their Gram
+    /// matrix).
     fn factor_qr(&mut self, g: &[f64]) -> bool {
         let d = self.row_scales();
-        for (row, col) in self.reflectors.iter_mut().zip(g.chunks_exact(6)) {
+        for (row, col) in self.range_columns.iter_mut().zip(g.chunks_exact(6)) {
             *row = std::array::from_fn(|k| d[k] * col[k]);
         }
-        let mut diag = [0.0; 6];
-        householder_qr6(&mut self.reflectors, 6, &mut self.tau, &mut diag);
-        for k in 0..6 {
-            self.tri[k] = std::array::from_fn(|j| match j {
-                _ if j == k => diag[k],
-                _ if j > k => self.reflectors[k][j],
-                _ => 0.0,
-            });
+        if !gram_schmidt6(&mut self.range_columns, &mut self.tri) {
+            return false;
         }
+        let diag: [f64; 6] = std::array::from_fn(|k| self.tri[k][k]);
         // The six divisions are independent, and the substitution below multiplies.
         let inv_diag = diag.map(|x| 1.0 / x);
         self.tri_inv = [[0.0; 6]; 6];
@@ -168,21 +167,6 @@ impl Reduction {
         let frobenius = |m: &[[f64; 6]; 6]| m.iter().flatten().map(|x| x * x).sum::<f64>().sqrt();
         let bound = frobenius(&self.tri) * frobenius(&self.tri_inv);
         bound.is_finite() && bound * FACTORED_BELOW <= 1.0
-    }
-
-    /// The equilibrium rows `Q_1^T` from the QR factors, with `Q_1 = (D G)^T R^-1`: one
-    /// triangular product per row instead of applying the six reflectors, orthonormal to `eps`
-    /// times the condition number (below `1e-11`), which the methods' round-off tolerates (the
-    /// rows are exact linear combinations of `G`'s, whatever their Gram matrix).
-    fn qr_rows(&mut self, g: &[f64]) {
-        let d = self.row_scales();
-        self.range_gram = [1.0; 6];
-        self.pinv_stale = true;
-        let inv = &self.tri_inv;
-        for (q, col) in self.range_columns.iter_mut().zip(g.chunks_exact(6)) {
-            let a: [f64; 6] = std::array::from_fn(|k| d[k] * col[k]);
-            *q = std::array::from_fn(|j| (0..=j).map(|k| a[k] * inv[k][j]).sum());
-        }
     }
 
     /// Builds `-(D G)^+ D = -Q_1 R^-T D` if not done since the grasp changed (the SVD builds it
@@ -234,16 +218,17 @@ impl Reduction {
     }
 
     /// Builds `N` and `N^T` for the current grasp if not done since it changed: the orthogonal
-    /// complement of the range, from the QR's reflectors, or from a QR of the SVD's range basis
-    /// `u_j` that [`Reduction::compute_svd`] left in `reflectors`.
+    /// complement of the range, from a Householder QR of its orthonormal basis (`Q_1`, or the
+    /// SVD's `u_j` that [`Reduction::compute_svd`] left in `reflectors`).
     pub(crate) fn update_null(&mut self) {
         if !self.null_stale {
             return;
         }
         let (cols, rank) = (self.cols, self.rank);
-        if self.factors == Factors::Svd {
-            householder_qr6(&mut self.reflectors, rank, &mut self.tau, &mut [0.0; 6]);
+        if self.factors == Factors::Qr {
+            self.reflectors.copy_from_slice(&self.range_columns);
         }
+        householder_qr6(&mut self.reflectors, rank, &mut self.tau, &mut [0.0; 6]);
         complement6(&self.reflectors, rank, &self.tau, &mut self.n);
         let d = self.null_dim();
         for k in 0..d {
