@@ -1,8 +1,8 @@
 //! The paper's reduction `f = f_p + N h`: particular solution `f_p = -G^+ w` and an orthonormal
 //! null-space basis `N` of the grasp matrix. A well-conditioned grasp (nearly all of them) is
-//! factored by one Householder QR of `(D G)^T`; the others by a rank-revealing SVD, slower but
-//! accurate to round-off relative to each singular value, which a rank decision and a grasp
-//! near singular need.
+//! factored by one QR of `(D G)^T` (modified Gram–Schmidt); the others by a rank-revealing SVD,
+//! slower but accurate to round-off relative to each singular value, which a rank decision and a
+//! grasp near singular need.
 
 use crate::linalg::{axpy, axpy6, complement6, dot6, gram_schmidt6, householder_qr6, jacobi_svd, norm};
 
