@@ -432,14 +432,19 @@ mod tests {
         assert!(dot(col(0), col(1)).abs() < 1e-15);
     }
 
+    /// A `rows x 6` matrix of full column rank, one row per array.
+    fn full_rank_rows(rows: usize) -> Vec<[f64; 6]> {
+        (0..rows)
+            .map(|i| std::array::from_fn(|j| (((i * 6 + j) * 37 % 11) as f64 - 5.0) / 3.0))
+            .collect()
+    }
+
     /// `R^T R` is the factored matrix's Gram matrix, and the complement's columns are
     /// orthonormal and orthogonal to the factored columns.
     #[test]
     fn householder_factors_multiply_back() {
         let rows = 9;
-        let a0: Vec<[f64; 6]> = (0..rows)
-            .map(|i| std::array::from_fn(|j| (((i * 6 + j) * 37 % 11) as f64 - 5.0) / 3.0))
-            .collect();
+        let a0 = full_rank_rows(rows);
         let mut a = a0.clone();
         let (mut tau, mut diag) = ([0.0; 6], [0.0; 6]);
         householder_qr6(&mut a, 6, &mut tau, &mut diag);
@@ -475,9 +480,7 @@ mod tests {
     #[test]
     fn gram_schmidt_factors_multiply_back() {
         let rows = 9;
-        let a0: Vec<[f64; 6]> = (0..rows)
-            .map(|i| std::array::from_fn(|j| (((i * 6 + j) * 37 % 11) as f64 - 5.0) / 3.0))
-            .collect();
+        let a0 = full_rank_rows(rows);
         let (mut q, mut r) = (a0.clone(), [[0.0; 6]; 6]);
         assert!(gram_schmidt6(&mut q, &mut r));
         for j in 0..6 {
