@@ -34,7 +34,7 @@ enum Factors {
     Svd,
 }
 
-/// SVD-based reduction of one grasp matrix, in buffers sized once for `cols = 3n` columns.
+/// The reduction of one grasp matrix, in buffers sized once for `cols = 3n` columns.
 #[derive(Clone, Debug)]
 pub(crate) struct Reduction {
     cols: usize,
@@ -67,6 +67,7 @@ pub(crate) struct Reduction {
     range_columns: Vec<[f64; 6]>,
     /// and that diagonal, `sigma_j^2` (0 outside the range) or 1.
     range_gram: [f64; 6],
+    /// The reflectors' `2 / ||v||^2`.
     tau: [f64; 6],
     /// Whether the kept singular values span more than `1 / FACTORED_BELOW`.
     ill_conditioned: bool,
