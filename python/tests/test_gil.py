@@ -63,7 +63,7 @@ def ticks_during(monkeypatch, name, call):
 
 
 def test_a_batch_solves_without_the_gil(monkeypatch):
-    c = example("dask_candidates").candidates(10000, 11)
+    c = example("dask_candidates").candidates(40000, 11)
     with gf.Batch(1) as batch:
         span, inside = ticks_during(
             monkeypatch,
