@@ -293,12 +293,7 @@ impl ActiveSet {
         }
         p.update_particular();
         let scan = self.stays.solve(p, &self.active, &mut self.u, f, TERMINATION)?;
-        let mut kkt = Kkt::half();
-        self.g.copy_from_slice(f);
-        for (c, &u) in self.active.iter().zip(&self.u) {
-            c.add_to(u, &mut self.g);
-            kkt.row(u, c.value(f));
-        }
+        let kkt = self.active_rows_kkt(f);
         let stationarity = p.null_part_norm(&mut self.g);
         Some(Outcome::measured(Status::Optimal, 0, kkt.with_stationarity(stationarity)).with_scan(scan))
     }
@@ -419,15 +414,23 @@ impl ActiveSet {
     // Inlined for the same reason as `WarmMap::start`: it ends every solve.
     #[inline(always)]
     fn finish(&mut self, f: &[f64], status: Status, iterations: u32) -> Outcome {
-        // Stationarity in force space, g = f + sum u_j a_j, measured as ||N^T g|| since
-        // N^T f_p = 0 (f_p lies in the row space of G; a start from the map has no f_p).
+        // Stationarity measured as ||N^T g|| since N^T f_p = 0 (f_p lies in the row space of G;
+        // a start from the map has no f_p), through B = N Q: the same 2-norm, one contiguous dot
+        // product per column.
+        let kkt = self.active_rows_kkt(f);
+        Outcome::measured(status, iterations, kkt.residual(&self.b, self.d, &self.g))
+    }
+
+    /// The active rows' part of the KKT residual at `f`, and the stationarity vector
+    /// `g = f + sum u_j a_j` in force space, left in `self.g` to be measured in the null space.
+    #[inline(always)]
+    fn active_rows_kkt(&mut self, f: &[f64]) -> Kkt {
         let mut kkt = Kkt::half();
         self.g.copy_from_slice(f);
         for (c, &u) in self.active.iter().zip(&self.u) {
             c.add_to(u, &mut self.g);
             kkt.row(u, c.value(f));
         }
-        // Measured through B = N Q: the same 2-norm, one contiguous dot product per column.
-        Outcome::measured(status, iterations, kkt.residual(&self.b, self.d, &self.g))
+        kkt
     }
 }
