@@ -7,13 +7,15 @@
 //!
 //! Ids: `analysis/{epsilon_l1,force_closure,max_wrench,solve}/n`. `solve` is a cold solve
 //! (`reset_warm_start`, then `solve`) of a wrench balanced by forces strictly inside the model.
+//! The same grasps on the exact cone, as hard contacts and as elliptic soft fingers (torsion
+//! 0.05 of the object's scale): `analysis_{cone,elliptic}/{force_closure,max_wrench,solve}/n`.
 
 #[path = "../tests/common/mod.rs"]
 mod fixtures;
 
 use criterion::Criterion;
 use fixtures::{Object, SplitMix, random_contacts};
-use graspforce::{Contact, FrictionModel, QualityNorm, Settings, Solver};
+use graspforce::{Contact, ContactModel, FrictionModel, QualityNorm, Settings, Solver};
 use std::fmt::Write as _;
 use std::hint::black_box;
 
@@ -25,6 +27,62 @@ fn settings() -> Settings {
         friction_model: FrictionModel::OuterPyramid,
         pyramid_faces: FACES,
         ..Settings::default()
+    }
+}
+
+/// A solver of the grasp on the exact cone, its contacts hard or soft.
+fn cone_solver((contacts, scale, _): &Case, soft: bool) -> Solver {
+    let model = if soft {
+        ContactModel::Soft { torsion: 0.05 * scale }
+    } else {
+        ContactModel::Hard
+    };
+    let settings = Settings {
+        friction_model: FrictionModel::ExactCone,
+        ..Settings::default()
+    };
+    Solver::with_models(contacts, &vec![model; contacts.len()], &settings).unwrap()
+}
+
+/// Force closure, `max_wrench` and a cold solve on the exact cone, hard and soft, of each grasp's
+/// wrench (its forces stay inside the cone, soft fingers adding no torsion).
+fn bench_models(c: &mut Criterion, all: &[(usize, Vec<Case>)]) {
+    for (name, soft) in [("cone", false), ("elliptic", true)] {
+        let mut group = c.benchmark_group(format!("analysis_{name}"));
+        for (n, list) in all {
+            let mut solvers: Vec<(Solver, [f64; 6])> = list
+                .iter()
+                .map(|case| {
+                    let mut s = cone_solver(case, soft);
+                    // Workspaces allocated before timing.
+                    s.max_wrench(&case.2).unwrap();
+                    (s, case.2)
+                })
+                .collect();
+            let mut k = 0;
+            let mut next = move || {
+                k = (k + 1) % GRASPS;
+                k
+            };
+            group.bench_function(format!("force_closure/{n}"), |b| {
+                b.iter(|| black_box(solvers[next()].0.force_closure().unwrap()))
+            });
+            group.bench_function(format!("max_wrench/{n}"), |b| {
+                b.iter(|| {
+                    let (s, w) = &mut solvers[next()];
+                    black_box(s.max_wrench(w).unwrap())
+                })
+            });
+            group.bench_function(format!("solve/{n}"), |b| {
+                b.iter(|| {
+                    let (s, w) = &mut solvers[next()];
+                    s.set_wrench(w).unwrap();
+                    s.reset_warm_start();
+                    black_box(s.solve())
+                })
+            });
+        }
+        group.finish();
     }
 }
 
@@ -127,5 +185,6 @@ fn main() {
         });
     }
     group.finish();
+    bench_models(&mut c, &all);
     c.final_summary();
 }

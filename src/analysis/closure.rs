@@ -48,8 +48,10 @@ struct Squeeze {
 }
 
 impl Work {
-    /// Builds and solves the squeeze program.
-    fn squeeze(&mut self, grasp: &Grasp, generators: Generators) -> Result<Option<Squeeze>, Error> {
+    /// Builds and solves the squeeze program; with `verdict`, it stops at the first feasible
+    /// margin above [`SQUEEZE_TOLERANCE`] (the margin then only grows: the verdict is the
+    /// optimum's, from fewer generated columns).
+    fn squeeze(&mut self, grasp: &Grasp, generators: Generators, verdict: bool) -> Result<Option<Squeeze>, Error> {
         let Work {
             lp,
             origin,
@@ -101,7 +103,8 @@ impl Work {
             // tau is optimal whatever the generators: with w0 = 0 (normals that balance) the
             // duals of the equilibrium rows are free and a smooth set's generation would not end.
             let Generators::Scaled(k) = generators else { return };
-            if lp.value(tau) >= (1.0 - BOUND_GAP) * bound {
+            let margin = lp.value(tau);
+            if margin >= (1.0 - BOUND_GAP) * bound || (verdict && lp.feasible() && margin > SQUEEZE_TOLERANCE) {
                 return;
             }
             let y = equilibrium_duals(lp);
@@ -168,7 +171,7 @@ impl Analysis {
                 wrench: u,
             });
         }
-        match self.work.squeeze(&grasp, Generators::Scaled(1.0))? {
+        match self.work.squeeze(&grasp, Generators::Scaled(1.0), true)? {
             Some(s) if s.margin > SQUEEZE_TOLERANCE => Ok(ForceClosure {
                 closed: true,
                 wrench: [0.0; 6],
@@ -202,10 +205,10 @@ impl Analysis {
         self.work.weights.fill(1.0);
         let positive = |s: &Option<Squeeze>| matches!(s, Some(s) if s.margin > SQUEEZE_TOLERANCE);
         // A squeeze by normal forces alone: force closure for every k > 0.
-        if positive(&self.work.squeeze(&grasp, Generators::Scaled(0.0))?) {
+        if positive(&self.work.squeeze(&grasp, Generators::Scaled(0.0), true)?) {
             return Ok(0.0);
         }
-        let start = self.work.squeeze(&grasp, Generators::Unlimited)?;
+        let start = self.work.squeeze(&grasp, Generators::Unlimited, false)?;
         let Some(s) = start.filter(|s| s.margin > SQUEEZE_TOLERANCE) else {
             return Ok(f64::INFINITY);
         };
@@ -217,7 +220,7 @@ impl Analysis {
             if k < FRICTION_FLOOR {
                 return Ok(0.0);
             }
-            let s = self.work.squeeze(&grasp, Generators::Scaled(k))?;
+            let s = self.work.squeeze(&grasp, Generators::Scaled(k), false)?;
             let Some(s) = s.filter(|s| s.margin > SQUEEZE_TOLERANCE) else {
                 return Ok(k);
             };

@@ -193,6 +193,12 @@ impl Lp {
         }
     }
 
+    /// Whether the basic solution satisfies the program's rows (phase two): every value is then
+    /// a feasible point, and the objective only grows from it.
+    pub(crate) fn feasible(&self) -> bool {
+        !self.phase_one
+    }
+
     fn phase_cost(&self, cost: f64) -> f64 {
         if self.phase_one { 0.0 } else { cost }
     }
