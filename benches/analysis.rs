@@ -8,7 +8,8 @@
 //! Ids: `analysis/{epsilon_l1,force_closure,max_wrench,solve}/n`. `solve` is a cold solve
 //! (`reset_warm_start`, then `solve`) of a wrench balanced by forces strictly inside the model.
 //! The same grasps on the exact cone, as hard contacts and as elliptic soft fingers (torsion
-//! 0.05 of the object's scale): `analysis_{cone,elliptic}/{force_closure,max_wrench,solve}/n`.
+//! 0.05 of the object's scale), with normal forces of at most 3 (the wrench's own take 1):
+//! `analysis_{cone,elliptic}/{force_closure,max_wrench,solve}/n`.
 
 #[path = "../tests/common/mod.rs"]
 mod fixtures;
@@ -30,7 +31,7 @@ fn settings() -> Settings {
     }
 }
 
-/// A solver of the grasp on the exact cone, its contacts hard or soft.
+/// A solver of the grasp on the exact cone, its contacts hard or soft, normal forces at most 3.
 fn cone_solver((contacts, scale, _): &Case, soft: bool) -> Solver {
     let model = if soft {
         ContactModel::Soft { torsion: 0.05 * scale }
@@ -41,7 +42,10 @@ fn cone_solver((contacts, scale, _): &Case, soft: bool) -> Solver {
         friction_model: FrictionModel::ExactCone,
         ..Settings::default()
     };
-    Solver::with_models(contacts, &vec![model; contacts.len()], &settings).unwrap()
+    let n = contacts.len();
+    let mut solver = Solver::with_models(contacts, &vec![model; n], &settings).unwrap();
+    solver.set_normal_force_limits(&vec![0.0; n], &vec![3.0; n]).unwrap();
+    solver
 }
 
 /// Force closure, `max_wrench` and a cold solve on the exact cone, hard and soft, of each grasp's

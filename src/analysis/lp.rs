@@ -135,6 +135,19 @@ impl Lp {
         }
     }
 
+    /// Makes the held column `j`, the unit column of a row `r` below the dense ones with a
+    /// nonnegative right-hand side (a slack), basic in `r` in place of the row's artificial
+    /// variable: the basis stays the identity and the row feasible, so a program whose other rows
+    /// have zero right-hand sides needs no phase one.
+    pub(crate) fn make_basic(&mut self, j: usize) {
+        let Column { dense, sparse } = &self.a[j];
+        let (r, v) = sparse[0];
+        debug_assert!(dense.iter().all(|&x| x == 0.0) && sparse[1].0 == usize::MAX);
+        debug_assert!(v == 1.0 && self.basis[r] == ARTIFICIAL + r);
+        self.basis[r] = j;
+        self.row_of[j] = r;
+    }
+
     /// Number of columns held.
     pub(crate) fn num_columns(&self) -> usize {
         self.columns
@@ -216,6 +229,9 @@ impl Lp {
     pub(crate) fn solve(&mut self, generate: &mut impl FnMut(&mut Lp)) -> LpEnd {
         for phase_one in [true, false] {
             self.phase_one = phase_one;
+            if phase_one && self.infeasibility() == 0.0 {
+                continue;
+            }
             let end = self.optimise(generate);
             if end != LpEnd::Optimal {
                 return end;

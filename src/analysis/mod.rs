@@ -12,6 +12,7 @@ mod closure;
 mod epsilon;
 mod lp;
 mod max_wrench;
+mod polish;
 mod sets;
 
 use crate::error::Error;
@@ -68,6 +69,10 @@ struct Work {
     forces: Vec<Local>,
     /// The squeeze program's weights `c_i` of the contacts' normal forces (see `closure.rs`).
     weights: Vec<f64>,
+    /// `max_wrench`'s Newton system on its dual, one entry per contact (`polish.rs`).
+    parts: Vec<polish::Part>,
+    /// `max_wrench`'s row of each contact's minimum and maximum.
+    limit_rows: Vec<[usize; 2]>,
 }
 
 impl Analysis {
@@ -93,6 +98,8 @@ impl Analysis {
                 column: vec![0.0; rows],
                 weights: vec![1.0; n],
                 forces: vec![[0.0; 4]; n],
+                parts: vec![polish::Part::default(); n],
+                limit_rows: vec![[usize::MAX; 2]; n],
             },
             epa: None,
         }
@@ -216,6 +223,20 @@ impl<'a> Grasp<'a> {
             Ok(w.map(|x| x / n))
         } else {
             Err(Error::Numerical)
+        }
+    }
+}
+
+/// Each contact's force in the program's current solution, `sum_j x_j e_j` over the columns
+/// whose `origin` is one of its generators.
+fn combined_forces(lp: &Lp, origin: &[(usize, Local)], forces: &mut [Local]) {
+    forces.fill([0.0; 4]);
+    for (j, &(i, e)) in origin[..lp.num_columns()].iter().enumerate() {
+        let x = lp.value(j);
+        if i != usize::MAX && x != 0.0 {
+            for r in 0..4 {
+                forces[i][r] += x * e[r];
+            }
         }
     }
 }

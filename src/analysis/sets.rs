@@ -328,6 +328,25 @@ impl ContactSet<'_> {
         }
     }
 
+    /// For a smooth cone, the generator on the ray of the held force `f` pushed out to the
+    /// boundary (same normal component and tangential direction): where a column generation
+    /// whose combined force `f` is strictly inside converges to. `None` for the polyhedral sets,
+    /// whose generators [`ContactSet::best_edge`] reaches, and for `f` without a tangential part.
+    pub(crate) fn edge_through(&self, f: &Local) -> Option<Local> {
+        let ContactSet::Cone { mu, width } = *self else {
+            return None;
+        };
+        let rho = dot(&f[1..width], &f[1..width]).sqrt();
+        if !(f[0] > 0.0 && rho > 0.0) {
+            return None;
+        }
+        let mut e = [1.0, 0.0, 0.0, 0.0];
+        for (ek, fk) in e[1..width].iter_mut().zip(&f[1..width]) {
+            *ek = mu * fk / rho;
+        }
+        Some(e)
+    }
+
     /// The support function `h(g) = max g . f` over the set's forces of unit normal component.
     pub(crate) fn support(&self, g: &Local) -> f64 {
         match *self {
