@@ -824,10 +824,10 @@ fn min_friction_agrees_with_bisection_on_an_independent_closure_test() {
 
 #[test]
 fn min_friction_agrees_with_bisection_on_random_mixed_grasps() {
-    // One case of the 200 (a soft finger of torsion length 1e-3 of the object's size beside two
-    // hard contacts, needing 11 times their friction with unlimited tangential forces) ends in
-    // `Numerical`: the simplex's degenerate pivots leave a basis singular to round-off.
-    min_friction_against_bisection(0x6d6d_6978, random_mixed_case, CASES / 4, 1);
+    // Case 19 (a soft finger of torsion length 1e-3 of the object's size beside two hard
+    // contacts, needing 11 times their friction) spoils the squeeze program at its infimum by
+    // round-off; the verdict just below it decides.
+    min_friction_against_bisection(0x6d6d_6978, random_mixed_case, CASES / 4, 0);
 }
 
 #[test]

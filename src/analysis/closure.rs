@@ -27,6 +27,10 @@ const FRICTION_FLOOR: f64 = 1e-9;
 /// The relative distance of tau below its bound `1 / sum_i c_i` within which the squeeze
 /// program is optimal without generating more columns (round-off of the bound itself).
 const BOUND_GAP: f64 = 1e-14;
+/// When round-off spoils the squeeze program at a factor `k` (closure being known above it), the
+/// grasp not being force closure at `k (1 - FRICTION_ACCURACY)` makes `k` the answer: the
+/// infimum to this relative accuracy.
+const FRICTION_ACCURACY: f64 = 1e-9;
 /// Dinkelbach steps of [`Analysis::min_friction`] before it gives up.
 const FRICTION_STEPS: usize = 100;
 
@@ -125,6 +129,13 @@ impl Work {
                 tau,
             })),
             LpEnd::Infeasible => Ok(None),
+            // Round-off can end a degenerate program early (free tangential forces reported
+            // unbounded, the pivot limit): a feasible point of positive margin still shows
+            // closure, only a vanishing margin needs the optimum.
+            _ if lp.feasible() && lp.value(tau) > SQUEEZE_TOLERANCE => Ok(Some(Squeeze {
+                margin: lp.value(tau),
+                tau,
+            })),
             other => Err(numerical(other)),
         }
     }
@@ -205,7 +216,8 @@ impl Analysis {
         self.work.weights.fill(1.0);
         let positive = |s: &Option<Squeeze>| matches!(s, Some(s) if s.margin > SQUEEZE_TOLERANCE);
         // A squeeze by normal forces alone: force closure for every k > 0.
-        if positive(&self.work.squeeze(&grasp, Generators::Scaled(0.0), true)?) {
+        // (A spoilt program here only loses the shortcut: the search below reaches 0 too.)
+        if matches!(self.work.squeeze(&grasp, Generators::Scaled(0.0), true), Ok(s) if positive(&s)) {
             return Ok(0.0);
         }
         let start = self.work.squeeze(&grasp, Generators::Unlimited, false)?;
@@ -216,14 +228,27 @@ impl Analysis {
         // k' < k of friction, so the grasp is force closure above k'; it ends at the k where the
         // squeeze vanishes (not force closure at k: the infimum).
         let mut k = self.work.friction_needed(&grasp, &s);
+        // Set when round-off spoilt the program at `k`, closure above it being known.
+        let mut spoilt = None;
         for _ in 0..FRICTION_STEPS {
             if k < FRICTION_FLOOR {
                 return Ok(0.0);
             }
-            let s = self.work.squeeze(&grasp, Generators::Scaled(k), false)?;
-            let Some(s) = s.filter(|s| s.margin > SQUEEZE_TOLERANCE) else {
-                return Ok(k);
+            let s = match self.work.squeeze(&grasp, Generators::Scaled(k), false) {
+                // At the infimum the program is degenerate (its margin vanishes), and round-off
+                // can spoil it: the verdict just below decides instead.
+                Err(Error::Numerical) if spoilt.is_none() => {
+                    spoilt = Some(k);
+                    k *= 1.0 - FRICTION_ACCURACY;
+                    continue;
+                }
+                s => s?,
             };
+            let Some(s) = s.filter(|s| s.margin > SQUEEZE_TOLERANCE) else {
+                return Ok(spoilt.unwrap_or(k));
+            };
+            // Closure just below a spoilt factor: the infimum lies lower, the search goes on.
+            spoilt = None;
             let next = self.work.friction_needed(&grasp, &s);
             if next >= k {
                 return Ok(k);
