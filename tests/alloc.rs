@@ -412,12 +412,8 @@ fn analyse(s: &mut Solver, n: usize) -> usize {
         s.set_normal_force_limits(&lo[..n], &hi[..n]).unwrap();
         done += usize::from(s.force_closure().is_ok());
         done += usize::from(s.min_friction().is_ok());
-        // A value, or the polytope's buffers full (an error that allocates nothing: a soft
-        // finger's pyramid of 64 azimuths has 2048 vertices).
-        done += usize::from(matches!(
-            s.epsilon_quality(graspforce::QualityNorm::L1, 0.5),
-            Ok(_) | Err(graspforce::Error::MaxIterations)
-        ));
+        // A soft finger's pyramid of 64 azimuths has 2048 vertices: the polytope still fits.
+        done += usize::from(s.epsilon_quality(graspforce::QualityNorm::L1, 0.5).is_ok());
         for d in [EX1, EX2, [0.0, 0.0, 0.0, 1.0, 0.0, 0.0]] {
             // Infeasible (an error that allocates nothing) or a value: both count.
             done += usize::from(matches!(

@@ -1143,7 +1143,8 @@ fn soft_pyramid_epsilon_is_the_distance_to_the_hull_of_its_vertex_wrenches() {
 fn epsilon_orders_the_soft_models_and_the_norms() {
     // Inner soft pyramid within the elliptic set within the outer one (same m), and the L1 space
     // within the L-infinity one, on mixed grasps: the epsilons are ordered the same way, the
-    // elliptic model's interval holds between the fine pyramids', and it is 1e-6 wide.
+    // elliptic model's interval holds between the fine pyramids', and it is 1e-6 wide. Up to
+    // 64 azimuths (2048 vertices per soft finger), every pyramid's epsilon is exact.
     let mut rng = SplitMix::new(0x6f72_6473);
     let (mut positive, mut widths) = (0, vec![]);
     for case_no in 0..60 {
@@ -1158,7 +1159,7 @@ fn epsilon_orders_the_soft_models_and_the_norms() {
             };
             let cone = eps(FrictionModel::ExactCone, 4);
             assert!(cone.0 <= cone.1, "case {case_no} {norm:?}: {cone:?}");
-            for faces in [4, 8, 16] {
+            for faces in [4, 8, 16, 64] {
                 let (inner, outer) = (
                     eps(FrictionModel::InnerPyramid, faces),
                     eps(FrictionModel::OuterPyramid, faces),

@@ -42,7 +42,7 @@ const MAX_FACETS: usize = 1 << 15;
 /// New facets one step may make (the horizon's ridges).
 const MAX_HORIZON: usize = 4096;
 /// Facets a step may take as seen to avoid flat new facets.
-const FORCED: usize = 8;
+const FORCED: usize = 32;
 /// Seen facets a walk around a horizon ridge's face may cross before the step is refused.
 const WALK: usize = 256;
 /// Room of the nearest-facet queue: the live facets and the removed ones not yet popped.
