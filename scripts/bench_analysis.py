@@ -3,8 +3,8 @@
 bench to target/graspforce-bench/analysis_grasps.json), the Ferrari-Canny L1 epsilon as
 open-source planners compute it (scipy.spatial.ConvexHull of the contacts' edge wrenches, the
 smallest facet offset), timed per grasp; then the ratio to graspforce's criterion estimates
-(analysis/epsilon_l1/n), and force closure and max_wrench over one solve, into
-benches/ANALYSIS.md. Needs numpy and scipy (scripts/bench installs them into a virtual
+(analysis/epsilon_l1/n), and force closure and max_wrench over one solve (also on the exact
+cone, analysis_cone and analysis_elliptic), into benches/ANALYSIS.md. Needs numpy and scipy (scripts/bench installs them into a virtual
 environment)."""
 
 import json
@@ -19,7 +19,6 @@ from scipy.spatial import ConvexHull
 
 ROOT = Path(__file__).resolve().parents[1]
 GRASPS = ROOT / "target/graspforce-bench/analysis_grasps.json"
-CRITERION = ROOT / "target/criterion/analysis"
 
 
 def edge_wrenches(grasp):
@@ -50,8 +49,8 @@ def time_per_call(f, repeats=20):
     return statistics.median(times)
 
 
-def criterion_ns(name):
-    path = CRITERION / name / "new" / "estimates.json"
+def criterion_ns(name, group="analysis"):
+    path = ROOT / "target/criterion" / group / name / "new" / "estimates.json"
     return json.loads(path.read_text())["median"]["point_estimate"]
 
 
@@ -78,6 +77,25 @@ def main():
             f"| {n} | {eps / 1e3:.1f} us | {scipy_ns / 1e3:.0f} us | {scipy_ns / eps:.0f}x | "
             f"{closure / solve:.1f}x ({closure / 1e3:.1f} / {solve / 1e3:.1f} us) | {wrench / solve:.1f}x |"
         )
+    lines += [
+        "",
+        "The same grasps on the exact cone, hard contacts and elliptic soft fingers (torsion 0.05 of",
+        "the object's size), normal forces at most 3 (the wrench's own forces take 1), against one",
+        "cold solve of the grasp:",
+        "",
+        "| contacts | model | solve | force closure / solve | max_wrench / solve |",
+        "|---|---|---|---|---|",
+    ]
+    for model in ("cone", "elliptic"):
+        group = f"analysis_{model}"
+        for n in sorted({g["n"] for g in grasps}):
+            solve = criterion_ns(f"solve_{n}", group)
+            closure = criterion_ns(f"force_closure_{n}", group)
+            wrench = criterion_ns(f"max_wrench_{n}", group)
+            lines.append(
+                f"| {n} | {model} | {solve / 1e3:.2f} us | {closure / solve:.1f}x ({closure / 1e3:.1f} us) | "
+                f"{wrench / solve:.1f}x ({wrench / 1e3:.1f} us) |"
+            )
     (ROOT / "benches/ANALYSIS.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines))
 
