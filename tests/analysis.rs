@@ -768,12 +768,15 @@ fn min_friction_against_bisection(
             }
             Err(e) => panic!("case {case_no} {:?} {:?}: {e:?}", case.model, case.models),
         };
-        let (mut lo, mut hi) = (1e-6, 1e6);
-        if !full_rank(&case) || !closure_by_margin(&case, hi) {
+        // The reference's margin loses precision at large factors (a grasp it closes at 30 can
+        // fail its test at 1e6): the bisection starts from the smallest of these that closes.
+        let closes = [1e1, 1e2, 1e4, 1e6].into_iter().find(|&k| full_rank(&case) && closure_by_margin(&case, k));
+        let Some(mut hi) = closes else {
             assert!(k > 1e5, "case {case_no}: {k}, no closure below 1e6 by the reference");
             infinite += 1;
             continue;
-        }
+        };
+        let mut lo = 1e-6;
         if k == 0.0 {
             // Closure for every k > 0 (contacts whose normals cannot squeeze need normal forces
             // of order k, so the reference's absolute margin sees it only at larger k).
