@@ -770,7 +770,9 @@ fn min_friction_against_bisection(
         };
         // The reference's margin loses precision at large factors (a grasp it closes at 30 can
         // fail its test at 1e6): the bisection starts from the smallest of these that closes.
-        let closes = [1e1, 1e2, 1e4, 1e6].into_iter().find(|&k| full_rank(&case) && closure_by_margin(&case, k));
+        let closes = [1e1, 1e2, 1e4, 1e6]
+            .into_iter()
+            .find(|&k| full_rank(&case) && closure_by_margin(&case, k));
         let Some(mut hi) = closes else {
             assert!(k > 1e5, "case {case_no}: {k}, no closure below 1e6 by the reference");
             infinite += 1;

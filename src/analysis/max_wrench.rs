@@ -254,16 +254,15 @@ mod tests {
         };
         let models = [ContactModel::Soft { torsion: 0.05 }; 2];
         let mut p = Problem::new(&models, &settings);
-        let contacts = [
-            ([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]),
-            ([1.0, 0.0, 0.0], [-1.0, 0.0, 0.0]),
-        ]
-        .map(|(position, normal)| Contact {
-            position,
-            normal,
-            tangent: [0.0, 1.0, 0.0],
-            friction: 0.6,
-        });
+        let contacts =
+            [([-1.0, 0.0, 0.0], [1.0, 0.0, 0.0]), ([1.0, 0.0, 0.0], [-1.0, 0.0, 0.0])].map(|(position, normal)| {
+                Contact {
+                    position,
+                    normal,
+                    tangent: [0.0, 1.0, 0.0],
+                    friction: 0.6,
+                }
+            });
         p.set_contacts(2, |i| contacts[i]).unwrap();
         p.set_normal_limits(&[0.0; 2], &[2.0; 2]).unwrap();
         let a = Analysis::new(&p, FrictionModel::ExactCone);
@@ -324,6 +323,9 @@ mod tests {
         let value = polished.value.expect("forces in their sets") * unscale;
         assert!((value - 2.4).abs() <= 1e-12 * 2.4, "{value}");
         let bound = rows.bound(&polished.y) * unscale;
-        assert!(bound >= value * (1.0 - 1e-14) && bound - value <= CERTIFIED_GAP * value, "{bound} {value}");
+        assert!(
+            bound >= value * (1.0 - 1e-14) && bound - value <= CERTIFIED_GAP * value,
+            "{bound} {value}"
+        );
     }
 }
