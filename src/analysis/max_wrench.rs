@@ -179,16 +179,11 @@ impl Analysis {
         let mut polish_gap = POLISH_GAP;
         let end = lp.solve(&mut |lp: &mut Lp| {
             let y = equilibrium_duals(lp);
-            if smooth && lp.feasible() {
+            // The duals the next columns are priced at, besides the program's own.
+            let mut target = y;
+            let polishing = smooth && lp.feasible();
+            if polishing {
                 combined_forces(lp, origin, &mut forces[..n]);
-            }
-            let mut add = |lp: &mut Lp, i: usize, e: Local| {
-                rows.fill(column, i, &e);
-                if lp.push_if_improving(&column[..m], 0.0) {
-                    origin[lp.num_columns() - 1] = (i, e);
-                }
-            };
-            if smooth && lp.feasible() {
                 let limits = |i: usize| rows.scaled_limits(i);
                 let dual = Dual {
                     grasp: &grasp,
@@ -197,33 +192,39 @@ impl Analysis {
                 };
                 best = best.min(rows.bound(&y));
                 lower = lower.max(lp.value(s));
+                // The program's units are of order one: gaps are relative above 1, absolute
+                // below (an optimum of 0 is certified too).
+                let scale = lower.max(1.0);
                 // Far from the optimum the forces rarely show its structure; after a failed
                 // polish, the generation first closes the gap tenfold.
-                let attempt = best - lower <= polish_gap * lower;
+                let attempt = best - lower <= polish_gap * scale;
                 let polished = attempt
                     .then(|| dual.solve(&forces[..n], &y, lp.value(s), &mut parts[..n]))
                     .flatten();
                 if attempt && polished.as_ref().is_none_or(|p| p.value.is_none()) {
-                    polish_gap = 0.1 * (best - lower) / lower;
+                    polish_gap = 0.1 * (best - lower) / scale;
                 }
-                let target = polished.as_ref().map_or(y, |p| p.y);
-                best = best.min(rows.bound(&target));
-                if let Some(value) = polished.as_ref().and_then(|p| p.value) {
-                    lower = lower.max(value);
+                if let Some(p) = &polished {
+                    target = p.y;
+                    best = best.min(rows.bound(&target));
+                    if let Some(value) = p.value {
+                        lower = lower.max(value);
+                    }
                 }
-                if best - lower <= CERTIFIED_GAP * lower {
+                if best - lower <= CERTIFIED_GAP * scale {
                     certified = Some(lower);
                     return;
                 }
-                for i in 0..n {
-                    add(lp, i, rows.best(&target, i).0);
-                    if let Some(e) = grasp.set(i).edge_through(&forces[i]) {
-                        add(lp, i, e);
-                    }
-                }
             }
             for i in 0..n {
-                add(lp, i, rows.best(&y, i).0);
+                let through = polishing.then(|| grasp.set(i).edge_through(&forces[i])).flatten();
+                let also = (target != y).then(|| rows.best(&y, i).0);
+                for e in [Some(rows.best(&target, i).0), through, also].into_iter().flatten() {
+                    rows.fill(column, i, &e);
+                    if lp.push_if_improving(&column[..m], 0.0) {
+                        origin[lp.num_columns() - 1] = (i, e);
+                    }
+                }
             }
         });
         match end {

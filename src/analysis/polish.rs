@@ -144,10 +144,11 @@ impl System {
 impl Dual<'_> {
     /// Contact `i`'s part from its combined force `f` (`None`: unused).
     fn part(&self, i: usize, f: &Local, largest: f64) -> Option<Part> {
-        if f[0].is_nan() || f[0] <= AT_LIMIT * largest {
+        let (lo, hi) = (self.limits)(i);
+        // Unused only without a minimum (else it presses at its minimum, however small).
+        if lo == 0.0 && (f[0].is_nan() || f[0] <= AT_LIMIT * largest) {
             return None;
         }
-        let (lo, hi) = (self.limits)(i);
         let at = if f[0] >= hi * (1.0 - AT_LIMIT) {
             Some(hi)
         } else if f[0] <= lo * (1.0 + AT_LIMIT) {
