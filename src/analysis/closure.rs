@@ -52,9 +52,9 @@ struct Squeeze {
 }
 
 impl Work {
-    /// Builds and solves the squeeze program; with `verdict`, it stops at the first feasible
-    /// margin above [`SQUEEZE_TOLERANCE`] (the margin then only grows: the verdict is the
-    /// optimum's, from fewer generated columns).
+    /// Builds and solves the squeeze program; with `verdict`, it stops at the first optimum of
+    /// the columns held, in phase two, with a margin above [`SQUEEZE_TOLERANCE`] (the margin
+    /// then only grows: the verdict is the optimum's, from fewer generated columns).
     fn squeeze(&mut self, grasp: &Grasp, generators: Generators, verdict: bool) -> Result<Option<Squeeze>, Error> {
         let Work {
             lp,

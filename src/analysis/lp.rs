@@ -206,8 +206,8 @@ impl Lp {
         }
     }
 
-    /// Whether the basic solution satisfies the program's rows (phase two): every value is then
-    /// a feasible point, and the objective only grows from it.
+    /// Whether the basic solution satisfies the program's rows (phase two, to the phase-one
+    /// tolerance): every value is then a feasible point, and the objective only grows from it.
     pub(crate) fn feasible(&self) -> bool {
         !self.phase_one
     }
