@@ -10,7 +10,7 @@
 //! every contact 1; the friction search weighs each by its last normal force.
 
 use super::lp::{Lp, LpEnd};
-use super::{Analysis, ForceClosure, Grasp, Local, Work, equilibrium_duals, numerical};
+use super::{Analysis, ForceClosure, Grasp, Local, Work, combined_forces, equilibrium_duals, numerical};
 use crate::error::Error;
 use crate::problem::Problem;
 
@@ -145,18 +145,10 @@ impl Work {
     /// become the weights `c` of the next squeeze.
     fn friction_needed(&mut self, grasp: &Grasp, s: &Squeeze) -> f64 {
         let n = grasp.num_contacts();
+        combined_forces(&self.lp, &self.origin, &mut self.forces[..n]);
         let tau = self.lp.value(s.tau);
-        for i in 0..n {
-            self.forces[i] = [tau * self.weights[i], 0.0, 0.0, 0.0];
-        }
-        for j in 0..self.lp.num_columns() {
-            let (i, e) = self.origin[j];
-            if i != usize::MAX {
-                let x = self.lp.value(j);
-                for r in 0..4 {
-                    self.forces[i][r] += x * e[r];
-                }
-            }
+        for (f, c) in self.forces[..n].iter_mut().zip(&self.weights) {
+            f[0] += tau * c;
         }
         let mut k: f64 = 0.0;
         let mut largest: f64 = 0.0;
