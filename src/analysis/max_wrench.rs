@@ -162,7 +162,7 @@ impl Analysis {
                     if let Some(j) = push(lp, column, usize::MAX, [0.0; 4])
                         && slot == 1
                     {
-                        // No forces hold s = 0 with the maxima's slacks at their limits.
+                        // s = 0 without forces is feasible, the maxima's slacks at their limits.
                         lp.make_basic(j);
                     }
                 }

@@ -14,7 +14,7 @@
 
 use super::Grasp;
 use super::sets::{ContactSet, Local};
-use crate::linalg::{dot, norm};
+use crate::linalg::{add_outer6_lower, axpy6, dot, norm};
 
 /// Newton steps at most.
 const STEPS: usize = 8;
@@ -343,9 +343,13 @@ impl Dual<'_> {
                             lambda
                         }
                     };
-                    for (row, h) in s.j.iter_mut().zip(&hessian) {
-                        for (jq, hq) in row.iter_mut().zip(h) {
-                            *jq += weight * hq;
+                    // The Hessian's lower triangle, mirrored into the symmetric block of `J`.
+                    for p in 0..6 {
+                        for q in 0..=p {
+                            s.j[p][q] += weight * hessian[p][q];
+                            if q < p {
+                                s.j[q][p] += weight * hessian[p][q];
+                            }
                         }
                     }
                 }
@@ -373,29 +377,24 @@ fn weakest(parts: &[Part], y: &[f64; 6]) -> Option<usize> {
         .min_by(|&a, &b| weight(&parts[a]).total_cmp(&weight(&parts[b])))
 }
 
-/// `sigma(y) = -a_0 . y + mu ||(a_k . y)_k||` of a round cone, its gradient and Hessian (`None`
-/// at the apex of the norm, where it has neither).
+/// `sigma(y) = -a_0 . y + mu ||(a_k . y)_k||` of a round cone, its gradient and its Hessian's
+/// lower triangle (`None` at the apex of the norm, where it has neither).
 fn cone_support(a: &[[f64; 6]], mu: f64, y: &[f64; 6]) -> Option<(f64, [f64; 6], [[f64; 6]; 6])> {
     let t: [f64; 3] = std::array::from_fn(|k| if k + 1 < a.len() { dot(&a[k + 1], y) } else { 0.0 });
     let rho = dot(&t, &t).sqrt();
     if rho.is_nan() || rho <= 0.0 {
         return None;
     }
-    let u = t.map(|x| x / rho);
     let mut along = [0.0; 6];
-    for (ak, uk) in a[1..].iter().zip(&u) {
-        for p in 0..6 {
-            along[p] += uk * ak[p];
-        }
+    for (ak, tk) in a[1..].iter().zip(&t) {
+        axpy6(tk / rho, ak, &mut along);
     }
     let gradient: [f64; 6] = std::array::from_fn(|p| -a[0][p] + mu * along[p]);
     let mut hessian = [[0.0; 6]; 6];
-    for p in 0..6 {
-        for q in 0..6 {
-            let tt: f64 = a[1..].iter().map(|ak| ak[p] * ak[q]).sum();
-            hessian[p][q] = mu / rho * (tt - along[p] * along[q]);
-        }
+    for ak in &a[1..] {
+        add_outer6_lower(mu / rho, ak, &mut hessian);
     }
+    add_outer6_lower(-mu / rho, &along, &mut hessian);
     Some((-dot(&a[0], y) + mu * rho, gradient, hessian))
 }
 
