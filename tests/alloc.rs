@@ -335,6 +335,54 @@ fn twenty_contacts_sixty_four_faces_solve_without_allocating() {
 
 /// `solve_sequence` allocates nothing either: the report's wrenches (feasible and infeasible,
 /// so the sequence writes NaN blocks and resets) in one call per settings, buffers sized before.
+/// Twenty contacts of every model (soft fingers, hard and frictionless contacts in turn) on both
+/// pyramids of 8 and 64 faces, method exact: the dual Newton method with the soft fingers' sets
+/// projected row by row, and the active set where it hands over (the heavy wrenches): nothing
+/// allocated after construction either.
+#[test]
+fn twenty_mixed_contacts_solve_without_allocating() {
+    use graspforce::ContactModel as Model;
+    let mut rng = SplitMix::new(0x5f7);
+    let object = Object::random(&mut rng);
+    let contacts = random_contacts(&mut rng, &object, 20, (0.3, 1.0));
+    let alt = moved(&contacts, &mut rng, 1e-3 * object.scale);
+    let models: Vec<Model> = (0..20)
+        .map(|i| match i % 3 {
+            0 => Model::Soft { torsion: 0.05 },
+            1 => Model::Hard,
+            _ => Model::Frictionless,
+        })
+        .collect();
+    let wrenches: Vec<[f64; 6]> = (0..100)
+        .map(|k| {
+            if k % 10 == 9 {
+                [1e4, 0.0, 0.0, 0.0, 0.0, 0.0]
+            } else {
+                let t = k as f64 * 0.1;
+                [0.1 * t.sin(), 0.1 * t.cos(), -1.0, 0.02 * t.sin(), 0.0, 0.01]
+            }
+        })
+        .collect();
+    for friction_model in [FrictionModel::OuterPyramid, FrictionModel::InnerPyramid] {
+        for pyramid_faces in [8, 64] {
+            let settings = Settings {
+                friction_model,
+                pyramid_faces,
+                max_normal_force: 10.0,
+                ..Settings::default()
+            };
+            let solver = Solver::with_models(&contacts, &models, &settings).unwrap();
+            let mut geometry = |s: &mut Solver, k: usize| {
+                let c = if (k / 7).is_multiple_of(2) { &alt } else { &contacts };
+                s.set_contacts(c).unwrap();
+            };
+            let name = format!("20 mixed contacts, m = {pyramid_faces}, {friction_model:?}");
+            let t = run_case(&name, solver, &mut geometry, &wrenches);
+            assert_eq!((t.optimal, t.infeasible), (90, 10), "{name}");
+        }
+    }
+}
+
 #[test]
 fn a_sequence_solves_without_allocating() {
     let wrenches = report_wrenches();

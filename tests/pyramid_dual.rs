@@ -65,3 +65,93 @@ fn the_dual_method_runs_from_eight_hard_contacts_and_finds_the_active_sets_optim
         }
     }
 }
+
+/// A seeded random grasp of `n` contacts, each hard, soft (torsion 0.01-0.1) or frictionless
+/// with probabilities 0.4 / 0.4 / 0.2 (at least one soft), positive minima on some contacts and
+/// maxima on others when `limits`, a wrench of the unit weight plus small random forces and
+/// torques; solved cold by the default and by the active set alone on the `faces`-faced model:
+/// both statuses, both counts, the forces' relative difference.
+fn mixed(n: usize, faces: u32, model: FrictionModel, limits: bool, seed: u64) -> ([Status; 2], [u32; 2], f64) {
+    use graspforce::ContactModel as Model;
+    let mut rng = SplitMix::new(seed);
+    let object = Object::random(&mut rng);
+    let contacts = random_contacts(&mut rng, &object, n, (0.3, 1.0));
+    let mut models: Vec<Model> = (0..n)
+        .map(|_| match rng.uniform() {
+            x if x < 0.4 => Model::Hard,
+            x if x < 0.8 => Model::Soft {
+                torsion: rng.range(0.01, 0.1),
+            },
+            _ => Model::Frictionless,
+        })
+        .collect();
+    models[0] = Model::Soft { torsion: 0.05 };
+    let exact = Settings {
+        friction_model: model,
+        pyramid_faces: faces,
+        ..Settings::default()
+    };
+    let alone = Settings {
+        method: Method::ActiveSet,
+        ..exact
+    };
+    let mut solvers = [exact, alone].map(|s| Solver::with_models(&contacts, &models, &s).unwrap());
+    let (mut min, mut max) = (vec![0.0; n], vec![f64::INFINITY; n]);
+    if limits {
+        for i in 0..n {
+            min[i] = if rng.chance(0.3) { rng.range(0.01, 0.1) } else { 0.0 };
+            max[i] = if rng.chance(0.3) {
+                rng.range(0.5, 2.0)
+            } else {
+                f64::INFINITY
+            };
+        }
+    }
+    let mut w = [0.0; 6];
+    w.iter_mut().for_each(|x| *x = rng.range(-0.1, 0.1));
+    w[2] -= 1.0;
+    let reports = solvers.each_mut().map(|s| {
+        s.set_normal_force_limits(&min, &max).unwrap();
+        s.set_wrench(&w).unwrap();
+        s.solve()
+    });
+    let gap = match (solvers[0].forces(), solvers[1].forces()) {
+        (Ok(a), Ok(b)) => rel_diff(a, b),
+        _ => 0.0,
+    };
+    (reports.map(|r| r.status), reports.map(|r| r.iterations), gap)
+}
+
+/// From 8 contacts the default runs the dual method on grasps of soft fingers, hard and
+/// frictionless contacts too (each soft finger's pyramid projected row by row), with and without
+/// normal-force limits, on both pyramids: the same verdict as the active set alone everywhere and
+/// its optima, and on most feasible grasps far fewer Newton steps than the active set's changes.
+#[test]
+fn the_dual_method_finds_the_active_sets_optima_on_soft_and_frictionless_contacts() {
+    let (mut optimal, mut fewer) = (0, 0);
+    for model in [FrictionModel::OuterPyramid, FrictionModel::InnerPyramid] {
+        for (n, faces) in [(8, 8), (12, 16), (20, 8), (20, 64)] {
+            for limits in [false, true] {
+                for seed in 0..6 {
+                    let seed = 7919 * n as u64 + 31 * faces as u64 + seed + if limits { 100_000 } else { 0 };
+                    let ([default, alone], [steps, changes], gap) = mixed(n, faces, model, limits, seed);
+                    let at = format!("{model:?} n = {n}, m = {faces}, limits {limits}, seed {seed}");
+                    println!("{at}: {default:?} {steps} vs {alone:?} {changes} changes, {gap:.1e}");
+                    assert_eq!(
+                        std::mem::discriminant(&default),
+                        std::mem::discriminant(&alone),
+                        "{at}: {default:?} vs {alone:?}"
+                    );
+                    assert!(gap <= 1e-9, "{at}: {gap:e}");
+                    if default == Status::Optimal {
+                        optimal += 1;
+                        fewer += usize::from(steps <= 10 && steps < changes);
+                    }
+                }
+            }
+        }
+    }
+    println!("{fewer} of {optimal} feasible grasps in at most 10 steps, fewer than the changes");
+    assert!(optimal >= 40, "{optimal} feasible grasps");
+    assert!(fewer * 10 >= optimal * 8, "{fewer} of {optimal}");
+}

@@ -13,6 +13,10 @@ mod projection;
 
 pub(crate) use projection::{Piece, project_onto_cone};
 
+mod polytope_projection;
+
+pub(crate) use polytope_projection::RowsPiece;
+
 mod pyramid_projection;
 
 pub(crate) use pyramid_projection::PyramidPiece;
@@ -225,7 +229,7 @@ impl Friction {
     pub(crate) fn row(&self, kind: Kind, lim: &FrictionSet) -> (Row, f64) {
         match (lim.shape, kind) {
             (Shape::Soft, Kind::Face(k)) => {
-                let c = self.soft.direction(k, &self.cos, &self.sin);
+                let c = self.soft.face(k);
                 ([-self.soft.mu_scale() * lim.mu, c[0], c[1], c[2]], 0.0)
             }
             (Shape::Soft, Kind::ConePlane { c, s, t }) => ([-lim.mu, c, s, t], 0.0),

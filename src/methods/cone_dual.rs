@@ -731,12 +731,12 @@ pub(crate) fn drop_direction<const W: usize>(
 }
 
 /// A contact's `W` components (or columns) of a per-component slice of that length.
-fn fixed<const W: usize, T>(values: &[T]) -> &[T; W] {
+pub(crate) fn fixed<const W: usize, T>(values: &[T]) -> &[T; W] {
     values.try_into().expect("the contact's components")
 }
 
 /// [`fixed`], mutable.
-fn fixed_mut<const W: usize, T>(values: &mut [T]) -> &mut [T; W] {
+pub(crate) fn fixed_mut<const W: usize, T>(values: &mut [T]) -> &mut [T; W] {
     values.try_into().expect("the contact's components")
 }
 

@@ -32,8 +32,8 @@ pub const EXACT_ACCEPTANCE: f64 = 1e-9;
 /// solves for warm starts).
 #[derive(Clone, Debug)]
 pub(crate) enum Methods {
-    /// Pyramids, method exact (fewer than [`DUAL_MIN_CONTACTS`] contacts, or soft or
-    /// frictionless ones), or method active set: the dual active-set method. (Every variant's
+    /// Pyramids, method exact with fewer than [`DUAL_MIN_CONTACTS`] contacts, or method active
+    /// set: the dual active-set method. (Every variant's
     /// state is boxed: the dispatcher stays one pointer, whichever methods a solver runs.)
     ActiveSet(Box<ActiveSet>),
     /// The exact cone: its dual Newton method, then cutting planes with a Newton polish.
@@ -44,8 +44,8 @@ pub(crate) enum Methods {
     /// The exact cone by the active-set method alone: cutting planes with the Newton polish,
     /// without the dual Newton method first.
     CuttingPlanes(Box<ExactCone>),
-    /// Pyramids with every contact hard and at least [`DUAL_MIN_CONTACTS`] contacts, method
-    /// exact: the dual Newton method, then the active set where it stalls.
+    /// Pyramids with at least [`DUAL_MIN_CONTACTS`] contacts (of any models), method exact: the
+    /// dual Newton method, then the active set where it stalls.
     PyramidDual(Box<ExactPyramids>),
 }
 
@@ -75,9 +75,8 @@ impl Methods {
             })),
             Method::Exact if cone => Methods::ExactCone(Box::new(ExactCone::new(layout))),
             Method::ActiveSet if cone => Methods::CuttingPlanes(Box::new(ExactCone::new(layout))),
-            // The dual method's projections are the hard contacts' pyramids; below
-            // `DUAL_MIN_CONTACTS` contacts the active set alone costs less.
-            Method::Exact if p.all_hard() && p.num_contacts() >= DUAL_MIN_CONTACTS => {
+            // Below `DUAL_MIN_CONTACTS` contacts the active set alone costs less.
+            Method::Exact if p.num_contacts() >= DUAL_MIN_CONTACTS => {
                 Methods::PyramidDual(Box::new(ExactPyramids::new(layout)))
             }
             Method::Exact | Method::ActiveSet => Methods::ActiveSet(Box::new(ActiveSet::new(cols))),

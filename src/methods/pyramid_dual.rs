@@ -1,7 +1,9 @@
-//! Method "exact" on the pyramids (every contact hard, at least [`DUAL_MIN_CONTACTS`] of them):
-//! the exact cone's dual Newton method ([`DualNewton`]) with each contact's force the projection
-//! of `v_i = B_i^T z` onto its pyramid cut by its normal-force limits
-//! ([`Friction::project_onto_pyramid`], `O(1)` whatever `m`).
+//! Method "exact" on the pyramids (at least [`DUAL_MIN_CONTACTS`] contacts): the exact cone's
+//! dual Newton method ([`DualNewton`]) with each contact's force the projection of
+//! `v_i = B_i^T z` onto its set cut by its normal-force limits: a hard contact's pyramid in
+//! closed form ([`Friction::project_onto_pyramid`], `O(1)` whatever `m`), a soft finger's pyramid
+//! and a frictionless contact's half-line row by row ([`Friction::project_onto_polytope`], a few
+//! rounds of the `O(1)` face lookup).
 //!
 //! The dual `theta(z) = z . t - 1/2 ||f(z)||^2` is then piecewise quadratic in the (at most 6)
 //! equilibrium multipliers. Its generalised Hessian is `diag(sigma^2)` minus, per contact on its
@@ -18,85 +20,245 @@
 //! certificate ([`ExactPyramids`]).
 
 use super::active_set::ActiveSet;
-use super::cone_dual::{DualNewton, Plane, Projections, add_rows, drop_direction, project_contact};
+use super::cone_dual::{DualNewton, Plane, Projections, add_rows, drop_direction, fixed, fixed_mut, project_contact};
 use super::kkt::Kkt;
 use super::outcome::Outcome;
-use crate::friction::{Friction, FrictionSet, Kind, PyramidPiece};
+use crate::friction::{Friction, FrictionSet, Kind, PyramidPiece, RowsPiece};
 use crate::geometry::layout::Layout;
-use crate::linalg::{axpy6, dot3};
+use crate::linalg::axpy6;
 use crate::problem::Problem;
 
-/// Contacts from which [`crate::Method::Exact`] on the pyramids runs this method first (every
-/// contact hard). With fewer, the active set's changes (each `O(n d)`, `d = 3n - 6`, and few of
-/// them) cost less than the dual method's Newton steps, whose count does not shrink with `n`;
-/// from here on the active set's cost grows about as `n^3` and the dual method's as `n`. A fixed
-/// rule of the model and the size, so that results do not depend on the machine.
+/// Contacts from which [`crate::Method::Exact`] on the pyramids runs this method first, whatever
+/// the contacts' models. With fewer, the active set's changes (each `O(n d)`, `d = 3n - 6`, and
+/// few of them) cost less than the dual method's Newton steps, whose count does not shrink with
+/// `n`; from here on the active set's cost grows about as `n^3` and the dual method's as `n`. A
+/// fixed rule of the size, so that results do not depend on the machine.
 pub(crate) const DUAL_MIN_CONTACTS: usize = 8;
 
-/// The pyramids' sets: each hard contact's pyramid cut by its normal-force limits.
+/// The pyramids' sets: each hard contact's pyramid, soft finger's pyramid or frictionless
+/// contact's half-line, cut by its normal-force limits.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Pyramids;
 
 /// The dual Newton method on the pyramids.
 pub(crate) type PyramidDual = DualNewton<Pyramids>;
 
+/// Where a contact's projection lands: a hard contact's piece of its pyramid (closed form), or
+/// the active rows of another contact's set (found row by row).
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum PolyPiece {
+    Pyramid(PyramidPiece),
+    Rows(RowsPiece),
+}
+
+impl PolyPiece {
+    fn inside(&self) -> bool {
+        matches!(self, PolyPiece::Pyramid(PyramidPiece::Inside)) || matches!(self, PolyPiece::Rows(r) if r.count() == 0)
+    }
+}
+
+/// A contact's projection onto its set row by row, as [`Projections::project`] takes it: forces
+/// of `NaN` when the rounds run out, so that the solve hands over to the active set.
+/// `guess` is the contact's piece at the point evaluated before.
+fn project_rows<const W: usize>(
+    friction: &Friction,
+    lim: &FrictionSet,
+    v: &[f64; W],
+    guess: PolyPiece,
+) -> ([f64; W], PolyPiece) {
+    let guess = match guess {
+        PolyPiece::Rows(rows) => rows,
+        PolyPiece::Pyramid(_) => RowsPiece::INSIDE,
+    };
+    match friction.project_onto_polytope(lim, v, &guess) {
+        Some((f, piece)) => (f, PolyPiece::Rows(piece)),
+        None => ([f64::NAN; W], PolyPiece::Rows(RowsPiece::INSIDE)),
+    }
+}
+
 impl Projections for Pyramids {
-    type Piece = PyramidPiece;
-    const INSIDE: PyramidPiece = PyramidPiece::Inside;
+    type Piece = PolyPiece;
+    const INSIDE: PolyPiece = PolyPiece::Rows(RowsPiece::INSIDE);
     /// An edge's two faces, or a face and a limit.
     const PLANES: usize = 2;
 
-    fn project(p: &Problem, z: &[f64; 6], f: &mut [f64], pieces: &mut [PyramidPiece], r: &mut [f64; 6]) -> f64 {
+    fn project(p: &Problem, z: &[f64; 6], f: &mut [f64], pieces: &mut [PolyPiece], r: &mut [f64; 6]) -> f64 {
         let (columns, _) = p.range_rows();
         let friction = p.friction();
-        let contacts = Layout::hard_contacts(columns).iter().zip(Layout::hard_contacts_mut(f));
         let mut squares = 0.0;
-        for (((g, fi), piece), lim) in contacts.zip(pieces.iter_mut()).zip(p.friction_sets()) {
-            squares += project_contact(g, z, fi, piece, r, |v| friction.project_onto_pyramid(lim, v));
+        if p.all_hard() {
+            let contacts = Layout::hard_contacts(columns).iter().zip(Layout::hard_contacts_mut(f));
+            for (((g, fi), piece), lim) in contacts.zip(pieces.iter_mut()).zip(p.friction_sets()) {
+                squares += project_contact(g, z, fi, piece, r, |v| {
+                    let (x, piece) = friction.project_onto_pyramid(lim, v);
+                    (x, PolyPiece::Pyramid(piece))
+                });
+            }
+            return squares;
+        }
+        for (i, (piece, lim)) in pieces.iter_mut().zip(p.friction_sets()).enumerate() {
+            let range = p.layout().range(i);
+            let (g, fi) = (&columns[range.clone()], &mut f[range]);
+            let guess = *piece;
+            squares += match g.len() {
+                3 => project_contact::<3, _>(fixed(g), z, fixed_mut(fi), piece, r, |v| {
+                    let (x, piece) = friction.project_onto_pyramid(lim, v);
+                    (x, PolyPiece::Pyramid(piece))
+                }),
+                4 => project_contact::<4, _>(fixed(g), z, fixed_mut(fi), piece, r, |v| {
+                    project_rows(friction, lim, v, guess)
+                }),
+                _ => project_contact::<1, _>(fixed(g), z, fixed_mut(fi), piece, r, |v| {
+                    project_rows(friction, lim, v, guess)
+                }),
+            };
         }
         squares
     }
 
-    fn lose_curvature(p: &Problem, pieces: &[PyramidPiece], planes: &mut [Option<Plane>], m: &mut [[f64; 6]; 6]) {
-        let (columns, _) = p.range_rows();
+    fn lose_curvature(p: &Problem, pieces: &[PolyPiece], planes: &mut [Option<Plane>], m: &mut [[f64; 6]; 6]) {
+        let friction = p.friction();
         let contacts = p.friction_sets().iter().zip(pieces).zip(planes.as_chunks_mut::<2>().0);
-        for (((lim, piece), planes), g) in contacts.zip(Layout::hard_contacts(columns)) {
-            *planes = lose_pyramid_curvature(p.friction(), piece, lim, g, m);
+        if p.all_hard() {
+            let (columns, _) = p.range_rows();
+            for (((lim, piece), planes), g) in contacts.zip(Layout::hard_contacts(columns)) {
+                *planes = lose_poly_curvature(friction, piece, lim, g, m);
+            }
+            return;
+        }
+        for (i, ((lim, piece), planes)) in contacts.enumerate() {
+            let g = p.contact_columns(i);
+            *planes = match g.len() {
+                3 => lose_poly_curvature::<3>(friction, piece, lim, fixed(g), m),
+                4 => lose_poly_curvature::<4>(friction, piece, lim, fixed(g), m),
+                _ => lose_poly_curvature::<1>(friction, piece, lim, fixed(g), m),
+            };
         }
     }
 
-    fn multipliers(p: &Problem, pieces: &[PyramidPiece], f: &[f64], g: &mut [f64], kkt: &mut Kkt) {
+    fn multipliers(p: &Problem, pieces: &[PolyPiece], f: &[f64], g: &mut [f64], kkt: &mut Kkt) {
         let faces = p.friction().faces();
         for (i, piece) in pieces.iter().enumerate() {
-            let (rows, count) = piece.rows(faces);
+            let (rows, count) = match piece {
+                PolyPiece::Pyramid(piece) => piece.rows(faces),
+                PolyPiece::Rows(piece) => piece.rows(),
+            };
             add_rows(p, i, &rows[..count], f, &mut g[p.layout().range(i)], kkt);
         }
     }
 
-    fn same_piece(a: &PyramidPiece, b: &PyramidPiece) -> bool {
-        use PyramidPiece::*;
-        match (*a, *b) {
-            (Inside, Inside) | (Apex { .. }, Apex { .. }) => true,
-            (Face { k, .. }, Face { k: l, .. }) => k == l,
-            (Edge { k, next, .. }, Edge { k: l, next: m, .. }) => (k, next) == (l, m),
-            (Limit { kind, .. }, Limit { kind: other, .. }) => kind == other,
-            (LimitFace { kind, k, .. }, LimitFace { kind: other, k: l, .. }) => kind == other && k == l,
-            (
-                LimitEdge { kind, k, next, .. },
-                LimitEdge {
-                    kind: other,
-                    k: l,
-                    next: m,
-                    ..
-                },
-            ) => kind == other && (k, next) == (l, m),
-            _ => false,
+    fn same_piece(a: &PolyPiece, b: &PolyPiece) -> bool {
+        match (a, b) {
+            (PolyPiece::Pyramid(a), PolyPiece::Pyramid(b)) => same_pyramid_piece(a, b),
+            (PolyPiece::Rows(a), PolyPiece::Rows(b)) => a.same_rows(b),
+            (a, b) => a.inside() && b.inside(),
         }
     }
 
-    fn scale(piece: &mut PyramidPiece, alpha: f64) {
-        piece.scale(alpha);
+    fn scale(piece: &mut PolyPiece, alpha: f64) {
+        match piece {
+            PolyPiece::Pyramid(piece) => piece.scale(alpha),
+            PolyPiece::Rows(piece) => piece.scale(alpha),
+        }
     }
+}
+
+/// Whether two pieces of a hard contact's pyramid are the same piece.
+fn same_pyramid_piece(a: &PyramidPiece, b: &PyramidPiece) -> bool {
+    use PyramidPiece::*;
+    match (*a, *b) {
+        (Inside, Inside) | (Apex { .. }, Apex { .. }) => true,
+        (Face { k, .. }, Face { k: l, .. }) => k == l,
+        (Edge { k, next, .. }, Edge { k: l, next: m, .. }) => (k, next) == (l, m),
+        (Limit { kind, .. }, Limit { kind: other, .. }) => kind == other,
+        (LimitFace { kind, k, .. }, LimitFace { kind: other, k: l, .. }) => kind == other && k == l,
+        (
+            LimitEdge { kind, k, next, .. },
+            LimitEdge {
+                kind: other,
+                k: l,
+                next: m,
+                ..
+            },
+        ) => kind == other && (k, next) == (l, m),
+        _ => false,
+    }
+}
+
+/// [`lose_pyramid_curvature`] or [`lose_rows_curvature`], as the contact's piece is (a contact of
+/// `W` components, columns `g`).
+#[inline(always)]
+fn lose_poly_curvature<const W: usize>(
+    friction: &Friction,
+    piece: &PolyPiece,
+    lim: &FrictionSet,
+    g: &[[f64; 6]; W],
+    m: &mut [[f64; 6]; 6],
+) -> [Option<Plane>; 2] {
+    match piece {
+        PolyPiece::Pyramid(piece) => lose_pyramid_curvature(friction, piece, lim, fixed(g.as_slice()), m),
+        PolyPiece::Rows(piece) => lose_rows_curvature(friction, piece, lim, g, m),
+    }
+}
+
+/// The plane of the row of normal `a` and multiplier `lambda` on a piece whose other row, if
+/// any, has the normal `other` (see [`Plane`]), seen through the contact's columns `g`.
+fn release<const W: usize>(a: [f64; 4], other: Option<[f64; 4]>, lambda: f64, g: &[[f64; 6]; W]) -> Option<Plane> {
+    let dot = |x: &[f64; 4], y: &[f64; 4]| (0..W).map(|k| x[k] * y[k]).sum::<f64>();
+    let q = other.map_or(a, |b| {
+        let along = dot(&a, &b) / dot(&b, &b);
+        std::array::from_fn(|k| a[k] - along * b[k])
+    });
+    let mut x = [0.0; 6];
+    for k in 0..W {
+        axpy6(q[k], &g[k], &mut x);
+    }
+    Some(Plane {
+        x,
+        scale: 1.0 / dot(&q, &q),
+        lambda,
+    })
+}
+
+/// Subtracts `B_i P B_i^T` from `m`, `P` the projector onto the span of the active rows' normals
+/// of a piece found row by row (an orthonormal basis of that span by Gram–Schmidt: the rows are
+/// independent). Returns the piece's planes: its row when it has one, both rows when two, none
+/// from three on.
+fn lose_rows_curvature<const W: usize>(
+    friction: &Friction,
+    piece: &RowsPiece,
+    lim: &FrictionSet,
+    g: &[[f64; 6]; W],
+    m: &mut [[f64; 6]; 6],
+) -> [Option<Plane>; 2] {
+    let (rows, count) = piece.rows();
+    let normals: [[f64; 4]; 4] = std::array::from_fn(|j| {
+        if j < count {
+            friction.row(rows[j].0, lim).0
+        } else {
+            [0.0; 4]
+        }
+    });
+    let planes = match count {
+        1 => [release(normals[0], None, rows[0].1, g), None],
+        2 => [
+            release(normals[0], Some(normals[1]), rows[0].1, g),
+            release(normals[1], Some(normals[0]), rows[1].1, g),
+        ],
+        _ => [None; 2],
+    };
+    let mut basis = [[0.0; 4]; 4];
+    for j in 0..count {
+        let mut q = normals[j];
+        for e in &basis[..j] {
+            let along: f64 = (0..W).map(|k| q[k] * e[k]).sum();
+            (0..W).for_each(|k| q[k] -= along * e[k]);
+        }
+        let inv = 1.0 / (0..W).map(|k| q[k] * q[k]).sum::<f64>().sqrt();
+        basis[j] = q.map(|x| x * inv);
+        drop_direction(g, 1.0, basis[j], m);
+    }
+    planes
 }
 
 /// Subtracts `B_i P B_i^T` from `m`, `P` the projector onto the span of the active rows'
@@ -110,31 +272,18 @@ fn lose_pyramid_curvature(
     g: &[[f64; 6]; 3],
     m: &mut [[f64; 6]; 6],
 ) -> [Option<Plane>; 2] {
-    let face = |k: u32| friction.hard_row(Kind::Face(k), lim).0;
-    let sign = |kind: Kind| if kind == Kind::MinNormal { -1.0 } else { 1.0 };
-    // The plane of the row `a` of multiplier `lambda` on a piece whose other row is `other`.
-    let release = |a: [f64; 3], other: Option<[f64; 3]>, lambda: f64| {
-        let q = other.map_or(a, |b| {
-            let along = dot3(&a, &b) / dot3(&b, &b);
-            std::array::from_fn(|k| a[k] - along * b[k])
-        });
-        let mut x = [0.0; 6];
-        for k in 0..3 {
-            axpy6(q[k], &g[k], &mut x);
-        }
-        Some(Plane {
-            x,
-            scale: 1.0 / dot3(&q, &q),
-            lambda,
-        })
+    let face = |k: u32| {
+        let a = friction.hard_row(Kind::Face(k), lim).0;
+        [a[0], a[1], a[2], 0.0]
     };
-    let limit = |kind: Kind| [sign(kind), 0.0, 0.0];
+    let sign = |kind: Kind| if kind == Kind::MinNormal { -1.0 } else { 1.0 };
+    let limit = |kind: Kind| [sign(kind), 0.0, 0.0, 0.0];
     let planes = match *piece {
-        PyramidPiece::Face { k, lambda } => [release(face(k), None, lambda), None],
-        PyramidPiece::Limit { kind, lambda } => [release(limit(kind), None, lambda), None],
+        PyramidPiece::Face { k, lambda } => [release(face(k), None, lambda, g), None],
+        PyramidPiece::Limit { kind, lambda } => [release(limit(kind), None, lambda, g), None],
         PyramidPiece::Edge { k, next, lambda } => [
-            release(face(k), Some(face(next)), lambda[0]),
-            release(face(next), Some(face(k)), lambda[1]),
+            release(face(k), Some(face(next)), lambda[0], g),
+            release(face(next), Some(face(k)), lambda[1], g),
         ],
         PyramidPiece::LimitFace {
             kind,
@@ -142,8 +291,8 @@ fn lose_pyramid_curvature(
             k,
             lambda,
         } => [
-            release(limit(kind), Some(face(k)), l),
-            release(face(k), Some(limit(kind)), lambda),
+            release(limit(kind), Some(face(k)), l, g),
+            release(face(k), Some(limit(kind)), lambda, g),
         ],
         _ => [None; 2],
     };
@@ -151,8 +300,7 @@ fn lose_pyramid_curvature(
     match *piece {
         PyramidPiece::Inside => {}
         PyramidPiece::Face { k, .. } => {
-            let a = face(k);
-            drop(lim.inv_row_norm * lim.inv_row_norm, [a[0], a[1], a[2], 0.0]);
+            drop(lim.inv_row_norm * lim.inv_row_norm, face(k));
         }
         PyramidPiece::Limit { kind, .. } => {
             drop(1.0, [sign(kind), 0.0, 0.0, 0.0]);
@@ -257,10 +405,66 @@ mod tests {
                 let p = paper_problem(model, &[0.1, 0.2, -1.0, 0.05, -0.02, 0.03], min, max);
                 let scales = [1.0, 3.0, 10.0, -2.0, 0.7, -0.3, 0.2, 0.1, 0.05, 0.02];
                 let pieces = assert_hessian_is_the_derivative(&mut PyramidDual::new(p.layout()), &p, &scales);
-                seen.extend(pieces.iter().flatten().map(discriminant));
+                seen.extend(pieces.iter().flatten().filter_map(|piece| match piece {
+                    PolyPiece::Pyramid(piece) => Some(discriminant(piece)),
+                    PolyPiece::Rows(_) => None,
+                }));
             }
         }
         assert_eq!(seen.len(), 7, "every piece was reached");
+    }
+    /// The same on the paper's grasp with its first contact a soft finger and its third
+    /// frictionless (their sets projected row by row), both pyramids, with and without limits:
+    /// the soft finger reaches pieces of one to four rows, the frictionless contact its limit and
+    /// the inside.
+    #[test]
+    fn soft_and_frictionless_hessians_are_the_derivatives_of_the_gradient() {
+        use crate::ContactModel;
+        use crate::geometry::reduction::tests::report_g;
+        use crate::settings::Settings;
+        let models = [
+            ContactModel::Soft { torsion: 0.05 },
+            ContactModel::Hard,
+            ContactModel::Frictionless,
+        ];
+        let hard = report_g();
+        let mut g = vec![];
+        g.extend_from_slice(&hard[..18]);
+        g.extend_from_slice(&[0.0, 0.0, 0.0, hard[0], hard[1], hard[2]]);
+        g.extend_from_slice(&hard[18..36]);
+        g.extend_from_slice(&hard[36..42]);
+        let (mut soft_rows, mut frictionless_rows) = (HashSet::new(), HashSet::new());
+        for model in [FrictionModel::OuterPyramid, FrictionModel::InnerPyramid] {
+            for (min, max) in [(0.0, f64::INFINITY), (0.4, 0.9), (0.0, 0.5)] {
+                let settings = Settings {
+                    friction_model: model,
+                    pyramid_faces: 8,
+                    ..Settings::default()
+                };
+                let mut p = Problem::new(&models, &settings);
+                p.set_grasp_matrix(&g, &[0.3; 3]).unwrap();
+                p.set_normal_limits(&[min; 3], &[max; 3]).unwrap();
+                p.set_wrench(&[0.1, 0.2, -1.0, 0.05, -0.02, 0.03]).unwrap();
+                p.update_particular();
+                let scales = [1.0, 3.0, 10.0, -2.0, 0.7, -0.3, 0.2, 0.1, 0.05, 0.02];
+                let pieces = assert_hessian_is_the_derivative(&mut PyramidDual::new(p.layout()), &p, &scales);
+                for point in &pieces {
+                    if let (PolyPiece::Rows(soft), PolyPiece::Rows(frictionless)) = (point[0], point[2]) {
+                        soft_rows.insert(soft.count());
+                        frictionless_rows.insert(frictionless.count());
+                    }
+                }
+            }
+        }
+        assert!(
+            (1..=4).all(|count| soft_rows.contains(&count)),
+            "the soft finger's pieces: {soft_rows:?}"
+        );
+        assert_eq!(
+            frictionless_rows,
+            HashSet::from([0, 1]),
+            "the frictionless contact's pieces"
+        );
     }
 }
 
