@@ -11,13 +11,16 @@
 //!   against the active set alone (`active_set`, `Method::ActiveSet`) and Clarabel's solve phase
 //!   (`clarabel_solve`): `n20_m64`, `n100_m{8,16,32}`, `n5_m{4..1024}` (below the dual method's
 //!   8 contacts: the active set both times) and `n8_m{4..1024}` (outer pyramid, cold solves of
-//!   random grasps).
+//!   random grasps); `soft_n{8,20}_m{8,64}` (soft fingers) and `mixed_n{8,20}_m{8,64}` (soft,
+//!   hard and frictionless contacts in turn), with `clarabel_solve` for soft fingers at m = 8 (its
+//!   peer rows have no frictionless contacts) and the same grasps
+//!   on the elliptic model (`soft_n{n}_elliptic/exact`, `mixed_n{n}_elliptic/exact`).
 
 mod common;
 
 use common::*;
 use criterion::{BenchmarkId, Criterion, SamplingMode};
-use graspforce::{Method, Settings};
+use graspforce::{ContactModel, Method, Settings};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -149,6 +152,33 @@ fn pyramid_dual(c: &mut Criterion) {
         for m in many {
             cases.push((format!("n{n}_m{m}"), grasp.clone(), Model::Pyramid(m), false));
         }
+    }
+    // Soft fingers (torsion 0.05), alone or beside hard and frictionless contacts in turn: the
+    // dual method's row-by-row projections, and the elliptic model's dual Newton method on the
+    // same grasp for scale.
+    let soft = ContactModel::Soft { torsion: 0.05 };
+    let mixed = |i: usize| [soft, ContactModel::Hard, ContactModel::Frictionless][i % 3];
+    let mut soft_cases = vec![];
+    for n in [8, 20] {
+        for (kind, models) in [("soft", vec![soft; n]), ("mixed", (0..n).map(mixed).collect())] {
+            let grasp = random_grasp_of(&models, SCALING_SEED + 7 * n as u64, &[8, 64]);
+            for m in [8, 64] {
+                cases.push((
+                    format!("{kind}_n{n}_m{m}"),
+                    grasp.clone(),
+                    Model::Pyramid(m),
+                    m == 8 && kind == "soft",
+                ));
+            }
+            soft_cases.push((format!("{kind}_n{n}_elliptic"), grasp));
+        }
+    }
+    for (case, grasp) in &soft_cases {
+        let mut s = grasp.solved(&Model::Cone.settings());
+        let w = grasp.wrench;
+        group.bench_function(BenchmarkId::new(case, "exact"), |b| {
+            b.iter(|| black_box(cold_solve(&mut s, black_box(&w))))
+        });
     }
     for (case, grasp, model, clarabel) in &cases {
         for (method, settings) in both_methods(*model) {

@@ -456,11 +456,33 @@ class Report:
             ["m", "n = 5, default (exact)", "n = 5, active set", "n = 8, default (exact)", "n = 8, active set"], rows
         )
 
+    def soft_models(self):
+        """The pyramid_dual group's soft fingers and mixed grasps: the default (the dual Newton
+        method from 8 contacts) against the active set alone, the elliptic model and Clarabel."""
+        rows = []
+        for kind in ("soft", "mixed"):
+            for n in (8, 20):
+                elliptic = self.get(f"pyramid_dual/{kind}_n{n}_elliptic/exact")
+                for m in (8, 64):
+                    case = f"pyramid_dual/{kind}_n{n}_m{m}"
+                    exact, alone = self.get(f"{case}/exact"), self.get(f"{case}/active_set")
+                    clarabel = self.get(f"{case}/clarabel_solve")
+                    rows.append([
+                        kind, str(n), str(m), fmt_time(exact), fmt_time(alone),
+                        f"{fmt_ratio(ratio(alone, exact))}x", fmt_time(elliptic),
+                        "" if clarabel is None else f"{fmt_time(clarabel)} ({fmt_ratio(ratio(clarabel, exact))}x)",
+                    ])
+        return table(
+            ["contacts", "n", "m", "default (exact)", "active set", "active set / default", "elliptic model (exact)",
+             "Clarabel QP, solve phase (/ default)"],
+            rows,
+        )
+
     def write(self):
         if not self.t:
             sys.exit(f"no criterion estimates under {CRITERION}: run scripts/bench first")
         examples, capi, traj, scaling = self.examples(), self.capi(), self.trajectory(), self.scaling()
-        daqp, many, moving = self.daqp(), self.m_independence(), self.moving_contacts()
+        daqp, many, moving, soft = self.daqp(), self.m_independence(), self.moving_contacts(), self.soft_models()
         newest = max(
             os.path.getmtime(p) for p in glob.glob(os.path.join(CRITERION, "**", "new", "estimates.json"), recursive=True)
         )
@@ -535,6 +557,16 @@ class Report:
             "active set itself (docs/design.md §6), so the two n = 5 columns time the same method.",
             "",
             many,
+            "",
+            "## Soft fingers and mixed contacts on the pyramids (pyramid_dual group)",
+            "",
+            "Seeded random grasps of n = 8 and n = 20 contacts: all soft fingers (torsion 0.05), or soft, hard and "
+            "frictionless contacts in turn; outer pyramid of m faces (a soft finger's pyramid of m = 8 has 26 faces, "
+            "of m = 64 1026), cold solves. From 8 contacts the default runs the dual Newton method, each soft "
+            "finger's set projected row by row (docs/design.md §6); the same grasps on the elliptic model for scale, "
+            "and Clarabel's QP (solve phase) for the soft fingers at m = 8.",
+            "",
+            soft,
             "",
             "## Peers' accuracy on the scaling problems",
             "",

@@ -146,6 +146,13 @@ pub const SCALING_SEED: u64 = 20240601;
 /// pyramid of `faces` solve to `Optimal` with at least one active friction constraint, so no case
 /// is infeasible or trivial.
 pub fn random_grasp(n: usize, seed: u64, faces: &[u32]) -> Grasp {
+    random_grasp_of(&vec![ContactModel::Hard; n], seed, faces)
+}
+
+/// [`random_grasp`] with the contact models `models` (one per contact; a soft finger's torsion
+/// column as the library builds it).
+pub fn random_grasp_of(contact_models: &[ContactModel], seed: u64, faces: &[u32]) -> Grasp {
+    let n = contact_models.len();
     for attempt in 0u64..10_000 {
         let mut rng = SplitMix::new(seed.wrapping_add(attempt.wrapping_mul(0xD1B5_4A32_D192_ED03)));
         let axes = [0; 3].map(|_| rng.range(0.5, 1.5));
@@ -172,7 +179,7 @@ pub fn random_grasp(n: usize, seed: u64, faces: &[u32]) -> Grasp {
         let mut models = faces.iter().map(|&m| Model::Pyramid(m)).chain([Model::Cone]);
         let mut g = None;
         let ok = models.all(|model| {
-            let Ok(mut s) = Solver::new(&contacts, &model.settings()) else {
+            let Ok(mut s) = Solver::with_models(&contacts, contact_models, &model.settings()) else {
                 return false;
             };
             let r = cold_solve(&mut s, &wrench);
@@ -184,7 +191,7 @@ pub fn random_grasp(n: usize, seed: u64, faces: &[u32]) -> Grasp {
                 name: format!("random n={n} seed={seed} attempt={attempt}"),
                 g: g.unwrap(),
                 mu: contacts.iter().map(|c| c.friction).collect(),
-                models: vec![ContactModel::Hard; n],
+                models: contact_models.to_vec(),
                 wrench,
             };
         }

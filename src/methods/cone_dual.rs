@@ -281,6 +281,16 @@ impl<S: Projections> DualNewton<S> {
         std::array::from_fn(|j| y[j] * self.inv_gram[j])
     }
 
+    /// Whether the next solve starts from a previous one's multipliers (of the problem's scale).
+    pub(crate) fn is_warm(&self, p: &Problem) -> bool {
+        matches!(self.warm, Some((_, scale)) if scale == p.scale())
+    }
+
+    /// The next solve starts at the multipliers `z` (on the current grasp).
+    pub(crate) fn start_at(&mut self, p: &Problem, z: [f64; 6]) {
+        (self.warm, self.moved) = (Some((z, p.scale())), false);
+    }
+
     /// The forces of the last converged solve.
     pub(crate) fn forces(&self) -> &[f64] {
         &self.f
@@ -290,13 +300,8 @@ impl<S: Projections> DualNewton<S> {
     /// any. `Ok` only when converged (forces in [`ConeDual::forces`]), else `Err` with the steps
     /// spent.
     pub(crate) fn solve(&mut self, p: &Problem, budget: u32) -> Result<Optimum, u32> {
-        let (columns, gram) = p.range_rows();
-        self.target = [0.0; 6];
-        for (col, &fc) in columns.iter().zip(p.fp()) {
-            axpy6(fc, col, &mut self.target);
-        }
-        self.inv_gram = gram.map(|g| if g > 0.0 { 1.0 / g } else { 0.0 });
-        let mut point = match self.warm.take() {
+        self.prepare(p);
+        let point = match self.warm.take() {
             // A change of scale means the wrench changed by orders of magnitude: nothing to keep.
             Some((z, scale)) if scale == p.scale() => {
                 let z = self.warm_multipliers(p, z);
@@ -304,32 +309,63 @@ impl<S: Projections> DualNewton<S> {
             }
             _ => self.cold_start(p),
         };
+        let (point, steps, converged) = self.iterate(p, point, budget, CONVERGED);
+        if !converged {
+            return Err(steps);
+        }
+        (self.warm, self.moved) = (Some((point.z, p.scale())), false);
+        Ok(self.converged(p, steps))
+    }
+
+    /// Newton steps from the cold start until the relative residual is below `tolerance` (or
+    /// the steps run out, or stall): the multipliers reached, finite, with the steps taken, for
+    /// another model's dual to start from. Forces and warm start are left undefined.
+    pub(crate) fn approach(&mut self, p: &Problem, budget: u32, tolerance: f64) -> (Option<[f64; 6]>, u32) {
+        self.warm = None;
+        self.prepare(p);
+        let start = self.cold_start(p);
+        let (point, steps, _) = self.iterate(p, start, budget, tolerance);
+        (point.z.iter().all(|x| x.is_finite()).then_some(point.z), steps)
+    }
+
+    /// The solve's constants: the target `t = B f_p` and `1 / sigma^2`.
+    fn prepare(&mut self, p: &Problem) {
+        let (columns, gram) = p.range_rows();
+        self.target = [0.0; 6];
+        for (col, &fc) in columns.iter().zip(p.fp()) {
+            axpy6(fc, col, &mut self.target);
+        }
+        self.inv_gram = gram.map(|g| if g > 0.0 { 1.0 / g } else { 0.0 });
+    }
+
+    /// Damped Newton steps from `point` until its relative residual is below `tolerance`: the
+    /// last point, the steps, and whether it got there (not when the budget ran out, the dual
+    /// stalled or overflowed, or no damping gained).
+    fn iterate(&mut self, p: &Problem, mut point: Point, budget: u32, tolerance: f64) -> (Point, u32, bool) {
         self.lm = LM_START;
         let mut steps = 0;
         // The least relative residual up to each of the last `WINDOW` points, oldest first.
         let mut history = [f64::INFINITY; WINDOW];
         loop {
+            // Overflow (an extreme grasp) ends the attempt too.
             if !(point.size.is_finite() && point.residual.is_finite()) {
-                // Overflow (an extreme grasp): the cutting planes take over.
-                return Err(steps);
+                return (point, steps, false);
             }
-            if point.residual <= CONVERGED * point.size {
-                break;
+            if point.residual <= tolerance * point.size {
+                return (point, steps, true);
             }
             let relative = point.residual / point.size;
-            if relative > STALLED * history[0] {
-                return Err(steps);
+            if relative > STALLED * history[0] || steps >= budget.min(MAX_STEPS) {
+                return (point, steps, false);
             }
             history.rotate_left(1);
             history[WINDOW - 1] = relative.min(history[WINDOW - 2]);
-            if steps >= budget.min(MAX_STEPS) {
-                return Err(steps);
-            }
             steps += 1;
-            point = self.step(p, point).ok_or(steps)?;
+            match self.step(p, point) {
+                Some(next) => point = next,
+                None => return (point, steps, false),
+            }
         }
-        (self.warm, self.moved) = (Some((point.z, p.scale())), false);
-        Ok(self.converged(p, steps))
     }
 
     /// The cold start: `z0` with `B^T z0 = f_p` (`f_p` lies in the range of `B^T`, whose rows

@@ -20,7 +20,9 @@
 //! certificate ([`ExactPyramids`]).
 
 use super::active_set::ActiveSet;
-use super::cone_dual::{DualNewton, Plane, Projections, add_rows, drop_direction, fixed, fixed_mut, project_contact};
+use super::cone_dual::{
+    ConeDual, DualNewton, Plane, Projections, add_rows, drop_direction, fixed, fixed_mut, project_contact,
+};
 use super::kkt::Kkt;
 use super::outcome::Outcome;
 use crate::friction::{Friction, FrictionSet, Kind, PyramidPiece, RowsPiece};
@@ -34,6 +36,14 @@ use crate::problem::Problem;
 /// `n`; from here on the active set's cost grows about as `n^3` and the dual method's as `n`. A
 /// fixed rule of the size, so that results do not depend on the machine.
 pub(crate) const DUAL_MIN_CONTACTS: usize = 8;
+
+/// Relative residual to which a cold solve first runs the dual of the round cones (the exact
+/// cone's model on the same contacts and limits) before the pyramids' own: a smooth dual whose
+/// Newton steps are not cut short by the pyramids' faces, and whose optimum lies near theirs
+/// (closer the more faces), so the pyramids' steps start where their pieces are nearly known.
+/// Its Newton steps count in the solve's iterations. A rough start suffices: a tighter one costs
+/// the cone's last steps and saves few of the pyramids'.
+const CONE_START: f64 = 1e-2;
 
 /// The pyramids' sets: each hard contact's pyramid, soft finger's pyramid or frictionless
 /// contact's half-line, cut by its normal-force limits.
@@ -333,11 +343,14 @@ fn lose_pyramid_curvature(
     planes
 }
 
-/// The pyramids' strategy: the dual Newton method, then the active-set method where it stalls;
-/// both keep their warm starts between solves.
+/// The pyramids' strategy: the dual Newton method (cold solves started near the round cones'
+/// optimum, see [`CONE_START`]), then the active-set method where it stalls; both keep their
+/// warm starts between solves.
 #[derive(Clone, Debug)]
 pub(crate) struct ExactPyramids {
     dual: PyramidDual,
+    /// The round cones inscribed in the pyramids: their dual's optimum starts a cold solve.
+    cone: ConeDual,
     active: ActiveSet,
 }
 
@@ -345,6 +358,7 @@ impl ExactPyramids {
     pub(crate) fn new(layout: &Layout) -> Self {
         ExactPyramids {
             dual: PyramidDual::new(layout),
+            cone: ConeDual::new(layout),
             active: ActiveSet::new(layout.num_forces()),
         }
     }
@@ -368,15 +382,24 @@ impl ExactPyramids {
     }
 
     /// Solves into `f`: the dual method's optimum, or the active set's outcome after the steps
-    /// the dual method spent (counted in its iterations).
+    /// the dual methods spent (the cone's start and the pyramids', counted in its iterations).
     pub(crate) fn solve(&mut self, p: &mut Problem, f: &mut [f64], max_iterations: u32) -> Outcome {
         p.update_particular();
-        match self.dual.solve(p, max_iterations) {
+        let mut spent = 0;
+        if !self.dual.is_warm(p) {
+            let (z, steps) = self.cone.approach(p, max_iterations, CONE_START);
+            spent = steps;
+            if let Some(z) = z {
+                self.dual.start_at(p, z);
+            }
+        }
+        match self.dual.solve(p, max_iterations.saturating_sub(spent)) {
             Ok(optimum) => {
                 f.copy_from_slice(self.dual.forces());
-                optimum.outcome(0)
+                optimum.outcome(spent)
             }
-            Err(spent) => {
+            Err(steps) => {
+                let spent = spent + steps;
                 p.update_null();
                 let mut outcome = self.active.solve(p, f, max_iterations.saturating_sub(spent));
                 outcome.iterations += spent;
