@@ -149,12 +149,12 @@ class Report:
         self.target(what, measured, required, ok(s), note)
         return s
 
-    def speedup_target(self, what, gf_key, peer_key, factor):
+    def speedup_target(self, what, gf_key, peer_key, factor, into=None):
         gf, peer = self.get(gf_key), self.get(peer_key)
         s = ratio(peer, gf)
         measured = f"{fmt_ratio(s)}x ({fmt_time(gf)} vs {fmt_time(peer)})" if s else "not measured"
         note = "" if s is None or s >= factor else f"short by a factor {factor / s:.3g}"
-        self.target(what, measured, f">= {factor}x", None if s is None else s >= factor, note)
+        self.target(what, measured, f">= {factor}x", None if s is None else s >= factor, note, into)
 
     def examples(self):
         out = []
@@ -456,6 +456,18 @@ class Report:
             ["m", "n = 5, default (exact)", "n = 5, active set", "n = 8, default (exact)", "n = 8, active set"], rows
         )
 
+    def dual_targets(self):
+        """Issue 15's targets on the pyramid_dual group's large grasps."""
+        self.speedup_target(
+            "n = 20, m = 64: default vs the active set (method = 3)",
+            "pyramid_dual/n20_m64/exact", "pyramid_dual/n20_m64/active_set", 20, self.targets15,
+        )
+        for m in (8, 16, 32):
+            self.speedup_target(
+                f"n = 100, m = {m}: default vs Clarabel QP (solve phase)",
+                f"pyramid_dual/n100_m{m}/exact", f"pyramid_dual/n100_m{m}/clarabel_solve", 10, self.targets15,
+            )
+
     def soft_models(self):
         """The pyramid_dual group's soft fingers and mixed grasps: the default (the dual Newton
         method from 8 contacts) against the active set alone, the elliptic model and Clarabel."""
@@ -483,6 +495,7 @@ class Report:
             sys.exit(f"no criterion estimates under {CRITERION}: run scripts/bench first")
         examples, capi, traj, scaling = self.examples(), self.capi(), self.trajectory(), self.scaling()
         daqp, many, moving, soft = self.daqp(), self.m_independence(), self.moving_contacts(), self.soft_models()
+        self.dual_targets()
         newest = max(
             os.path.getmtime(p) for p in glob.glob(os.path.join(CRITERION, "**", "new", "estimates.json"), recursive=True)
         )
