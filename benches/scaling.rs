@@ -9,8 +9,8 @@
 //!   `..._solve_...`: the solve phase only.
 //! * `pyramid_dual/{case}/{method}`: the pyramids' default (the dual Newton method, `exact`)
 //!   against the active set alone (`active_set`, `Method::ActiveSet`) and Clarabel's solve phase
-//!   (`clarabel_solve`): `n20_m64`, `n100_m{8,16,32}`, `n5_m{4..1024}` (below the dual method's
-//!   8 contacts: the active set both times) and `n8_m{4..1024}` (outer pyramid, cold solves of
+//!   (`clarabel_solve`): `n20_m64`, `n100_m{8,16,32}`, `n5_m{4..1024}` (the smallest grasps the
+//!   dual method takes) and `n8_m{4..1024}` (outer pyramid, cold solves of
 //!   random grasps); `soft_n{8,20}_m{8,64}` (soft fingers) and `mixed_n{8,20}_m{8,64}` (soft,
 //!   hard and frictionless contacts in turn), with `clarabel_solve` for soft fingers at m = 8 (its
 //!   peer rows have no frictionless contacts) and the same grasps

@@ -175,7 +175,7 @@ enum GfMethod
  {
     /**
      * Exact method (default): the dual active-set method, finite termination at the optimum;
-     * for pyramids with 8 or more contacts (of any models), and for the exact cone a dual Newton
+     * for pyramids with 5 or more contacts (of any models), and for the exact cone a dual Newton
      * method first, which hands over to it where it stalls.
      */
     GF_METHOD_EXACT = 0,

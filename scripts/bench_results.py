@@ -277,7 +277,7 @@ class Report:
                 a,
                 "<= 1x",
                 lambda s: s <= 1,
-                "below 8 contacts the default runs the active set itself (the fixed rule)",
+                "below 5 contacts the default runs the active set itself (the fixed rule)",
             )
         cw, cc = self.get("trajectory_ex3/exact_warm"), self.get("trajectory_ex3/exact_cold")
         extra = f"\n\nCriterion's per-step estimate, exact: cold / warm = {fmt_ratio(ratio(cc, cw))}."
@@ -470,7 +470,7 @@ class Report:
 
     def soft_models(self):
         """The pyramid_dual group's soft fingers and mixed grasps: the default (the dual Newton
-        method from 8 contacts) against the active set alone, the elliptic model and Clarabel."""
+        method from 5 contacts) against the active set alone, the elliptic model and Clarabel."""
         rows = []
         for kind in ("soft", "mixed"):
             for n in (8, 20):
@@ -566,8 +566,8 @@ class Report:
             "## m-independence: cold solves against m (pyramid_dual group)",
             "",
             "Seeded random grasps of n = 5 and n = 8 contacts (one grasp per n), outer pyramid, m = 4 to 1024 faces; "
-            "in parentheses the ratio to m = 8 for the same n and method. Below 8 contacts the default runs the "
-            "active set itself (docs/design.md §6), so the two n = 5 columns time the same method.",
+            "in parentheses the ratio to m = 8 for the same n and method. From 5 contacts the default runs the "
+            "pyramids' dual Newton method (docs/design.md §6).",
             "",
             many,
             "",
@@ -575,7 +575,7 @@ class Report:
             "",
             "Seeded random grasps of n = 8 and n = 20 contacts: all soft fingers (torsion 0.05), or soft, hard and "
             "frictionless contacts in turn; outer pyramid of m faces (a soft finger's pyramid of m = 8 has 26 faces, "
-            "of m = 64 1026), cold solves. From 8 contacts the default runs the dual Newton method, each soft "
+            "of m = 64 1026), cold solves. From 5 contacts the default runs the dual Newton method, each soft "
             "finger's set projected row by row (docs/design.md §6); the same grasps on the elliptic model for scale, "
             "and Clarabel's QP (solve phase) for the soft fingers at m = 8.",
             "",

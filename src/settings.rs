@@ -25,7 +25,7 @@ pub enum FrictionModel {
 #[non_exhaustive]
 pub enum Method {
     /// Dual active-set method (Goldfarb–Idnani family): finite termination at the exact optimum,
-    /// Farkas certificate for infeasible wrenches. For pyramids with 8 or more contacts (of any
+    /// Farkas certificate for infeasible wrenches. For pyramids with 5 or more contacts (of any
     /// models), and for the exact cone, a dual Newton method in the equilibrium multipliers runs
     /// first and hands over to it where it stalls.
     Exact,
@@ -36,7 +36,7 @@ pub enum Method {
     /// itself (at most `eps`) and the duality gap (at most `eps ||f||`).
     AdaptiveGradient,
     /// The dual active-set method alone, for comparison with the default: for the pyramids
-    /// without the dual Newton method [`Method::Exact`] runs first from 8 contacts; for the
+    /// without the dual Newton method [`Method::Exact`] runs first from 5 contacts; for the
     /// exact cone the cutting planes with their Newton polish, without the dual Newton method.
     ActiveSet,
 }

@@ -1,5 +1,5 @@
-//! The pyramids' dispatcher rule through the public API: with every contact hard and at least 8
-//! of them, `Method::Exact` runs the dual Newton method in the equilibrium multipliers first (a
+//! The pyramids' dispatcher rule through the public API: with at least 5 contacts (of any
+//! models), `Method::Exact` runs the dual Newton method in the equilibrium multipliers first (a
 //! handful of steps), with fewer it is the active set alone; either way its optima are
 //! `Method::ActiveSet`'s.
 
@@ -48,18 +48,30 @@ fn both(n: usize, faces: u32, model: FrictionModel, seed: u64) -> (u32, u32, f64
 }
 
 #[test]
-fn the_dual_method_runs_from_eight_hard_contacts_and_finds_the_active_sets_optima() {
+fn the_dual_method_runs_from_five_contacts_and_finds_the_active_sets_optima() {
     for model in [FrictionModel::OuterPyramid, FrictionModel::InnerPyramid] {
-        for (n, faces) in [(7, 12), (8, 12), (12, 64), (20, 64), (20, 8), (40, 32)] {
+        for (n, faces) in [
+            (4, 12),
+            (5, 12),
+            (7, 12),
+            (8, 12),
+            (12, 64),
+            (20, 64),
+            (20, 8),
+            (40, 32),
+        ] {
             for seed in 0..5 {
                 let (steps, changes, gap) = both(n, faces, model, 1000 * n as u64 + seed);
                 println!("{model:?} n = {n}, m = {faces}: {steps} vs {changes} changes, {gap:.1e}");
                 assert!(gap <= 1e-9, "{model:?} n = {n}, m = {faces}, seed {seed}: {gap:e}");
-                if n < 8 {
+                if n < 5 {
                     assert_eq!(steps, changes, "the active set alone");
-                } else {
-                    // Newton steps, far fewer than the active set's changes at this size.
+                } else if n >= 8 {
+                    // Newton steps (the round cones' and the pyramids'), far fewer than the
+                    // active set's changes at this size.
                     assert!(steps <= 15 && steps < changes, "{steps} steps, {changes} changes");
+                } else {
+                    assert!(steps <= 15, "{steps} steps, {changes} changes");
                 }
             }
         }
@@ -122,7 +134,7 @@ fn mixed(n: usize, faces: u32, model: FrictionModel, limits: bool, seed: u64) ->
     (reports.map(|r| r.status), reports.map(|r| r.iterations), gap)
 }
 
-/// From 8 contacts the default runs the dual method on grasps of soft fingers, hard and
+/// From 5 contacts the default runs the dual method on grasps of soft fingers, hard and
 /// frictionless contacts too (each soft finger's pyramid projected row by row), with and without
 /// normal-force limits, on both pyramids: the same verdict as the active set alone everywhere and
 /// its optima, and on most feasible grasps far fewer Newton steps than the active set's changes.
@@ -130,7 +142,7 @@ fn mixed(n: usize, faces: u32, model: FrictionModel, limits: bool, seed: u64) ->
 fn the_dual_method_finds_the_active_sets_optima_on_soft_and_frictionless_contacts() {
     let (mut optimal, mut fewer) = (0, 0);
     for model in [FrictionModel::OuterPyramid, FrictionModel::InnerPyramid] {
-        for (n, faces) in [(8, 8), (12, 16), (20, 8), (20, 64)] {
+        for (n, faces) in [(5, 12), (6, 64), (8, 8), (12, 16), (20, 8), (20, 64)] {
             for limits in [false, true] {
                 for seed in 0..6 {
                     let seed = 7919 * n as u64 + 31 * faces as u64 + seed + if limits { 100_000 } else { 0 };

@@ -420,7 +420,7 @@ proptest! {
 
 /// A grasp moved rigidly with its wrench (turned and shifted, the contact frames with it, after
 /// a detour through another grasp that is never solved) has the same forces in the contacts'
-/// frames: the dual Newton methods (the exact cone, and the pyramids from 8 contacts
+/// frames: the dual Newton methods (the exact cone, and the pyramids from 5 contacts
 /// on) carry their start over to the moved grasp's rows and end without a Newton step, at the
 /// forces of a cold solve.
 #[test]

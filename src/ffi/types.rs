@@ -120,7 +120,7 @@ c_enum!(GfFrictionModel: OuterPyramid, InnerPyramid, ExactCone);
 #[non_exhaustive]
 pub enum GfMethod {
     /// Exact method (default): the dual active-set method, finite termination at the optimum;
-    /// for pyramids with 8 or more contacts (of any models), and for the exact cone a dual Newton
+    /// for pyramids with 5 or more contacts (of any models), and for the exact cone a dual Newton
     /// method first, which hands over to it where it stalls.
     Exact = 0,
     /// The paper's projected gradient ascent on the dual.

@@ -35,7 +35,7 @@ use crate::problem::Problem;
 /// few of them) cost less than the dual method's Newton steps, whose count does not shrink with
 /// `n`; from here on the active set's cost grows about as `n^3` and the dual method's as `n`. A
 /// fixed rule of the size, so that results do not depend on the machine.
-pub(crate) const DUAL_MIN_CONTACTS: usize = 8;
+pub(crate) const DUAL_MIN_CONTACTS: usize = 5;
 
 /// Relative residual to which a cold solve first runs the dual of the round cones (the exact
 /// cone's model on the same contacts and limits) before the pyramids' own: a smooth dual whose
