@@ -37,6 +37,11 @@ pub(crate) fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
     }
 }
 
+/// `x . y` over the first `W` components (a contact's, of a row padded to four).
+pub(crate) fn dot_first<const W: usize>(x: &[f64; 4], y: &[f64]) -> f64 {
+    (0..W).map(|k| x[k] * y[k]).sum()
+}
+
 pub(crate) fn dot3(a: &[f64; 3], b: &[f64; 3]) -> f64 {
     a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }

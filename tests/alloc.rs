@@ -333,8 +333,6 @@ fn twenty_contacts_sixty_four_faces_solve_without_allocating() {
     }
 }
 
-/// `solve_sequence` allocates nothing either: the report's wrenches (feasible and infeasible,
-/// so the sequence writes NaN blocks and resets) in one call per settings, buffers sized before.
 /// Twenty contacts of every model (soft fingers, hard and frictionless contacts in turn) on both
 /// pyramids of 8 and 64 faces, method exact: the dual Newton method with the soft fingers' sets
 /// projected row by row, and the active set where it hands over (the heavy wrenches): nothing
@@ -383,6 +381,8 @@ fn twenty_mixed_contacts_solve_without_allocating() {
     }
 }
 
+/// `solve_sequence` allocates nothing either: the report's wrenches (feasible and infeasible,
+/// so the sequence writes NaN blocks and resets) in one call per settings, buffers sized before.
 #[test]
 fn a_sequence_solves_without_allocating() {
     let wrenches = report_wrenches();

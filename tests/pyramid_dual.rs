@@ -167,3 +167,58 @@ fn the_dual_method_finds_the_active_sets_optima_on_soft_and_frictionless_contact
     assert!(optimal >= 40, "{optimal} feasible grasps");
     assert!(fewer * 10 >= optimal * 8, "{fewer} of {optimal}");
 }
+
+/// A solver that starts cold computes what a new one does, bit for bit (what batches rely on):
+/// on mixed grasps of 6 and 12 contacts, both pyramids, a solver that solved other wrenches and
+/// forgot its warm start, and one that the next cold solve finds with another grasp's pieces,
+/// give a new solver's forces and iterations exactly.
+#[test]
+fn a_cold_solve_owes_nothing_to_earlier_solves() {
+    use graspforce::ContactModel as Model;
+    for model in [FrictionModel::OuterPyramid, FrictionModel::InnerPyramid] {
+        for (n, faces) in [(6, 16), (12, 64)] {
+            let mut rng = SplitMix::new(77 + n as u64);
+            let object = Object::random(&mut rng);
+            let contacts = random_contacts(&mut rng, &object, n, (0.4, 1.0));
+            let models: Vec<Model> = (0..n)
+                .map(|i| match i % 3 {
+                    0 => Model::Soft { torsion: 0.05 },
+                    1 => Model::Hard,
+                    _ => Model::Frictionless,
+                })
+                .collect();
+            let settings = Settings {
+                friction_model: model,
+                pyramid_faces: faces,
+                ..Settings::default()
+            };
+            let wrench = |k: usize| {
+                let t = k as f64;
+                [0.1 * t.sin(), 0.1 * t.cos(), -1.0, 0.02 * t.cos(), 0.01 * t.sin(), 0.01]
+            };
+            let mut used = Solver::with_models(&contacts, &models, &settings).unwrap();
+            for k in 0..6 {
+                used.set_wrench(&wrench(k)).unwrap();
+                used.solve();
+            }
+            for k in 6..10 {
+                used.reset_warm_start();
+                used.set_wrench(&wrench(k)).unwrap();
+                let again = used.solve();
+                let mut new = Solver::with_models(&contacts, &models, &settings).unwrap();
+                new.set_wrench(&wrench(k)).unwrap();
+                let fresh = new.solve();
+                let at = format!("{model:?} n = {n}, m = {faces}, wrench {k}");
+                assert_eq!(
+                    (again.status, again.iterations),
+                    (fresh.status, fresh.iterations),
+                    "{at}"
+                );
+                if let (Ok(a), Ok(b)) = (used.forces(), new.forces()) {
+                    let bits = |f: &[f64]| f.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(bits(a), bits(b), "{at}");
+                }
+            }
+        }
+    }
+}

@@ -165,12 +165,28 @@ impl Friction {
     /// frictionless contact's rows are the limits' alone, of unit norm).
     pub(crate) fn set_mu(&self, lim: &mut FrictionSet, mu: f64) {
         lim.mu = mu;
-        let scaled = match lim.shape {
-            Shape::Hard => self.mu_scale * mu,
-            Shape::Soft => self.soft.mu_scale() * mu,
-            Shape::Frictionless => 0.0,
-        };
+        let scaled = self.faces_mu(lim);
         lim.inv_row_norm = 1.0 / (1.0 + scaled * scaled).sqrt();
+    }
+
+    /// The coefficient `mu'` of a contact's faces: `mu` times the model's scale for its shape
+    /// (1 for the outer pyramid and the exact cone), 0 for a frictionless contact.
+    fn faces_mu(&self, lim: &FrictionSet) -> f64 {
+        match lim.shape {
+            Shape::Hard => self.mu_scale * lim.mu,
+            Shape::Soft => self.soft.mu_scale() * lim.mu,
+            Shape::Frictionless => 0.0,
+        }
+    }
+
+    /// A contact's set with the round cone inscribed in its pyramid, of coefficient `mu'` (the
+    /// set's row normalisation is already `mu'`'s, so that the cone's rows are normalised too);
+    /// on the outer pyramid and the exact cone the set itself.
+    pub(crate) fn inscribed(&self, lim: &FrictionSet) -> FrictionSet {
+        FrictionSet {
+            mu: self.faces_mu(lim),
+            ..*lim
+        }
     }
 
     /// Pyramid faces of a hard contact (0 for the cone).
@@ -229,7 +245,7 @@ impl Friction {
     pub(crate) fn row(&self, kind: Kind, lim: &FrictionSet) -> (Row, f64) {
         match (lim.shape, kind) {
             (Shape::Soft, Kind::Face(k)) => {
-                let c = self.soft.face(k);
+                let c = self.soft.direction(k, &self.cos, &self.sin);
                 ([-self.soft.mu_scale() * lim.mu, c[0], c[1], c[2]], 0.0)
             }
             (Shape::Soft, Kind::ConePlane { c, s, t }) => ([-lim.mu, c, s, t], 0.0),

@@ -13,7 +13,7 @@
 //! face the point leaves most, which is where its projection lands unless it is near an edge.
 
 use super::{Friction, FrictionSet, Kind};
-use crate::linalg::{ldl, ldl_solve};
+use crate::linalg::{dot_first as dot, ldl, ldl_solve};
 
 /// Active rows at most: one per component of the largest contact (a soft finger's four).
 const MAX_ROWS: usize = 4;
@@ -28,8 +28,10 @@ const MAX_ROUNDS: usize = 64;
 const SLACK: f64 = 1e-14;
 
 /// A new row counts as independent of the active ones when the part of its normal outside their
-/// span keeps at least this fraction of its squared length.
-const INDEPENDENT: f64 = 1e-20;
+/// span keeps at least this fraction of its squared length (a sine of `1e-7`): rows nearer
+/// dependence would leave the Gram matrix too ill-conditioned for its multipliers, and the
+/// nearest faces of the finest grids (4096 azimuths) stay far above it.
+const INDEPENDENT: f64 = 1e-14;
 
 /// Encoding of a row as a `u32` in [`RowsPiece`]: faces by index, the limits past them.
 const MIN_NORMAL: u32 = u32::MAX;
@@ -38,7 +40,7 @@ const MAX_NORMAL: u32 = u32::MAX - 1;
 /// Where the projection onto a polyhedral set lands: its active rows, with the multipliers that
 /// write the point minus its projection as their non-negative combination (normals of
 /// [`Friction::row`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug)]
 pub(crate) struct RowsPiece {
     ids: [u32; MAX_ROWS],
     lambda: [f64; MAX_ROWS],
@@ -179,11 +181,6 @@ impl Friction {
     }
 }
 
-/// `x . y` over the first `W` components.
-fn dot<const W: usize>(x: &[f64; MAX_ROWS], y: &[f64]) -> f64 {
-    (0..W).map(|k| x[k] * y[k]).sum()
-}
-
 /// Solves `(A A^T) x = x` in place for the first `count` rows `A` of `normals` (the Gram matrix
 /// padded with the identity to its fixed size); `None` if the rows are dependent.
 fn solve_gram<const W: usize>(
@@ -215,7 +212,8 @@ fn solve_gram<const W: usize>(
 /// One round of the dual method: raises the multiplier of row `id` (normal `a`, right-hand
 /// side `b`, violated at `f`) while the active rows stay tight, dropping each active row whose
 /// multiplier reaches zero first, until the new row holds; it then joins the active rows.
-/// `false` if no step is possible (only for an empty set).
+/// `false` if no step is possible (an empty set, or round-off: active rows whose Gram matrix
+/// does not factor, a step that is not finite).
 fn raise<const W: usize>(
     piece: &mut RowsPiece,
     normals: &mut [[f64; MAX_ROWS]; MAX_ROWS],
@@ -255,7 +253,9 @@ fn raise<const W: usize>(
             .filter(|&i| r[i] > 0.0)
             .map(|i| (piece.lambda[i] / r[i], i))
             .fold((f64::INFINITY, count), |best, x| if x.0 < best.0 { x } else { best });
-        let step = full.min(partial);
+        // Round-off can leave a multiplier a hair below zero when two reach it together: no
+        // step goes backwards, and no multiplier stays negative.
+        let step = full.min(partial.max(0.0));
         if !step.is_finite() {
             return false;
         }
@@ -263,7 +263,7 @@ fn raise<const W: usize>(
             f[k] -= step * z[k];
         }
         for i in 0..count {
-            piece.lambda[i] -= step * r[i];
+            piece.lambda[i] = (piece.lambda[i] - step * r[i]).max(0.0);
         }
         raised += step;
         if full <= partial {

@@ -36,9 +36,6 @@ pub(crate) struct SoftFaces {
     sure: f64,
     /// `mu' / mu`.
     mu_scale: f64,
-    /// Every face's unit direction `c` (see [`SoftFaces::direction`]), by face id: the methods
-    /// that hold a face by its id read its row often.
-    directions: Vec<[f64; 3]>,
 }
 
 impl SoftFaces {
@@ -51,7 +48,6 @@ impl SoftFaces {
                 per_radian: 0.0,
                 sure: 0.0,
                 mu_scale: 1.0,
-                directions: Vec::new(),
             };
         }
         let q = m.div_ceil(4);
@@ -69,14 +65,7 @@ impl SoftFaces {
             per_radian: 1.0 / delta,
             sure: 0.5 - ANGLE_ERROR / delta,
             mu_scale: 1.0,
-            directions: Vec::new(),
         };
-        // The azimuths' table as the hard pyramid's (`Friction::new`) computes it.
-        let theta = |k: usize| 2.0 * PI * k as f64 / m as f64;
-        let (cos, sin): (Vec<f64>, Vec<f64>) = (0..m).map(|k| (theta(k).cos(), theta(k).sin())).unzip();
-        faces.directions = (0..faces.len() as u32)
-            .map(|id| faces.direction(id, &cos, &sin))
-            .collect();
         if model == FrictionModel::InnerPyramid {
             faces.mu_scale = 1.0 / faces.circumradius();
         }
@@ -134,11 +123,6 @@ impl SoftFaces {
         }
         let (l, k) = (id / self.m + 1, id % self.m);
         [self.lat_cos[l] * cos[k], self.lat_cos[l] * sin[k], self.lat_sin[l]]
-    }
-
-    /// The unit direction `c` of face `id` (tabulated).
-    pub(crate) fn face(&self, id: u32) -> [f64; 3] {
-        self.directions[id as usize]
     }
 
     /// The face of largest value at the local force `f = [fn, ft1, ft2, tau']`, with its raw

@@ -34,7 +34,7 @@
 
 use super::kkt::Kkt;
 use super::outcome::Optimum;
-use crate::friction::{FrictionSet, Kind, Piece, project_onto_cone};
+use crate::friction::{Friction, FrictionSet, Kind, Piece, project_onto_cone};
 use crate::geometry::layout::Layout;
 use crate::linalg::{add_outer6_lower, axpy, axpy6, dot6, ldl, ldl_solve, sub_packed_lower};
 use crate::problem::Problem;
@@ -153,7 +153,9 @@ pub(crate) trait Projections {
     const PLANES: usize;
 
     /// Each contact's force `f_i = P(B_i^T z)` into `f` and its piece into `pieces`, its term
-    /// `-B_i f_i` added to `r`; returns `||f||^2`.
+    /// `-B_i f_i` added to `r`; returns `||f||^2`. `pieces` holds, on entry, pieces of a point
+    /// evaluated before in the same solve (or [`Projections::INSIDE`]), which a projection may
+    /// start from.
     fn project(p: &Problem, z: &[f64; 6], f: &mut [f64], pieces: &mut [Self::Piece], r: &mut [f64; 6]) -> f64;
 
     /// Subtracts `B_i (I - J_i) B_i^T` from `m`'s lower triangle for each contact on its set's boundary (`J_i`
@@ -286,9 +288,19 @@ impl<S: Projections> DualNewton<S> {
         matches!(self.warm, Some((_, scale)) if scale == p.scale())
     }
 
-    /// The next solve starts at the multipliers `z` (on the current grasp).
+    /// The next solve starts at the multipliers `z` (on the current grasp), as a cold one would
+    /// from there (see [`DualNewton::forget_pieces`]).
     pub(crate) fn start_at(&mut self, p: &Problem, z: [f64; 6]) {
         (self.warm, self.moved) = (Some((z, p.scale())), false);
+        self.forget_pieces();
+    }
+
+    /// Every contact back on [`Projections::INSIDE`]: the pieces a projection may start from
+    /// ([`Projections::project`]) then owe nothing to earlier solves, so that a solver that
+    /// starts cold computes what a new one does, bit for bit.
+    fn forget_pieces(&mut self) {
+        self.pieces.fill(S::INSIDE);
+        self.trial_pieces.fill(S::INSIDE);
     }
 
     /// The forces of the last converged solve.
@@ -317,15 +329,16 @@ impl<S: Projections> DualNewton<S> {
         Ok(self.converged(p, steps))
     }
 
-    /// Newton steps from the cold start until the relative residual is below `tolerance` (or
-    /// the steps run out, or stall): the multipliers reached, finite, with the steps taken, for
-    /// another model's dual to start from. Forces and warm start are left undefined.
+    /// Newton steps from the cold start until the relative residual is below `tolerance`: the
+    /// multipliers reached, for another model's dual to start from (`None` when the budget ran
+    /// out or the dual stalled first), with the steps taken. Forces and warm start are left
+    /// undefined.
     pub(crate) fn approach(&mut self, p: &Problem, budget: u32, tolerance: f64) -> (Option<[f64; 6]>, u32) {
         self.warm = None;
         self.prepare(p);
         let start = self.cold_start(p);
-        let (point, steps, _) = self.iterate(p, start, budget, tolerance);
-        (point.z.iter().all(|x| x.is_finite()).then_some(point.z), steps)
+        let (point, steps, reached) = self.iterate(p, start, budget, tolerance);
+        (reached.then_some(point.z), steps)
     }
 
     /// The solve's constants: the target `t = B f_p` and `1 / sigma^2`.
@@ -377,6 +390,7 @@ impl<S: Projections> DualNewton<S> {
     /// the forces, pieces and gradient follow from `z0`'s without projecting again; with limits
     /// that multiple is only a guess, projected and kept if its dual value is higher.
     fn cold_start(&mut self, p: &Problem) -> Point {
+        self.forget_pieces();
         let z0: [f64; 6] = std::array::from_fn(|j| self.target[j] * self.inv_gram[j]);
         let start = self.evaluate(p, z0, false);
         let alpha = dot6(&z0, &self.target) / (start.size * start.size);
@@ -613,23 +627,38 @@ impl<S: Projections> DualNewton<S> {
 }
 
 /// The exact cone's sets: each contact's round cone cut by its normal-force limits, projected in
-/// closed form by [`project_onto_cone`], for every contact model.
+/// closed form by [`project_onto_cone`], for every contact model. `INSCRIBED`: the round cones
+/// inscribed in the pyramids instead, of the faces' coefficient `mu'`
+/// ([`Friction::inscribed`]): the start of the pyramids' dual Newton method.
 #[derive(Clone, Copy, Debug)]
-pub(crate) struct RoundCones;
+pub(crate) struct RoundCones<const INSCRIBED: bool = false>;
 
-impl Projections for RoundCones {
+/// The dual Newton method on the round cones inscribed in the pyramids.
+pub(crate) type InscribedDual = DualNewton<RoundCones<true>>;
+
+impl<const INSCRIBED: bool> RoundCones<INSCRIBED> {
+    /// A contact's set in this model.
+    #[inline(always)]
+    fn set(friction: &Friction, lim: &FrictionSet) -> FrictionSet {
+        if INSCRIBED { friction.inscribed(lim) } else { *lim }
+    }
+}
+
+impl<const INSCRIBED: bool> Projections for RoundCones<INSCRIBED> {
     type Piece = Piece;
     const INSIDE: Piece = Piece::Inside;
     const PLANES: usize = 1;
 
     fn project(p: &Problem, z: &[f64; 6], f: &mut [f64], pieces: &mut [Piece], r: &mut [f64; 6]) -> f64 {
         let (columns, _) = p.range_rows();
+        let friction = p.friction();
         match p.uniform_width() {
-            Some(3) => project_uniform::<3>(p, columns, z, f, pieces, r),
-            Some(4) => project_uniform::<4>(p, columns, z, f, pieces, r),
+            Some(3) => project_uniform::<3, INSCRIBED>(p, columns, z, f, pieces, r),
+            Some(4) => project_uniform::<4, INSCRIBED>(p, columns, z, f, pieces, r),
             _ => {
                 let mut squares = 0.0;
                 for (i, (piece, lim)) in pieces.iter_mut().zip(p.friction_sets()).enumerate() {
+                    let lim = &Self::set(friction, lim);
                     let range = p.layout().range(i);
                     let (g, fi) = (&columns[range.clone()], &mut f[range]);
                     squares += match g.len() {
@@ -651,21 +680,23 @@ impl Projections for RoundCones {
 
     fn lose_curvature(p: &Problem, pieces: &[Piece], planes: &mut [Option<Plane>], m: &mut [[f64; 6]; 6]) {
         let (columns, _) = p.range_rows();
+        let friction = p.friction();
         let contacts = p.friction_sets().iter().zip(pieces).zip(planes.iter_mut());
         match p.uniform_width() {
             Some(3) => {
                 for (((lim, piece), plane), g) in contacts.zip(columns.as_chunks::<3>().0) {
-                    *plane = lose_cone_curvature(piece, lim, g, None, m);
+                    *plane = lose_cone_curvature(piece, &Self::set(friction, lim), g, None, m);
                 }
             }
             Some(4) => {
                 let soft = columns.as_chunks::<4>().0.iter().zip(p.tangential_grams());
                 for (((lim, piece), plane), (g, t)) in contacts.zip(soft) {
-                    *plane = lose_cone_curvature(piece, lim, g, Some(t), m);
+                    *plane = lose_cone_curvature(piece, &Self::set(friction, lim), g, Some(t), m);
                 }
             }
             _ => {
                 for (i, ((lim, piece), plane)) in contacts.enumerate() {
+                    let lim = &Self::set(friction, lim);
                     let g = p.contact_columns(i);
                     *plane = match g.len() {
                         3 => lose_cone_curvature::<3>(piece, lim, fixed(g), None, m),
@@ -678,14 +709,16 @@ impl Projections for RoundCones {
     }
 
     fn multipliers(p: &Problem, pieces: &[Piece], f: &[f64], g: &mut [f64], kkt: &mut Kkt) {
-        for (i, piece) in pieces.iter().enumerate() {
+        let friction = p.friction();
+        for ((i, piece), lim) in pieces.iter().enumerate().zip(p.friction_sets()) {
             let (rows, count) = piece.rows();
-            let gi = &mut g[p.layout().range(i)];
-            add_rows(p, i, &rows[..count], f, gi, kkt);
+            let (lim, range) = (Self::set(friction, lim), p.layout().range(i));
+            let gi = &mut g[range.clone()];
+            add_rows(friction, &lim, &rows[..count], &f[range], gi, kkt);
             if let Piece::Apex { v } = *piece {
                 // Multipliers of `f_i = 0`: `v` itself, which must lie in the polar cone.
                 axpy(1.0, &v, gi);
-                kkt.apex(v, p.friction_set(i).mu, [0.0; 4]);
+                kkt.apex(v, lim.mu, [0.0; 4]);
             }
         }
     }
@@ -701,7 +734,7 @@ impl Projections for RoundCones {
 
 /// [`RoundCones::project`] where every contact has `W` components: the per-contact tables split
 /// into chunks of `W`, without a contact's range looked up and its width dispatched.
-fn project_uniform<const W: usize>(
+fn project_uniform<const W: usize, const INSCRIBED: bool>(
     p: &Problem,
     columns: &[[f64; 6]],
     z: &[f64; 6],
@@ -711,19 +744,28 @@ fn project_uniform<const W: usize>(
 ) -> f64 {
     let contacts = columns.as_chunks::<W>().0.iter().zip(f.as_chunks_mut::<W>().0);
     let mut squares = 0.0;
+    let friction = p.friction();
     for (((g, fi), piece), lim) in contacts.zip(pieces.iter_mut()).zip(p.friction_sets()) {
-        squares += project_contact(g, z, fi, piece, r, |v| project_onto_cone(lim, v));
+        let lim = RoundCones::<INSCRIBED>::set(friction, lim);
+        squares += project_contact(g, z, fi, piece, r, |v| project_onto_cone(&lim, v));
     }
     squares
 }
 
-/// Contact `i`'s active rows `(kind, lambda)` at the forces `f`: `lambda a` added to its part
-/// `gi` of the stationarity vector, the rows' complementarity and signs to `kkt`.
-pub(crate) fn add_rows(p: &Problem, i: usize, rows: &[(Kind, f64)], f: &[f64], gi: &mut [f64], kkt: &mut Kkt) {
+/// A contact's active rows `(kind, lambda)` of its set `lim` at its forces `fi`: `lambda a` added
+/// to its part `gi` of the stationarity vector, the rows' complementarity and signs to `kkt`.
+pub(crate) fn add_rows(
+    friction: &Friction,
+    lim: &FrictionSet,
+    rows: &[(Kind, f64)],
+    fi: &[f64],
+    gi: &mut [f64],
+    kkt: &mut Kkt,
+) {
     for &(kind, lambda) in rows {
-        let (a, _) = p.row(i, kind);
+        let (a, _) = friction.row(kind, lim);
         axpy(lambda, &a, gi);
-        kkt.row(lambda, p.value(i, kind, f));
+        kkt.row(lambda, friction.value(kind, lim, fi));
     }
 }
 

@@ -21,13 +21,13 @@
 
 use super::active_set::ActiveSet;
 use super::cone_dual::{
-    ConeDual, DualNewton, Plane, Projections, add_rows, drop_direction, fixed, fixed_mut, project_contact,
+    DualNewton, InscribedDual, Plane, Projections, add_rows, drop_direction, fixed, fixed_mut, project_contact,
 };
 use super::kkt::Kkt;
 use super::outcome::Outcome;
 use crate::friction::{Friction, FrictionSet, Kind, PyramidPiece, RowsPiece};
 use crate::geometry::layout::Layout;
-use crate::linalg::axpy6;
+use crate::linalg::{axpy6, dot_first};
 use crate::problem::Problem;
 
 /// Contacts from which [`crate::Method::Exact`] on the pyramids runs this method first, whatever
@@ -37,13 +37,19 @@ use crate::problem::Problem;
 /// fixed rule of the size, so that results do not depend on the machine.
 pub(crate) const DUAL_MIN_CONTACTS: usize = 5;
 
-/// Relative residual to which a cold solve first runs the dual of the round cones (the exact
-/// cone's model on the same contacts and limits) before the pyramids' own: a smooth dual whose
+/// Relative residual to which a cold solve first runs the dual of the round cones inscribed in
+/// the pyramids (the exact cone's model on the same contacts and limits, each cone of its
+/// pyramid's face coefficient `mu'`) before the pyramids' own: a smooth dual whose
 /// Newton steps are not cut short by the pyramids' faces, and whose optimum lies near theirs
 /// (closer the more faces), so the pyramids' steps start where their pieces are nearly known.
 /// Its Newton steps count in the solve's iterations. A rough start suffices: a tighter one costs
 /// the cone's last steps and saves few of the pyramids'.
 const CONE_START: f64 = 1e-2;
+
+/// Newton steps at most for that start: it takes two to four, and where the round cones cannot
+/// hold the wrench that the pyramids can (their sets are smaller) their dual grows without bound
+/// and the start is given up for the usual one.
+const CONE_START_STEPS: u32 = 6;
 
 /// The pyramids' sets: each hard contact's pyramid, soft finger's pyramid or frictionless
 /// contact's half-line, cut by its normal-force limits.
@@ -67,9 +73,9 @@ impl PolyPiece {
     }
 }
 
-/// A contact's projection onto its set row by row, as [`Projections::project`] takes it: forces
-/// of `NaN` when the rounds run out, so that the solve hands over to the active set.
-/// `guess` is the contact's piece at the point evaluated before.
+/// A contact's projection onto its set row by row, as [`Projections::project`] takes it, from
+/// the contact's piece on entry (`guess`). Forces of `NaN` when the rounds run out: a trial point
+/// is then rejected, and a solve whose current point has them hands over to the active set.
 fn project_rows<const W: usize>(
     friction: &Friction,
     lim: &FrictionSet,
@@ -153,7 +159,15 @@ impl Projections for Pyramids {
                 PolyPiece::Pyramid(piece) => piece.rows(faces),
                 PolyPiece::Rows(piece) => piece.rows(),
             };
-            add_rows(p, i, &rows[..count], f, &mut g[p.layout().range(i)], kkt);
+            let range = p.layout().range(i);
+            add_rows(
+                p.friction(),
+                p.friction_set(i),
+                &rows[..count],
+                &f[range.clone()],
+                &mut g[range],
+                kkt,
+            );
         }
     }
 
@@ -206,6 +220,7 @@ fn lose_poly_curvature<const W: usize>(
     m: &mut [[f64; 6]; 6],
 ) -> [Option<Plane>; 2] {
     match piece {
+        // Only a hard contact lands on a piece of a hard pyramid.
         PolyPiece::Pyramid(piece) => lose_pyramid_curvature(friction, piece, lim, fixed(g.as_slice()), m),
         PolyPiece::Rows(piece) => lose_rows_curvature(friction, piece, lim, g, m),
     }
@@ -214,7 +229,7 @@ fn lose_poly_curvature<const W: usize>(
 /// The plane of the row of normal `a` and multiplier `lambda` on a piece whose other row, if
 /// any, has the normal `other` (see [`Plane`]), seen through the contact's columns `g`.
 fn release<const W: usize>(a: [f64; 4], other: Option<[f64; 4]>, lambda: f64, g: &[[f64; 6]; W]) -> Option<Plane> {
-    let dot = |x: &[f64; 4], y: &[f64; 4]| (0..W).map(|k| x[k] * y[k]).sum::<f64>();
+    let dot = |x: &[f64; 4], y: &[f64; 4]| dot_first::<W>(x, y);
     let q = other.map_or(a, |b| {
         let along = dot(&a, &b) / dot(&b, &b);
         std::array::from_fn(|k| a[k] - along * b[k])
@@ -261,10 +276,10 @@ fn lose_rows_curvature<const W: usize>(
     for j in 0..count {
         let mut q = normals[j];
         for e in &basis[..j] {
-            let along: f64 = (0..W).map(|k| q[k] * e[k]).sum();
+            let along = dot_first::<W>(e, &q);
             (0..W).for_each(|k| q[k] -= along * e[k]);
         }
-        let inv = 1.0 / (0..W).map(|k| q[k] * q[k]).sum::<f64>().sqrt();
+        let inv = 1.0 / dot_first::<W>(&q, &q).sqrt();
         basis[j] = q.map(|x| x * inv);
         drop_direction(g, 1.0, basis[j], m);
     }
@@ -350,7 +365,7 @@ fn lose_pyramid_curvature(
 pub(crate) struct ExactPyramids {
     dual: PyramidDual,
     /// The round cones inscribed in the pyramids: their dual's optimum starts a cold solve.
-    cone: ConeDual,
+    cone: InscribedDual,
     active: ActiveSet,
 }
 
@@ -358,7 +373,7 @@ impl ExactPyramids {
     pub(crate) fn new(layout: &Layout) -> Self {
         ExactPyramids {
             dual: PyramidDual::new(layout),
-            cone: ConeDual::new(layout),
+            cone: InscribedDual::new(layout),
             active: ActiveSet::new(layout.num_forces()),
         }
     }
@@ -387,7 +402,7 @@ impl ExactPyramids {
         p.update_particular();
         let mut spent = 0;
         if !self.dual.is_warm(p) {
-            let (z, steps) = self.cone.approach(p, max_iterations, CONE_START);
+            let (z, steps) = self.cone.approach(p, max_iterations.min(CONE_START_STEPS), CONE_START);
             spent = steps;
             if let Some(z) = z {
                 self.dual.start_at(p, z);
