@@ -7,6 +7,22 @@ mod common;
 use common::*;
 use graspforce::{FrictionModel, Method, Settings, Solver, Status};
 
+/// The default and the active set alone (`Method::ActiveSet`) on the pyramid `model` of `faces`.
+fn both_settings(model: FrictionModel, faces: u32) -> [Settings; 2] {
+    let exact = Settings {
+        friction_model: model,
+        pyramid_faces: faces,
+        ..Settings::default()
+    };
+    [
+        exact,
+        Settings {
+            method: Method::ActiveSet,
+            ..exact
+        },
+    ]
+}
+
 /// A seeded random feasible grasp of `n` contacts (a wrench made by forces strictly inside the
 /// pyramids), solved cold by the default and by the active set alone: both counts, the forces'
 /// relative difference.
@@ -14,16 +30,7 @@ fn both(n: usize, faces: u32, model: FrictionModel, seed: u64) -> (u32, u32, f64
     let mut rng = SplitMix::new(seed);
     let object = Object::random(&mut rng);
     let contacts = random_contacts(&mut rng, &object, n, (0.3, 1.0));
-    let exact = Settings {
-        friction_model: model,
-        pyramid_faces: faces,
-        ..Settings::default()
-    };
-    let alone = Settings {
-        method: Method::ActiveSet,
-        ..exact
-    };
-    let mut solvers = [exact, alone].map(|s| Solver::new(&contacts, &s).unwrap());
+    let mut solvers = both_settings(model, faces).map(|s| Solver::new(&contacts, &s).unwrap());
     let models: Vec<ContactModel> = contacts
         .iter()
         .map(|c| ContactModel {
@@ -98,16 +105,7 @@ fn mixed(n: usize, faces: u32, model: FrictionModel, limits: bool, seed: u64) ->
         })
         .collect();
     models[0] = Model::Soft { torsion: 0.05 };
-    let exact = Settings {
-        friction_model: model,
-        pyramid_faces: faces,
-        ..Settings::default()
-    };
-    let alone = Settings {
-        method: Method::ActiveSet,
-        ..exact
-    };
-    let mut solvers = [exact, alone].map(|s| Solver::with_models(&contacts, &models, &s).unwrap());
+    let mut solvers = both_settings(model, faces).map(|s| Solver::with_models(&contacts, &models, &s).unwrap());
     let (mut min, mut max) = (vec![0.0; n], vec![f64::INFINITY; n]);
     if limits {
         for i in 0..n {
