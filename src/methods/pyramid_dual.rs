@@ -73,6 +73,14 @@ impl PolyPiece {
     }
 }
 
+/// A hard contact's projection onto its pyramid in closed form, as [`Projections::project`]
+/// takes it.
+#[inline(always)]
+fn project_hard(friction: &Friction, lim: &FrictionSet, v: &[f64; 3]) -> ([f64; 3], PolyPiece) {
+    let (x, piece) = friction.project_onto_pyramid(lim, v);
+    (x, PolyPiece::Pyramid(piece))
+}
+
 /// A contact's projection onto its set row by row, as [`Projections::project`] takes it, from
 /// the contact's piece on entry (`guess`). Forces of `NaN` when the rounds run out: a trial point
 /// is then rejected, and a solve whose current point has them hands over to the active set.
@@ -105,10 +113,7 @@ impl Projections for Pyramids {
         if p.all_hard() {
             let contacts = Layout::hard_contacts(columns).iter().zip(Layout::hard_contacts_mut(f));
             for (((g, fi), piece), lim) in contacts.zip(pieces.iter_mut()).zip(p.friction_sets()) {
-                squares += project_contact(g, z, fi, piece, r, |v| {
-                    let (x, piece) = friction.project_onto_pyramid(lim, v);
-                    (x, PolyPiece::Pyramid(piece))
-                });
+                squares += project_contact(g, z, fi, piece, r, |v| project_hard(friction, lim, v));
             }
             return squares;
         }
@@ -117,10 +122,7 @@ impl Projections for Pyramids {
             let (g, fi) = (&columns[range.clone()], &mut f[range]);
             let guess = *piece;
             squares += match g.len() {
-                3 => project_contact::<3, _>(fixed(g), z, fixed_mut(fi), piece, r, |v| {
-                    let (x, piece) = friction.project_onto_pyramid(lim, v);
-                    (x, PolyPiece::Pyramid(piece))
-                }),
+                3 => project_contact::<3, _>(fixed(g), z, fixed_mut(fi), piece, r, |v| project_hard(friction, lim, v)),
                 4 => project_contact::<4, _>(fixed(g), z, fixed_mut(fi), piece, r, |v| {
                     project_rows(friction, lim, v, guess)
                 }),
